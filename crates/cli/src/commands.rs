@@ -1,0 +1,155 @@
+//! One function per subcommand.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use serde_json::json;
+use slither_gait::{CpgParams, GaitConfig};
+use slither_nav::{GaitRun, maze_walls, run_open_loop};
+use slither_plan::{Maze, MazeConfig};
+use slither_sim::SimConfig;
+use slither_viz::{LinePlot, Series, write_atomic};
+
+fn create_dir(out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create output directory {} (check the path and permissions)", out.display()))
+}
+
+/// Writes com.csv, joints.csv and the three figures of an open-loop run.
+fn write_gait_outputs(run: &GaitRun, out: &Path, title: &str) -> Result<()> {
+    create_dir(out)?;
+    let mut com = String::from("time_s,x_m,y_m,z_m\n");
+    for (t, c) in run.times.iter().zip(&run.com) {
+        writeln!(com, "{t:.3},{:.5},{:.5},{:.5}", c.x, c.y, c.z)?;
+    }
+    write_atomic(&out.join("com.csv"), com.as_bytes())?;
+    let nj = run.joint_pos.first().map_or(0, Vec::len);
+    let mut joints = String::from("time_s");
+    for j in 1..=nj {
+        write!(joints, ",target_{j}_rad")?;
+    }
+    for j in 1..=nj {
+        write!(joints, ",measured_{j}_rad")?;
+    }
+    joints.push('\n');
+    for ((t, target), measured) in run.times.iter().zip(&run.joint_target).zip(&run.joint_pos) {
+        write!(joints, "{t:.3}")?;
+        for v in target.iter().chain(measured) {
+            write!(joints, ",{v:.5}")?;
+        }
+        joints.push('\n');
+    }
+    write_atomic(&out.join("joints.csv"), joints.as_bytes())?;
+
+    let path: Vec<(f64, f64)> = run.com.iter().map(|c| (c.x, c.y)).collect();
+    let mut top = LinePlot::new(format!("CoM trajectory, top view — {title}"), "x (m)", "y (m)").with(Series::new("CoM", path));
+    top.equal_aspect = true;
+    top.save(&out.join("com_trajectory.png"))?;
+    // Joint j (1-based) is yaw when odd, pitch when even; plot three of each.
+    for (kind, first) in [("yaw", 1usize), ("pitch", 2usize)] {
+        let mut plot = LinePlot::new(format!("{kind} joints — {title}"), "time (s)", "angle (rad)");
+        for (k, j) in [first, first + 4, first + 8].into_iter().filter(|&j| j <= nj).enumerate() {
+            let series = |f: &dyn Fn(usize) -> f64| run.times.iter().enumerate().map(|(i, &t)| (t, f(i))).collect::<Vec<_>>();
+            plot.series.push(Series::thin(format!("joint {j} target"), series(&|i| run.joint_target[i][j - 1])).colored(k));
+            plot.series.push(Series::new(format!("joint {j} measured"), series(&|i| run.joint_pos[i][j - 1])).colored(k));
+        }
+        plot.save(&out.join(format!("joints_{kind}.png")))?;
+    }
+    Ok(())
+}
+
+/// `slither demo`: for now, the robot settling on the ground and sidewinding.
+pub fn demo(seed: u64, out: &Path) -> Result<()> {
+    let _ = seed; // the navigator (issue 6) draws its maze from it
+    let run = run_open_loop(&SimConfig::default(), &GaitConfig::default(), CpgParams::SIDEWIND, 10.0, 0.02)?;
+    write_gait_outputs(&run, out, "sidewind")?;
+    let s = run.summary;
+    println!("slither demo: the robot settled on the ground for 0.5 s, then sidewound for {:.0} s.", s.seconds);
+    println!(
+        "  CoM travelled {:.2} m ({:.2} m/s), direction of travel turned {:+.0}°.",
+        s.distance_m, s.mean_speed_mps, s.heading_change_deg
+    );
+    println!("  wrote {}/{{com.csv, joints.csv, com_trajectory.png, joints_yaw.png, joints_pitch.png}}", out.display());
+    println!("  (maze navigation with the trained policy arrives with the navigator.)");
+    Ok(())
+}
+
+/// `slither gait`.
+pub fn gait(preset: &str, params: Option<Vec<f64>>, seconds: f64, out: &Path, json_out: bool) -> Result<()> {
+    if !(seconds.is_finite() && seconds > 0.0 && seconds <= 3600.0) {
+        bail!("--seconds must be in (0, 3600], got {seconds}");
+    }
+    let (name, p) = match params {
+        Some(v) => {
+            if v.iter().any(|x| !x.is_finite()) {
+                bail!("--params must be 7 finite numbers");
+            }
+            let p = CpgParams {
+                amplitude_yaw: v[0],
+                amplitude_pitch: v[1],
+                omega_rad_per_tick: v[2],
+                lag_yaw: v[3],
+                lag_pitch: v[4],
+                offset_yaw: v[5],
+                offset_pitch: v[6],
+            };
+            ("custom".to_string(), p)
+        }
+        None => {
+            let p = CpgParams::preset(preset).with_context(|| {
+                let names: Vec<&str> = CpgParams::PRESETS.iter().map(|(n, _)| *n).collect();
+                format!("unknown preset '{preset}'; choose one of {}", names.join(", "))
+            })?;
+            (preset.to_string(), p)
+        }
+    };
+    let run = run_open_loop(&SimConfig::default(), &GaitConfig::default(), p, seconds, 0.02)?;
+    write_gait_outputs(&run, out, &name)?;
+    let s = run.summary;
+    println!(
+        "{name}: {:.2} m in {:.0} s ({:.3} m/s), heading of travel {:+.1}°; wrote {}",
+        s.distance_m,
+        s.seconds,
+        s.mean_speed_mps,
+        s.heading_change_deg,
+        out.display()
+    );
+    if json_out {
+        println!("{}", serde_json::to_string(&s)?);
+    }
+    Ok(())
+}
+
+/// `slither bench sim`.
+pub fn bench_sim(json_out: bool) -> Result<()> {
+    use slither_sim::bench::time_steps;
+    let (batches, steps) = (41, 500);
+    let flat = time_steps(vec![], 0.0, 0.0, batches, steps)?;
+    let mut maze_us = Vec::new();
+    for n in [5usize, 20, 50] {
+        let maze = Maze::kruskal(n, n, 7, MazeConfig::default());
+        let walls = maze_walls(&maze);
+        let boxes = walls.len();
+        // Start in the middle cell, close to the walls of a corridor.
+        let (x, y) = maze.cell_centre(n / 2, n / 2);
+        let t = time_steps(walls, x + 0.6, y + 1.0, batches, steps)?;
+        println!("maze {n}×{n} ({boxes} wall boxes): {:.3} µs/step, {:.1} contacts/step", t.median_step_us, t.mean_contacts);
+        maze_us.push(t.median_step_us);
+    }
+    println!(
+        "flat ground: {:.3} µs/step ({:.1} contacts/step), realtime factor {:.0}×",
+        flat.median_step_us, flat.mean_contacts, flat.realtime_factor
+    );
+    if json_out {
+        let j = json!({
+            "step_us": flat.median_step_us,
+            "maze_step_us": maze_us[1],
+            "maze5_step_us": maze_us[0],
+            "maze50_step_us": maze_us[2],
+            "realtime_factor": flat.realtime_factor,
+        });
+        println!("{j}");
+    }
+    Ok(())
+}

@@ -1,0 +1,38 @@
+//! # slither-gait — gait generation and gait tracking
+//!
+//! The third and fourth layers of the paper: two central pattern generators
+//! (one for the 6 yaw joints, one for the 5 pitch joints; paper eq. 9–11 after
+//! Bing et al. 2017) produce joint targets at 50 Hz, and one PID per joint
+//! tracks them with saturated torques at the physics rate. Knows joints, not
+//! mazes.
+//!
+//! ```
+//! use slither_gait::{CpgParams, GaitConfig, GaitController};
+//! let mut gait = GaitController::new(GaitConfig::default(), 11).unwrap();
+//! gait.set_params(CpgParams::SIDEWIND);
+//! let torques = gait.torques(&[0.0; 11], &[0.0; 11], 0.001);
+//! assert_eq!(torques.len(), 11);
+//! ```
+
+pub mod action;
+pub mod controller;
+pub mod cpg;
+pub mod pid;
+
+pub use action::{ACTION_DIM, CpgParams};
+pub use controller::{GaitConfig, GaitController};
+pub use cpg::{Cpg, CpgConfig};
+pub use pid::{Pid, PidConfig};
+
+/// A configuration value out of range; the message names the field.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[error("bad gait config: {0}")]
+pub struct GaitError(pub String);
+
+pub(crate) fn check_positive(name: &str, value: f64) -> Result<(), GaitError> {
+    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(GaitError(format!("{name} must be a positive finite number, got {value}"))) }
+}
+
+pub(crate) fn check_non_negative(name: &str, value: f64) -> Result<(), GaitError> {
+    if value.is_finite() && value >= 0.0 { Ok(()) } else { Err(GaitError(format!("{name} must be a finite number ≥ 0, got {value}"))) }
+}

@@ -1,0 +1,13 @@
+//! # slither-nav — where the layers meet
+//!
+//! Wires the simulator, the gait layer, the planner and the learner together:
+//! open-loop gait runs (this issue), and later the local-navigation
+//! environment, the hierarchical navigator and the training and evaluation
+//! loops.
+
+pub mod open_loop;
+
+pub use open_loop::{GaitRun, GaitSummary, run_open_loop};
+pub mod world;
+
+pub use world::maze_walls;

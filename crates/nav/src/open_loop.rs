@@ -1,0 +1,117 @@
+//! Open-loop gaits: fixed CPG parameters driving the simulated robot.
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+use slither_gait::{CpgParams, GaitConfig, GaitController};
+use slither_sim::{Sim, SimConfig, Vec3};
+
+/// What an open-loop run recorded, sampled every `sample_dt_s`.
+#[derive(Clone, Debug)]
+pub struct GaitRun {
+    /// Sample times, s (gait starts at 0).
+    pub times: Vec<f64>,
+    /// Centre of mass at each sample, m.
+    pub com: Vec<Vec3>,
+    /// Joint targets (CPG output) at each sample, rad.
+    pub joint_target: Vec<Vec<f64>>,
+    /// Measured joint angles at each sample, rad.
+    pub joint_pos: Vec<Vec<f64>>,
+    /// Figures of merit.
+    pub summary: GaitSummary,
+}
+
+/// The `slither gait --json` fields (SPEC §7).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct GaitSummary {
+    /// CoM displacement start → end, m.
+    pub distance_m: f64,
+    /// `distance_m` over the run time, m/s.
+    pub mean_speed_mps: f64,
+    /// Change of the direction of travel, deg, counter-clockwise positive
+    /// (unwrapped, so a full circle reads 360).
+    pub heading_change_deg: f64,
+    /// Gait duration, s.
+    pub seconds: f64,
+}
+
+/// Lets the robot settle for 0.5 s, then runs `params` for `seconds`.
+pub fn run_open_loop(
+    sim_config: &SimConfig,
+    gait_config: &GaitConfig,
+    params: CpgParams,
+    seconds: f64,
+    sample_dt_s: f64,
+) -> Result<GaitRun> {
+    let mut sim = Sim::new(sim_config.clone(), vec![]).context("building the simulator")?;
+    let nj = sim.model().n_joints();
+    let mut gait = GaitController::new(gait_config.clone(), nj).context("building the gait controller")?;
+    let dt = sim_config.dt_s;
+    let zero = vec![0.0; nj];
+    for _ in 0..(0.5 / dt).round() as usize {
+        sim.step(&zero)?;
+    }
+    gait.set_params(params);
+    let steps = (seconds / dt).round() as usize;
+    let every = ((sample_dt_s / dt).round() as usize).max(1);
+    let mut run = GaitRun {
+        times: vec![],
+        com: vec![],
+        joint_target: vec![],
+        joint_pos: vec![],
+        summary: GaitSummary { distance_m: 0.0, mean_speed_mps: 0.0, heading_change_deg: 0.0, seconds },
+    };
+    for k in 0..=steps {
+        if k % every == 0 {
+            run.times.push(k as f64 * dt);
+            run.com.push(sim.com());
+            run.joint_target.push(gait.targets().to_vec());
+            run.joint_pos.push(sim.state.joint_pos.clone());
+        }
+        if k == steps {
+            break;
+        }
+        let state = &sim.state;
+        let torques = gait.torques(&state.joint_pos, &state.joint_vel, dt).to_vec();
+        sim.step(&torques).with_context(|| format!("open-loop gait {params:?}"))?;
+    }
+    run.summary = summarise(&run.times, &run.com, seconds);
+    Ok(run)
+}
+
+/// Distance, speed and the unwrapped change of travel direction, the latter
+/// from CoM displacements over windows of 2 s (longer than one gait cycle,
+/// so the in-cycle wobble averages out).
+pub fn summarise(times: &[f64], com: &[Vec3], seconds: f64) -> GaitSummary {
+    let first = com.first().copied().unwrap_or_default();
+    let last = com.last().copied().unwrap_or_default();
+    let distance_m = ((last - first).xy()).norm();
+    let window_s = 2.0;
+    let mut headings: Vec<f64> = Vec::new();
+    let mut start = 0;
+    for (i, &t) in times.iter().enumerate() {
+        if t - times[start] >= window_s {
+            let d = (com[i] - com[start]).xy();
+            if d.norm() > 0.02 {
+                let h = d.y.atan2(d.x);
+                let unwrapped = match headings.last() {
+                    Some(&prev) => prev + wrap_angle(h - prev),
+                    None => h,
+                };
+                headings.push(unwrapped);
+            }
+            start = i;
+        }
+    }
+    let heading_change_deg = match (headings.first(), headings.last()) {
+        (Some(a), Some(b)) => (b - a).to_degrees(),
+        _ => 0.0,
+    };
+    GaitSummary { distance_m, mean_speed_mps: distance_m / seconds.max(1e-9), heading_change_deg, seconds }
+}
+
+/// Wraps an angle to (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let w = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
+    if w <= -std::f64::consts::PI { w + two_pi } else { w }
+}

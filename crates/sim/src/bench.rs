@@ -1,0 +1,61 @@
+//! Step-time measurement for `slither bench sim` (SPEC §7): the robot
+//! wriggling on the ground under a fixed sinusoidal joint-space PD drive, so
+//! contacts make and break as in a gait.
+
+use std::time::Instant;
+
+use crate::{Sim, SimConfig, SimError, WallBox};
+
+/// Result of timing one layout.
+#[derive(Clone, Copy, Debug)]
+pub struct StepTiming {
+    /// Median time of one physics step over the timed batches, µs.
+    pub median_step_us: f64,
+    /// Simulated seconds per wall-clock second at that median.
+    pub realtime_factor: f64,
+    /// Mean number of sphere contacts per step.
+    pub mean_contacts: f64,
+}
+
+/// Times `batches` batches of `batch_steps` steps with the robot placed at
+/// (x, y) among `walls`; reports the median batch.
+pub fn time_steps(walls: Vec<WallBox>, x: f64, y: f64, batches: usize, batch_steps: usize) -> Result<StepTiming, SimError> {
+    let config = SimConfig::default();
+    let dt = config.dt_s;
+    let mut sim = Sim::new(config, walls)?;
+    sim.place_lying(x, y, 0.0);
+    let nj = sim.model().n_joints();
+    let mut torques = vec![0.0; nj];
+    let mut per_step = Vec::with_capacity(batches);
+    let mut contacts = 0usize;
+    let drive = |sim: &Sim, torques: &mut [f64]| {
+        let t = sim.state.time_s;
+        for (j, tq) in torques.iter_mut().enumerate() {
+            let amplitude = if j % 2 == 0 { 0.9 } else { 0.4 };
+            let target = amplitude * (5.0 * t - 0.9 * j as f64).sin();
+            *tq = 20.0 * (target - sim.state.joint_pos[j]) - 0.5 * sim.state.joint_vel[j];
+        }
+    };
+    for _ in 0..batch_steps {
+        drive(&sim, &mut torques);
+        sim.step(&torques)?; // warm-up
+    }
+    for _ in 0..batches {
+        let mut elapsed = 0.0;
+        for _ in 0..batch_steps {
+            drive(&sim, &mut torques);
+            let start = Instant::now();
+            sim.step(&torques)?;
+            elapsed += start.elapsed().as_secs_f64();
+            contacts += sim.last_contacts();
+        }
+        per_step.push(elapsed / batch_steps as f64);
+    }
+    per_step.sort_by(f64::total_cmp);
+    let median = per_step[per_step.len() / 2];
+    Ok(StepTiming {
+        median_step_us: median * 1e6,
+        realtime_factor: dt / median,
+        mean_contacts: contacts as f64 / (batches * batch_steps) as f64,
+    })
+}

@@ -1,0 +1,376 @@
+//! The simulator: state, and one time step split by stage —
+//! kinematics → contact → articulated-body dynamics → integration.
+
+use nalgebra::UnitQuaternion;
+
+use crate::SimError;
+use crate::config::SimConfig;
+use crate::contact::{friction_force, normal_force};
+use crate::model::Model;
+use crate::spatial::{ArtInertia, Force, Mat3, Motion, Transform, Vec3};
+use crate::walls::{WallBox, WallGrid};
+
+/// Generalised coordinates and speeds (17 + 17 for COBRA).
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Head frame origin in the world, m.
+    pub head_pos: Vec3,
+    /// Head orientation (head → world).
+    pub head_rot: UnitQuaternion<f64>,
+    /// Head spatial velocity in head coordinates (rad/s, m/s).
+    pub head_vel: Motion,
+    /// Joint angles, rad (joint j at index j − 1).
+    pub joint_pos: Vec<f64>,
+    /// Joint rates, rad/s.
+    pub joint_vel: Vec<f64>,
+    /// Simulated time, s.
+    pub time_s: f64,
+}
+
+/// Per-link work arrays of one step, kept to avoid allocation.
+#[derive(Clone, Debug)]
+struct Scratch {
+    rot: Vec<Mat3>,
+    pos: Vec<Vec3>,
+    xform: Vec<Transform>,
+    vel: Vec<Motion>,
+    bias_acc: Vec<Motion>,
+    art: Vec<ArtInertia>,
+    bias_force: Vec<Force>,
+    ext: Vec<Force>,
+    u_force: Vec<Force>,
+    inv_d: Vec<f64>,
+    u_torque: Vec<f64>,
+    acc: Vec<Motion>,
+    joint_acc: Vec<f64>,
+    torque: Vec<f64>,
+}
+
+/// What the last step measured, for the sensors.
+#[derive(Clone, Copy, Debug, Default)]
+struct LastStep {
+    head_acc: Motion,
+    head_vel: Motion,
+    head_rot: Mat3,
+    contacts: usize,
+}
+
+/// A COBRA simulation: model, walls, state.
+#[derive(Clone, Debug)]
+pub struct Sim {
+    model: Model,
+    walls: WallGrid,
+    /// The current state; may be replaced wholesale (snapshots, resets).
+    pub state: State,
+    scratch: Scratch,
+    last: LastStep,
+}
+
+impl Sim {
+    /// Builds a simulation with the robot lying straight on the ground, head at
+    /// the origin facing +x, among `walls`.
+    pub fn new(config: SimConfig, walls: Vec<WallBox>) -> Result<Self, SimError> {
+        let model = Model::new(config)?;
+        let n = model.links.len();
+        let cfg = &model.config;
+        let walls = WallGrid::new(walls, cfg.wall_grid_cell_m, cfg.robot.link_radius_m * 1.5);
+        let zero_art = ArtInertia { ang: Mat3::zeros(), cross: Mat3::zeros(), lin: Mat3::zeros() };
+        let scratch = Scratch {
+            rot: vec![Mat3::identity(); n],
+            pos: vec![Vec3::zeros(); n],
+            xform: vec![Transform { rot: Mat3::identity(), pos: Vec3::zeros() }; n],
+            vel: vec![Motion::zero(); n],
+            bias_acc: vec![Motion::zero(); n],
+            art: vec![zero_art; n],
+            bias_force: vec![Force::default(); n],
+            ext: vec![Force::default(); n],
+            u_force: vec![Force::default(); n],
+            inv_d: vec![0.0; n],
+            u_torque: vec![0.0; n],
+            acc: vec![Motion::zero(); n],
+            joint_acc: vec![0.0; n],
+            torque: vec![0.0; n],
+        };
+        let state = State {
+            head_pos: Vec3::zeros(),
+            head_rot: UnitQuaternion::identity(),
+            head_vel: Motion::zero(),
+            joint_pos: vec![0.0; n - 1],
+            joint_vel: vec![0.0; n - 1],
+            time_s: 0.0,
+        };
+        let mut sim = Sim { model, walls, state, scratch, last: LastStep::default() };
+        sim.place_lying(0.0, 0.0, 0.0);
+        Ok(sim)
+    }
+
+    /// Puts the robot at rest, straight, lying on the ground with its head
+    /// centre at (x, y) and its head facing `heading_rad` (CCW from +x).
+    pub fn place_lying(&mut self, x: f64, y: f64, heading_rad: f64) {
+        let r = self.model.config.robot.link_radius_m;
+        self.state.head_pos = Vec3::new(x, y, r);
+        self.state.head_rot = UnitQuaternion::from_axis_angle(&Vec3::z_axis(), heading_rad);
+        self.state.head_vel = Motion::zero();
+        self.state.joint_pos.fill(0.0);
+        self.state.joint_vel.fill(0.0);
+        self.last = LastStep::default();
+        self.last.head_rot = self.state.head_rot.to_rotation_matrix().into_inner();
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The walls.
+    pub fn walls(&self) -> &[WallBox] {
+        &self.walls.boxes
+    }
+
+    /// Advances one time step `dt_s` with the given joint torques (N·m, one
+    /// per joint, clamped to the motor limit).
+    pub fn step(&mut self, torques: &[f64]) -> Result<(), SimError> {
+        let nj = self.model.n_joints();
+        if torques.len() != nj {
+            return Err(SimError::Input(format!("expected {nj} joint torques, got {}", torques.len())));
+        }
+        self.joint_torques(torques);
+        self.kinematics();
+        self.contact_and_gravity();
+        self.articulated_body()?;
+        self.integrate()
+    }
+
+    /// Motor torque (clamped), joint friction and the joint-limit stop.
+    fn joint_torques(&mut self, torques: &[f64]) {
+        let r = &self.model.config.robot;
+        for (j, &t) in torques.iter().enumerate() {
+            let q = self.state.joint_pos[j];
+            let qd = self.state.joint_vel[j];
+            let mut tau = t.clamp(-r.torque_limit_nm, r.torque_limit_nm) - r.joint_damping_nms * qd;
+            let over = q.abs() - r.joint_limit_rad;
+            if over > 0.0 {
+                let stop = -q.signum() * (r.limit_stiffness_nm_per_rad * over) - r.limit_damping_nms * qd;
+                // The stop pushes back but never pulls the joint into the limit.
+                tau += if stop * q.signum() < 0.0 { stop } else { 0.0 };
+            }
+            self.scratch.torque[j + 1] = tau;
+        }
+    }
+
+    /// Link poses in the world and spatial velocities in link coordinates.
+    fn kinematics(&mut self) {
+        let s = &mut self.scratch;
+        s.rot[0] = self.state.head_rot.to_rotation_matrix().into_inner();
+        s.pos[0] = self.state.head_pos;
+        s.vel[0] = self.state.head_vel;
+        for i in 1..self.model.links.len() {
+            let axis = self.model.axes[i - 1];
+            let joint_rot = axis.rotation(self.state.joint_pos[i - 1]);
+            let offset = self.model.links[i - 1].child_joint;
+            s.xform[i] = Transform { rot: joint_rot.transpose(), pos: offset };
+            s.pos[i] = s.pos[i - 1] + s.rot[i - 1] * offset;
+            s.rot[i] = s.rot[i - 1] * joint_rot;
+            let joint_motion = Motion { ang: axis.unit() * self.state.joint_vel[i - 1], lin: Vec3::zeros() };
+            let v = s.xform[i].motion_to_child(&s.vel[i - 1]) + joint_motion;
+            s.bias_acc[i] = v.cross_motion(&joint_motion);
+            s.vel[i] = v;
+        }
+    }
+
+    /// External forces on each link, in link coordinates: gravity at the CoM
+    /// and the contact forces at the end spheres.
+    fn contact_and_gravity(&mut self) {
+        let cfg = &self.model.config;
+        let dt = cfg.dt_s;
+        let radius = cfg.robot.link_radius_m;
+        let gravity = Vec3::from(cfg.gravity_mps2);
+        let s = &mut self.scratch;
+        let mut contacts = 0;
+        for (i, link) in self.model.links.iter().enumerate() {
+            let rot = s.rot[i];
+            let vel = s.vel[i];
+            let g_local = rot.tr_mul(&(gravity * link.mass_kg));
+            let mut ext = Force { ang: link.com.cross(&g_local), lin: g_local };
+            for centre_local in &link.spheres {
+                let centre = s.pos[i] + rot * centre_local;
+                // Force `f` (world) at a point `offset` (world) from the sphere centre.
+                let mut apply = |offset: Vec3, f: Vec3| {
+                    let f_local = rot.tr_mul(&f);
+                    let p_local = centre_local + rot.tr_mul(&offset);
+                    ext += Force { ang: p_local.cross(&f_local), lin: f_local };
+                };
+                let point_vel = |offset: Vec3| {
+                    let p_local = centre_local + rot.tr_mul(&offset);
+                    rot * (vel.lin + vel.ang.cross(&p_local))
+                };
+                // Ground plane z = 0.
+                let depth = radius - centre.z;
+                if depth > 0.0 {
+                    contacts += 1;
+                    let offset = Vec3::new(0.0, 0.0, -radius);
+                    let v = point_vel(offset);
+                    let g = &cfg.ground;
+                    let fz = normal_force(g, depth, v.z);
+                    let p_local = centre_local - rot.row(2).transpose() * radius;
+                    let mx = link.contact_mass(&p_local, &rot.row(0).transpose());
+                    let my = link.contact_mass(&p_local, &rot.row(1).transpose());
+                    let fx = friction_force(g, v.x, fz, mx, dt);
+                    let fy = friction_force(g, v.y, fz, my, dt);
+                    apply(offset, Vec3::new(fx, fy, fz));
+                }
+                // Walls near the sphere.
+                for &b in self.walls.near(centre.x, centre.y) {
+                    let wall = &self.walls.boxes[b as usize];
+                    let Some((normal, depth)) = sphere_box(&centre, radius, wall) else { continue };
+                    contacts += 1;
+                    let offset = -normal * radius;
+                    let v = point_vel(offset);
+                    let w = &cfg.wall;
+                    let vn = v.dot(&normal);
+                    let fn_ = normal_force(w, depth, vn);
+                    let vt = v - normal * vn;
+                    let speed = vt.norm();
+                    let mut f = normal * fn_;
+                    if speed > 1e-12 {
+                        let dir = vt / speed;
+                        let p_local = centre_local + rot.tr_mul(&offset);
+                        let m = link.contact_mass(&p_local, &rot.tr_mul(&dir));
+                        f += dir * friction_force(w, speed, fn_, m, dt);
+                    }
+                    apply(offset, f);
+                }
+            }
+            s.ext[i] = ext;
+        }
+        self.last.contacts = contacts;
+    }
+
+    /// Featherstone's articulated-body algorithm with a floating head: inward
+    /// pass of articulated inertias and bias forces, then outward accelerations.
+    fn articulated_body(&mut self) -> Result<(), SimError> {
+        let n = self.model.links.len();
+        let s = &mut self.scratch;
+        for i in 0..n {
+            let inertia = &self.model.links[i].inertia;
+            s.art[i] = *inertia;
+            s.bias_force[i] = s.vel[i].cross_force(&inertia.mul_motion(&s.vel[i])) - s.ext[i];
+        }
+        for i in (1..n).rev() {
+            let axis = self.model.axes[i - 1].unit();
+            let art = s.art[i];
+            let u = Force { ang: art.ang * axis, lin: art.cross.tr_mul(&axis) };
+            let d = axis.dot(&u.ang);
+            let inv_d = 1.0 / d;
+            let u_torque = s.torque[i] - axis.dot(&s.bias_force[i].ang);
+            let mut reduced = art;
+            reduced.sub_outer(&u, inv_d);
+            let pa = s.bias_force[i]
+                + reduced.mul_motion(&s.bias_acc[i])
+                + Force { ang: u.ang * (u_torque * inv_d), lin: u.lin * (u_torque * inv_d) };
+            let to_parent = s.xform[i].inertia_to_parent(&reduced);
+            s.art[i - 1].add(&to_parent);
+            let f_parent = s.xform[i].force_to_parent(&pa);
+            s.bias_force[i - 1] += f_parent;
+            s.u_force[i] = u;
+            s.inv_d[i] = inv_d;
+            s.u_torque[i] = u_torque;
+        }
+        let minus_p0 = Force { ang: -s.bias_force[0].ang, lin: -s.bias_force[0].lin };
+        s.acc[0] = s.art[0]
+            .solve(&minus_p0)
+            .ok_or_else(|| SimError::Diverged { time_s: self.state.time_s, what: "singular head articulated inertia".into() })?;
+        for i in 1..n {
+            let axis = self.model.axes[i - 1].unit();
+            let a = s.xform[i].motion_to_child(&s.acc[i - 1]) + s.bias_acc[i];
+            let u = &s.u_force[i];
+            let qdd = (s.u_torque[i] - a.dot(u)) * s.inv_d[i];
+            s.joint_acc[i] = qdd;
+            s.acc[i] = a + Motion { ang: axis * qdd, lin: Vec3::zeros() };
+        }
+        Ok(())
+    }
+
+    /// Semi-implicit Euler: speeds first, then positions with the new speeds.
+    fn integrate(&mut self) -> Result<(), SimError> {
+        let dt = self.model.config.dt_s;
+        let s = &self.scratch;
+        self.last.head_acc = s.acc[0];
+        self.last.head_vel = self.state.head_vel;
+        self.last.head_rot = s.rot[0];
+        let st = &mut self.state;
+        // The head's linear velocity is integrated in the world frame (from the
+        // classical acceleration ẍ = a + ω × v), its angular velocity in the
+        // head frame: the body-frame form of the linear part would add a
+        // first-order error that turns with the head and shows up as drift of
+        // total linear momentum.
+        let rot0 = s.rot[0];
+        let vel = st.head_vel;
+        let classical = s.acc[0].lin + vel.ang.cross(&vel.lin);
+        let lin_world = rot0 * (vel.lin + classical * dt);
+        st.head_vel.ang += s.acc[0].ang * dt;
+        for j in 0..st.joint_vel.len() {
+            st.joint_vel[j] += s.joint_acc[j + 1] * dt;
+            st.joint_pos[j] += st.joint_vel[j] * dt;
+        }
+        st.head_pos += lin_world * dt;
+        st.head_rot *= UnitQuaternion::from_scaled_axis(st.head_vel.ang * dt);
+        st.head_vel.lin = st.head_rot.inverse_transform_vector(&lin_world);
+        st.time_s += dt;
+        self.check_finite()
+    }
+
+    fn check_finite(&self) -> Result<(), SimError> {
+        let st = &self.state;
+        let limit = self.model.config.max_speed;
+        let speeds = st.joint_vel.iter().chain(st.head_vel.ang.iter()).chain(st.head_vel.lin.iter());
+        let finite =
+            st.head_pos.iter().chain(st.joint_pos.iter()).all(|x| x.is_finite()) && st.head_rot.coords.iter().all(|x| x.is_finite());
+        if !finite || speeds.clone().any(|v| v.is_nan() || v.abs() > limit) {
+            let worst = speeds.fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { f64::INFINITY });
+            return Err(SimError::Diverged {
+                time_s: st.time_s,
+                what: format!("state not finite or a speed above max_speed = {limit} (largest {worst:.3e})"),
+            });
+        }
+        Ok(())
+    }
+
+    /// Head spatial acceleration of the last step (head coordinates) and the
+    /// velocity/orientation it was computed at.
+    pub(crate) fn last_head_motion(&self) -> (Motion, Motion, Mat3) {
+        (self.last.head_acc, self.last.head_vel, self.last.head_rot)
+    }
+
+    /// Number of sphere contacts (ground + walls) in the last step.
+    pub fn last_contacts(&self) -> usize {
+        self.last.contacts
+    }
+}
+
+/// Contact of a sphere with a box: the outward normal (world) and the
+/// penetration depth (m), or `None` when apart.
+fn sphere_box(centre: &Vec3, radius: f64, b: &WallBox) -> Option<(Vec3, f64)> {
+    let lo = Vec3::new(b.min[0], b.min[1], 0.0);
+    let hi = Vec3::new(b.max[0], b.max[1], b.height_m);
+    let closest = centre.sup(&lo).inf(&hi);
+    let gap = centre - closest;
+    let dist2 = gap.norm_squared();
+    if dist2 >= radius * radius {
+        return None;
+    }
+    if dist2 > 1e-18 {
+        let dist = dist2.sqrt();
+        return Some((gap / dist, radius - dist));
+    }
+    // Centre inside the box: push out through the nearest side or the top.
+    let candidates = [
+        (centre.x - lo.x, -Vec3::x()),
+        (hi.x - centre.x, Vec3::x()),
+        (centre.y - lo.y, -Vec3::y()),
+        (hi.y - centre.y, Vec3::y()),
+        (hi.z - centre.z, Vec3::z()),
+    ];
+    let (inside, normal) = candidates.into_iter().fold((f64::INFINITY, Vec3::z()), |a, c| if c.0 < a.0 { c } else { a });
+    Some((normal, radius + inside))
+}
