@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use serde_json::json;
 use slither_gait::{CpgParams, GaitConfig};
-use slither_nav::{GaitRun, maze_walls, run_open_loop};
+use slither_nav::{GaitRun, maze_walls, run_open_loop, sweep, time_gait_layer};
 use slither_plan::{Maze, MazeConfig};
 use slither_sim::SimConfig;
 use slither_viz::{LinePlot, Series, write_atomic};
@@ -121,6 +121,36 @@ pub fn gait(preset: &str, params: Option<Vec<f64>>, seconds: f64, out: &Path, js
     Ok(())
 }
 
+/// `slither gait --sweep`: writes sweep.csv, prints the five fastest.
+pub fn gait_sweep(seconds: f64, out: &Path, json_out: bool) -> Result<()> {
+    let results = sweep(&SimConfig::default(), &GaitConfig::default(), seconds)?;
+    create_dir(out)?;
+    let mut csv =
+        String::from("r_yaw,r_pitch,omega,lag_yaw,lag_pitch,offset_yaw,offset_pitch,distance_m,mean_speed_mps,heading_change_deg\n");
+    for (p, s) in &results {
+        let v = p.as_array();
+        writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.1}",
+            v[0], v[1], v[2], v[3], v[4], v[5], v[6], s.distance_m, s.mean_speed_mps, s.heading_change_deg
+        )?;
+    }
+    write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
+    println!("{} gaits of {seconds:.0} s each; fastest:", results.len());
+    for (p, s) in results.iter().take(5) {
+        println!(
+            "  R_yaw {:.2} R_pitch {:.2} θ {:.2}: {:.3} m/s, heading {:+.0}°",
+            p.amplitude_yaw, p.amplitude_pitch, p.lag_yaw, s.mean_speed_mps, s.heading_change_deg
+        );
+    }
+    println!("wrote {}", out.join("sweep.csv").display());
+    if json_out {
+        let (p, s) = &results[0];
+        println!("{}", json!({"best_params": p, "best": s}));
+    }
+    Ok(())
+}
+
 /// `slither bench sim`.
 pub fn bench_sim(json_out: bool) -> Result<()> {
     use slither_sim::bench::time_steps;
@@ -141,6 +171,9 @@ pub fn bench_sim(json_out: bool) -> Result<()> {
         "flat ground: {:.3} µs/step ({:.1} contacts/step), realtime factor {:.0}×",
         flat.median_step_us, flat.mean_contacts, flat.realtime_factor
     );
+    let gait_us = time_gait_layer(20_000)?;
+    let gait_overhead_pct = 100.0 * gait_us / flat.median_step_us;
+    println!("gait layer (CPG + 11 PIDs): {gait_us:.3} µs per physics step = {gait_overhead_pct:.1}% of a step");
     if json_out {
         let j = json!({
             "step_us": flat.median_step_us,
@@ -148,6 +181,8 @@ pub fn bench_sim(json_out: bool) -> Result<()> {
             "maze5_step_us": maze_us[0],
             "maze50_step_us": maze_us[2],
             "realtime_factor": flat.realtime_factor,
+            "gait_us": gait_us,
+            "gait_overhead_pct": gait_overhead_pct,
         });
         println!("{j}");
     }

@@ -42,6 +42,9 @@ enum Command {
         /// Print one JSON object as the last line.
         #[arg(long)]
         json: bool,
+        /// Instead: sweep amplitudes and lags at full ω and report the fastest gaits.
+        #[arg(long)]
+        sweep: bool,
     },
     /// Benchmarks (SPEC §7).
     Bench {
@@ -63,7 +66,8 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { seed, out } => commands::demo(seed, &out),
-        Command::Gait { preset, params, seconds, out, json } => commands::gait(&preset, params, seconds, &out, json),
+        Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
+        Command::Gait { preset, params, seconds, out, json, .. } => commands::gait(&preset, params, seconds, &out, json),
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),
     };
     if let Err(e) = result {

@@ -7,7 +7,7 @@
 
 pub mod open_loop;
 
-pub use open_loop::{GaitRun, GaitSummary, run_open_loop};
+pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, time_gait_layer};
 pub mod world;
 
 pub use world::maze_walls;

@@ -115,3 +115,50 @@ pub fn wrap_angle(a: f64) -> f64 {
     let w = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
     if w <= -std::f64::consts::PI { w + two_pi } else { w }
 }
+
+/// Runs every combination of yaw amplitude, pitch amplitude and lag (the same
+/// for both CPGs) at ω = +max for `seconds`, in parallel; results sorted by
+/// speed, fastest first.
+pub fn sweep(sim_config: &SimConfig, gait_config: &GaitConfig, seconds: f64) -> Result<Vec<(CpgParams, GaitSummary)>> {
+    use rayon::prelude::*;
+    let mut grid = Vec::new();
+    for r_yaw in [0.5, 0.75, 1.0, 1.25, 1.5] {
+        for r_pitch in [0.25, 0.5, 0.75, 1.0] {
+            for lag in [0.5, 0.75, 1.0, 1.25, 1.5, 2.0] {
+                grid.push(CpgParams {
+                    amplitude_yaw: r_yaw,
+                    amplitude_pitch: r_pitch,
+                    lag_yaw: lag,
+                    lag_pitch: lag,
+                    ..CpgParams::SIDEWIND
+                });
+            }
+        }
+    }
+    let mut results: Vec<(CpgParams, GaitSummary)> = grid
+        .into_par_iter()
+        .map(|p| run_open_loop(sim_config, gait_config, p, seconds, 0.1).map(|r| (p, r.summary)))
+        .collect::<Result<_>>()?;
+    results.sort_by(|a, b| b.1.mean_speed_mps.total_cmp(&a.1.mean_speed_mps));
+    Ok(results)
+}
+
+/// Mean time of one gait-layer call (CPG tick share + 11 PIDs), µs, over
+/// `steps` physics steps of a sidewinding robot; the robot is stepped too but
+/// only the controller is timed.
+pub fn time_gait_layer(steps: usize) -> Result<f64> {
+    let config = SimConfig::default();
+    let dt = config.dt_s;
+    let mut sim = Sim::new(config, vec![])?;
+    let mut gait = GaitController::new(GaitConfig::default(), sim.model().n_joints())?;
+    gait.set_params(CpgParams::SIDEWIND);
+    let mut total = 0.0;
+    let mut torques = vec![0.0; sim.model().n_joints()];
+    for _ in 0..steps {
+        let start = std::time::Instant::now();
+        torques.copy_from_slice(gait.torques(&sim.state.joint_pos, &sim.state.joint_vel, dt));
+        total += start.elapsed().as_secs_f64();
+        sim.step(&torques)?;
+    }
+    Ok(total / steps as f64 * 1e6)
+}
