@@ -7,9 +7,9 @@ use anyhow::{Context, Result, bail};
 use serde_json::json;
 use slither_gait::{CpgParams, GaitConfig};
 use slither_nav::{GaitRun, maze_walls, run_open_loop, sweep, time_gait_layer};
-use slither_plan::{Maze, MazeConfig};
+use slither_plan::{Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, load_map, plan_on};
 use slither_sim::SimConfig;
-use slither_viz::{LinePlot, Series, write_atomic};
+use slither_viz::{LinePlot, MapFigure, Series, save_map, write_atomic};
 
 fn create_dir(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out)
@@ -185,6 +185,118 @@ pub fn bench_sim(json_out: bool) -> Result<()> {
             "gait_overhead_pct": gait_overhead_pct,
         });
         println!("{j}");
+    }
+    Ok(())
+}
+
+/// Parses "WxH" (cells).
+pub fn parse_size(s: &str) -> Result<(usize, usize)> {
+    let (w, h) = s.split_once(['x', 'X']).with_context(|| format!("maze size must look like 8x8, got '{s}'"))?;
+    let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|&n| (1..=200).contains(&n));
+    match (parse(w), parse(h)) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => bail!("maze size must be two whole numbers from 1 to 200 like 8x8, got '{s}'"),
+    }
+}
+
+/// `slither plan`.
+pub fn plan(
+    maze: Option<&str>,
+    map: Option<&Path>,
+    start: Option<(f64, f64)>,
+    goal: Option<(f64, f64)>,
+    seed: u64,
+    out: &Path,
+    json_out: bool,
+) -> Result<()> {
+    let cfg = PlanConfig::default();
+    let (grid, default_start, default_goal) = match (maze, map) {
+        (Some(size), _) => {
+            let (w, h) = parse_size(size)?;
+            let maze = Maze::kruskal(w, h, seed, MazeConfig::default());
+            (OccupancyGrid::from_maze(&maze, 0.1), maze.cell_centre(0, 0), maze.cell_centre(w - 1, h - 1))
+        }
+        (None, Some(path)) => {
+            let grid = load_map(path)?;
+            let costs = inflate(&grid, &cfg);
+            let s = slither_plan::planner::random_free_point(&grid, &costs, seed).context("the map has no free space to plan in")?;
+            let g = slither_plan::planner::random_free_point(&grid, &costs, seed.wrapping_add(1)).context("the map has no free space")?;
+            (grid, s, g)
+        }
+        (None, None) => bail!("give --maze WxH or --map FILE.yaml"),
+    };
+    let costs = inflate(&grid, &cfg);
+    let started = std::time::Instant::now();
+    let p = plan_on(&grid, &costs, start.unwrap_or(default_start), goal.unwrap_or(default_goal), &cfg)?;
+    let plan_ms = started.elapsed().as_secs_f64() * 1e3;
+    create_dir(out)?;
+    let fig = MapFigure {
+        title: format!("plan: {:.1} m, {} waypoints", p.length_m, p.waypoints.len()),
+        costs: Some(&costs),
+        path: p.path.clone(),
+        waypoints: p.waypoints.clone(),
+        start: Some(p.start),
+        goal: Some(p.goal),
+        ..Default::default()
+    };
+    save_map(&out.join("plan.png"), &grid, &fig)?;
+    let summary = json!({
+        "start": p.start, "goal": p.goal, "path_length_m": p.length_m,
+        "waypoints": p.waypoints, "plan_ms": plan_ms,
+    });
+    let full = json!({"summary": summary, "path": p.path});
+    write_atomic(&out.join("plan.json"), serde_json::to_string_pretty(&full)?.as_bytes())?;
+    println!(
+        "plan: {:.1} m from ({:.2}, {:.2}) to ({:.2}, {:.2}), {} waypoints, {plan_ms:.1} ms; wrote {}/{{plan.png, plan.json}}",
+        p.length_m,
+        p.start.0,
+        p.start.1,
+        p.goal.0,
+        p.goal.1,
+        p.waypoints.len(),
+        out.display()
+    );
+    if json_out {
+        println!("{summary}");
+    }
+    Ok(())
+}
+
+/// `slither bench plan`: median of 9 runs each.
+pub fn bench_plan(json_out: bool) -> Result<()> {
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let time = |f: &mut dyn FnMut()| {
+        let s = std::time::Instant::now();
+        f();
+        s.elapsed().as_secs_f64() * 1e3
+    };
+    let maze_ms = median((0..9).map(|k| time(&mut || drop(Maze::kruskal(50, 50, k, MazeConfig::default()).wall_rects()))).collect());
+    let cfg = PlanConfig::default();
+    // A* corner to corner through a 33×33 maze (991×991 cells at 0.1 m: the
+    // SPEC's 1000×1000 grid) and a 40×40 one (1201×1201).
+    let mut rows = Vec::new();
+    for n in [33usize, 40] {
+        let maze = Maze::kruskal(n, n, 1, MazeConfig::default());
+        let grid = OccupancyGrid::from_maze(&maze, 0.1);
+        let inflate_ms = median((0..9).map(|_| time(&mut || drop(inflate(&grid, &cfg)))).collect());
+        let costs = inflate(&grid, &cfg);
+        let (s, g) = (maze.cell_centre(0, 0), maze.cell_centre(n - 1, n - 1));
+        let mut length = f64::NAN;
+        let astar_ms = median(
+            (0..9).map(|_| time(&mut || length = plan_on(&grid, &costs, s, g, &cfg).map(|p| p.length_m).unwrap_or(f64::NAN))).collect(),
+        );
+        println!(
+            "grid {}×{} ({n}×{n} maze at 0.1 m): inflation {inflate_ms:.1} ms, A* corner to corner {astar_ms:.1} ms ({length:.0} m path)",
+            grid.width, grid.height
+        );
+        rows.push((astar_ms, inflate_ms));
+    }
+    println!("maze 50×50 (Kruskal + walls): {maze_ms:.2} ms");
+    if json_out {
+        println!("{}", json!({"astar_ms": rows[0].0, "inflate_ms": rows[0].1, "astar_1201_ms": rows[1].0, "maze_ms": maze_ms}));
     }
     Ok(())
 }

@@ -34,7 +34,7 @@ enum Command {
         #[arg(long, value_delimiter = ',', num_args = 7, allow_hyphen_values = true)]
         params: Option<Vec<f64>>,
         /// Duration of the gait, s.
-        #[arg(long, default_value_t = 20.0)]
+        #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
         seconds: f64,
         /// Output directory.
         #[arg(long, default_value = "slither-out/gait")]
@@ -45,6 +45,30 @@ enum Command {
         /// Instead: sweep amplitudes and lags at full ω and report the fastest gaits.
         #[arg(long)]
         sweep: bool,
+    },
+    /// The global plan alone: plan.png and plan.json.
+    Plan {
+        /// A random Kruskal maze of W×H cells (e.g. 8x8).
+        #[arg(long, conflicts_with = "map", required_unless_present = "map")]
+        maze: Option<String>,
+        /// A ROS map_server YAML file.
+        #[arg(long)]
+        map: Option<PathBuf>,
+        /// Start x,y in metres (default: first cell's centre, or a random free point on a map).
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        start: Option<(f64, f64)>,
+        /// Goal x,y in metres (default: last cell's centre, or a random free point on a map).
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        goal: Option<(f64, f64)>,
+        /// Random seed (maze layout, random start/goal).
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Output directory.
+        #[arg(long, default_value = "slither-out/plan")]
+        out: PathBuf,
+        /// Print one JSON object as the last line.
+        #[arg(long)]
+        json: bool,
     },
     /// Benchmarks (SPEC §7).
     Bench {
@@ -60,15 +84,37 @@ enum Command {
 enum BenchWhat {
     /// Physics step time.
     Sim,
+    /// Maze generation and A* time.
+    Plan,
+}
+
+/// Parses "x,y".
+fn parse_point(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s.split_once(',').ok_or_else(|| format!("expected x,y in metres, got '{s}'"))?;
+    let parse = |v: &str| v.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("'{v}' is not a finite number"));
+    Ok((parse(a)?, parse(b)?))
 }
 
 fn main() {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if matches!(e.kind(), clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion) => e.exit(),
+        Err(e) => {
+            // One line, as for every other bad input; `--help` has the rest.
+            let text = e.render().to_string();
+            eprintln!("{} (see 'slither --help')", text.lines().next().unwrap_or("bad arguments"));
+            std::process::exit(2);
+        }
+    };
     let result = match cli.command {
         Command::Demo { seed, out } => commands::demo(seed, &out),
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
         Command::Gait { preset, params, seconds, out, json, .. } => commands::gait(&preset, params, seconds, &out, json),
+        Command::Plan { maze, map, start, goal, seed, out, json } => {
+            commands::plan(maze.as_deref(), map.as_deref(), start, goal, seed, &out, json)
+        }
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),
+        Command::Bench { what: BenchWhat::Plan, json } => commands::bench_plan(json),
     };
     if let Err(e) = result {
         eprintln!("error: {}", format!("{e:#}").replace('\n', " "));

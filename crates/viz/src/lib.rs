@@ -5,8 +5,10 @@
 //! fonts are needed. Every file is written to a temporary name first and
 //! renamed, so an interrupted run never leaves a half-written figure.
 
+pub mod map;
 pub mod plot;
 
+pub use map::{MapFigure, save_map};
 pub use plot::{LinePlot, Series};
 
 use std::path::{Path, PathBuf};

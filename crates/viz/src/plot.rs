@@ -11,7 +11,7 @@ use crate::temp_path;
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
-fn register_font() {
+pub(crate) fn register_font() {
     REGISTER.call_once(|| {
         // The font is compiled in; failure would be a build defect.
         plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).ok();

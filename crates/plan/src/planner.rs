@@ -1,0 +1,372 @@
+//! Inflated A* on an occupancy grid and waypoints along the path (SPEC §5).
+//!
+//! Inflation follows Nav2's inflation layer: cells within the robot's
+//! inscribed radius of an obstacle are forbidden, and beyond it a cost decays
+//! exponentially with distance, so the cheapest path keeps to the middle of
+//! a corridor. A* is the `pathfinding` crate's, over the 8-connected grid
+//! (no corner cutting), with the octile distance as heuristic.
+
+use pathfinding::directed::astar::astar;
+use serde::{Deserialize, Serialize};
+
+use crate::PlanError;
+use crate::grid::{Cell, OccupancyGrid};
+
+/// Planner parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlanConfig {
+    /// Half the lateral extent of the sidewinding body, m: no path comes closer
+    /// to an obstacle than this plus `margin_m`.
+    pub robot_half_width_m: f64,
+    /// Extra clearance, m.
+    pub margin_m: f64,
+    /// Distance over which the inflation cost decays by e, m.
+    pub cost_decay_m: f64,
+    /// How much a cell at full inflation cost weighs against path length:
+    /// a step costs its length × (1 + weight · cost/252).
+    pub cost_weight: f64,
+    /// A start or goal in free space but too close to an obstacle moves to the
+    /// nearest cell with clearance within this distance, m; one inside an
+    /// obstacle is an error.
+    pub snap_tolerance_m: f64,
+    /// Smallest distance between consecutive waypoints, m.
+    pub waypoint_min_m: f64,
+    /// Largest distance between consecutive waypoints, m.
+    pub waypoint_max_m: f64,
+    /// Direction change (deg) that makes a path point a corner.
+    pub corner_angle_deg: f64,
+}
+
+impl Default for PlanConfig {
+    fn default() -> Self {
+        Self {
+            robot_half_width_m: 0.3,
+            margin_m: 0.2,
+            cost_decay_m: 0.4,
+            cost_weight: 3.0,
+            snap_tolerance_m: 0.6,
+            waypoint_min_m: 1.0,
+            waypoint_max_m: 2.5,
+            corner_angle_deg: 30.0,
+        }
+    }
+}
+
+impl PlanConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let fields = [
+            ("robot_half_width_m", self.robot_half_width_m),
+            ("margin_m", self.margin_m),
+            ("cost_decay_m", self.cost_decay_m),
+            ("cost_weight", self.cost_weight),
+            ("snap_tolerance_m", self.snap_tolerance_m),
+            ("waypoint_min_m", self.waypoint_min_m),
+            ("corner_angle_deg", self.corner_angle_deg),
+        ];
+        for (name, v) in fields {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(PlanError::Config(format!("{name} must be a finite number ≥ 0, got {v}")));
+            }
+        }
+        if !(self.waypoint_max_m.is_finite() && self.waypoint_max_m > 0.0 && self.waypoint_max_m >= 2.0 * self.waypoint_min_m) {
+            return Err(PlanError::Config(format!(
+                "waypoint_max_m ({}) must be finite and at least twice waypoint_min_m ({})",
+                self.waypoint_max_m, self.waypoint_min_m
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Cost of a cell an obstacle is in (or unknown).
+pub const LETHAL: u8 = 255;
+/// Cost of a cell within the inscribed radius of an obstacle.
+pub const INSCRIBED: u8 = 254;
+
+/// Per-cell traversal costs: [`LETHAL`], [`INSCRIBED`], or 0 … 252.
+#[derive(Clone, Debug)]
+pub struct CostMap {
+    /// Cells along x.
+    pub width: usize,
+    /// Cells along y.
+    pub height: usize,
+    /// Row-major costs.
+    pub cost: Vec<u8>,
+}
+
+impl CostMap {
+    /// Whether a path may enter cell index `k`.
+    #[inline]
+    pub fn passable(&self, k: usize) -> bool {
+        self.cost[k] < INSCRIBED
+    }
+}
+
+/// Inflates the obstacles (occupied and unknown cells) of `grid`.
+pub fn inflate(grid: &OccupancyGrid, cfg: &PlanConfig) -> CostMap {
+    let (w, h) = (grid.width, grid.height);
+    let res = grid.resolution_m as f32;
+    // Two-pass chamfer distance transform (3-4 weights scaled to metres).
+    let (ortho, diag) = (res, res * std::f32::consts::SQRT_2);
+    let mut dist: Vec<f32> = grid.cells.iter().map(|&c| if c == Cell::Free { f32::INFINITY } else { 0.0 }).collect();
+    for j in 0..h {
+        for i in 0..w {
+            let k = j * w + i;
+            let mut d = dist[k];
+            if i > 0 {
+                d = d.min(dist[k - 1] + ortho);
+            }
+            if j > 0 {
+                d = d.min(dist[k - w] + ortho);
+                if i > 0 {
+                    d = d.min(dist[k - w - 1] + diag);
+                }
+                if i + 1 < w {
+                    d = d.min(dist[k - w + 1] + diag);
+                }
+            }
+            dist[k] = d;
+        }
+    }
+    for j in (0..h).rev() {
+        for i in (0..w).rev() {
+            let k = j * w + i;
+            let mut d = dist[k];
+            if i + 1 < w {
+                d = d.min(dist[k + 1] + ortho);
+            }
+            if j + 1 < h {
+                d = d.min(dist[k + w] + ortho);
+                if i + 1 < w {
+                    d = d.min(dist[k + w + 1] + diag);
+                }
+                if i > 0 {
+                    d = d.min(dist[k + w - 1] + diag);
+                }
+            }
+            dist[k] = d;
+        }
+    }
+    let inscribed = (cfg.robot_half_width_m + cfg.margin_m) as f32;
+    let decay = cfg.cost_decay_m.max(1e-6) as f32;
+    let cost = dist
+        .iter()
+        .map(|&d| {
+            if d == 0.0 {
+                LETHAL
+            } else if d <= inscribed {
+                INSCRIBED
+            } else {
+                (252.0 * (-(d - inscribed) / decay).exp()).round() as u8
+            }
+        })
+        .collect();
+    CostMap { width: w, height: h, cost }
+}
+
+/// A waypoint: where to go and the direction of the path segment ending there.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Waypoint {
+    /// Position, m.
+    pub x: f64,
+    /// Position, m.
+    pub y: f64,
+    /// Direction of the segment that ends here, rad (CCW from +x).
+    pub heading_rad: f64,
+}
+
+/// A global plan.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Plan {
+    /// Start after snapping, m.
+    pub start: (f64, f64),
+    /// Goal after snapping, m.
+    pub goal: (f64, f64),
+    /// Cell centres from start to goal, m.
+    pub path: Vec<(f64, f64)>,
+    /// Length of `path`, m.
+    pub length_m: f64,
+    /// Waypoints, the goal last.
+    pub waypoints: Vec<Waypoint>,
+}
+
+/// The nearest passable cell to (x, y) within `tolerance_m`.
+fn snap(grid: &OccupancyGrid, costs: &CostMap, what: &str, x: f64, y: f64, tolerance_m: f64) -> Result<usize, PlanError> {
+    let (ci, cj) = grid.world_to_cell(x, y).ok_or_else(|| {
+        let (ex, ey) = grid.extent_m();
+        PlanError::OutsideMap(format!(
+            "{what} ({x:.2}, {y:.2}) is outside the map [{:.2}, {:.2}] × [{:.2}, {:.2}]",
+            grid.origin[0],
+            grid.origin[0] + ex,
+            grid.origin[1],
+            grid.origin[1] + ey
+        ))
+    })?;
+    if grid.get(ci, cj) != Cell::Free {
+        return Err(PlanError::Blocked(format!(
+            "{what} ({x:.2}, {y:.2}) is inside an obstacle or unknown space; choose a point in open space"
+        )));
+    }
+    let reach = (tolerance_m / grid.resolution_m).ceil() as i64;
+    let mut best: Option<(f64, usize)> = None;
+    for dj in -reach..=reach {
+        for di in -reach..=reach {
+            let (i, j) = (ci as i64 + di, cj as i64 + dj);
+            if i < 0 || j < 0 || i >= grid.width as i64 || j >= grid.height as i64 {
+                continue;
+            }
+            let k = j as usize * grid.width + i as usize;
+            let (cx, cy) = grid.cell_centre(i as usize, j as usize);
+            let d = ((cx - x).powi(2) + (cy - y).powi(2)).sqrt();
+            if costs.passable(k) && d <= tolerance_m + grid.resolution_m && best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((d, k));
+            }
+        }
+    }
+    best.map(|(_, k)| k).ok_or_else(|| {
+        PlanError::Blocked(format!(
+            "{what} ({x:.2}, {y:.2}) is in or too close to an obstacle (no free cell within {tolerance_m} m); choose a point in open space"
+        ))
+    })
+}
+
+/// Shortest inflated-cost path on the 8-connected grid between two cells.
+pub fn astar_cells(costs: &CostMap, start: usize, goal: usize, cost_weight: f64) -> Option<(Vec<usize>, u64)> {
+    let w = costs.width as i64;
+    let h = costs.height as i64;
+    let (gi, gj) = ((goal as i64) % w, (goal as i64) / w);
+    let weight = (cost_weight * 1000.0).round() as u64;
+    astar(
+        &start,
+        |&k| {
+            let (i, j) = ((k as i64) % w, (k as i64) / w);
+            // A fixed array, filtered lazily: no allocation per expanded node.
+            const STEPS: [(i64, i64); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
+            STEPS.into_iter().filter_map(move |(di, dj)| {
+                let (ni, nj) = (i + di, j + dj);
+                if ni < 0 || nj < 0 || ni >= w || nj >= h {
+                    return None;
+                }
+                let n = (nj * w + ni) as usize;
+                let diagonal = di != 0 && dj != 0;
+                // No cutting corners: both orthogonal cells must be open too.
+                if !costs.passable(n) || (diagonal && !(costs.passable((j * w + ni) as usize) && costs.passable((nj * w + i) as usize))) {
+                    return None;
+                }
+                let base: u64 = if diagonal { 1414 } else { 1000 };
+                Some((n, base * (252_000 + weight * costs.cost[n] as u64) / 252_000))
+            })
+        },
+        |&k| {
+            let (dx, dy) = (((k as i64) % w - gi).unsigned_abs(), ((k as i64) / w - gj).unsigned_abs());
+            let (lo, hi) = (dx.min(dy), dx.max(dy));
+            1414 * lo + 1000 * (hi - lo)
+        },
+        |&k| k == goal,
+    )
+}
+
+/// Plans from `start` to `goal` (world, m) on `grid`.
+pub fn plan(grid: &OccupancyGrid, start: (f64, f64), goal: (f64, f64), cfg: &PlanConfig) -> Result<Plan, PlanError> {
+    cfg.validate()?;
+    let costs = inflate(grid, cfg);
+    plan_on(grid, &costs, start, goal, cfg)
+}
+
+/// [`plan`] with a cost map already inflated (replanning reuses it).
+pub fn plan_on(grid: &OccupancyGrid, costs: &CostMap, start: (f64, f64), goal: (f64, f64), cfg: &PlanConfig) -> Result<Plan, PlanError> {
+    let s = snap(grid, costs, "start", start.0, start.1, cfg.snap_tolerance_m)?;
+    let g = snap(grid, costs, "goal", goal.0, goal.1, cfg.snap_tolerance_m)?;
+    let (cells, _) = astar_cells(costs, s, g, cfg.cost_weight).ok_or_else(|| {
+        PlanError::Unreachable(format!(
+            "no path from ({:.2}, {:.2}) to ({:.2}, {:.2}) with {:.2} m clearance",
+            start.0,
+            start.1,
+            goal.0,
+            goal.1,
+            cfg.robot_half_width_m + cfg.margin_m
+        ))
+    })?;
+    let path: Vec<(f64, f64)> = cells.iter().map(|&k| grid.cell_centre(k % grid.width, k / grid.width)).collect();
+    let length_m = path.windows(2).map(|p| dist(p[0], p[1])).sum();
+    let waypoints = waypoints(&path, cfg);
+    Ok(Plan { start: path[0], goal: *path.last().unwrap_or(&path[0]), path, length_m, waypoints })
+}
+
+/// A uniformly random passable point (a cell centre) drawn from `seed`, or
+/// `None` when nothing is passable.
+pub fn random_free_point(grid: &OccupancyGrid, costs: &CostMap, seed: u64) -> Option<(f64, f64)> {
+    use rand::{RngExt, SeedableRng};
+    let free: Vec<usize> = (0..costs.cost.len()).filter(|&k| costs.passable(k)).collect();
+    if free.is_empty() {
+        return None;
+    }
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let k = free[rng.random_range(0..free.len())];
+    Some(grid.cell_centre(k % grid.width, k / grid.width))
+}
+
+fn dist(a: (f64, f64), b: (f64, f64)) -> f64 {
+    ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt()
+}
+
+/// Cuts a path into waypoints: a new one at each corner (a turn of more than
+/// `corner_angle_deg` between the path's direction over the last and the next
+/// half metre) once it is at least `waypoint_min_m` from the previous one, and
+/// wherever going on would put it further than `waypoint_max_m`; the goal last.
+pub fn waypoints(path: &[(f64, f64)], cfg: &PlanConfig) -> Vec<Waypoint> {
+    let Some(&goal) = path.last() else { return vec![] };
+    let look = 0.5;
+    let along = |from: usize, step: i64| -> (f64, f64) {
+        // The point about `look` metres away along the path from `from`.
+        let mut k = from as i64;
+        while k + step >= 0 && ((k + step) as usize) < path.len() && dist(path[from], path[k as usize]) < look {
+            k += step;
+        }
+        path[k as usize]
+    };
+    // Indices into `path` of the waypoints so far.
+    let mut points: Vec<usize> = Vec::new();
+    let mut last = 0;
+    for k in 1..path.len() {
+        let p = path[k];
+        if dist(path[last], p) > cfg.waypoint_max_m {
+            last = k - 1;
+            points.push(last);
+            continue;
+        }
+        if k + 1 < path.len() && dist(path[last], p) >= cfg.waypoint_min_m {
+            let (a, b) = (along(k, -1), along(k, 1));
+            let before = (p.1 - a.1).atan2(p.0 - a.0);
+            let after = (b.1 - p.1).atan2(b.0 - p.0);
+            let turn = (after - before + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+            if turn.abs().to_degrees() > cfg.corner_angle_deg {
+                last = k;
+                points.push(k);
+            }
+        }
+    }
+    // The goal goes last; a waypoint too close before it is dropped when the
+    // gap that leaves is still short enough, else moved back to split the gap.
+    if let Some(&prev) = points.last()
+        && dist(path[prev], goal) < cfg.waypoint_min_m
+    {
+        points.pop();
+        let before = points.last().copied().unwrap_or(0);
+        let span = dist(path[before], goal);
+        if span > cfg.waypoint_max_m {
+            let mid = (before..path.len()).find(|&q| dist(path[q], path[before]) >= span / 2.0).unwrap_or(prev);
+            points.push(mid);
+        }
+    }
+    let points: Vec<(f64, f64)> = points.into_iter().map(|k| path[k]).chain(std::iter::once(goal)).collect();
+    let mut out = Vec::with_capacity(points.len());
+    let mut from = path[0];
+    for p in points {
+        out.push(Waypoint { x: p.0, y: p.1, heading_rad: (p.1 - from.1).atan2(p.0 - from.0) });
+        from = p;
+    }
+    out
+}
