@@ -85,16 +85,8 @@ pub fn gait(preset: &str, params: Option<Vec<f64>>, seconds: f64, out: &Path, js
             if v.iter().any(|x| !x.is_finite()) {
                 bail!("--params must be 7 finite numbers");
             }
-            let p = CpgParams {
-                amplitude_yaw: v[0],
-                amplitude_pitch: v[1],
-                omega_rad_per_tick: v[2],
-                lag_yaw: v[3],
-                lag_pitch: v[4],
-                offset_yaw: v[5],
-                offset_pitch: v[6],
-            };
-            ("custom".to_string(), p)
+            let values: [f64; 7] = v.try_into().map_err(|_| anyhow::anyhow!("--params takes exactly 7 numbers"))?;
+            ("custom".to_string(), CpgParams::from_array(values))
         }
         None => {
             let p = CpgParams::preset(preset).with_context(|| {

@@ -31,7 +31,7 @@ enum Command {
         preset: String,
         /// Any 7 CPG parameters instead of a preset:
         /// R_yaw,R_pitch,omega,lag_yaw,lag_pitch,offset_yaw,offset_pitch (rad, rad/tick).
-        #[arg(long, value_delimiter = ',', num_args = 7, allow_hyphen_values = true)]
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         params: Option<Vec<f64>>,
         /// Duration of the gait, s.
         #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]

@@ -56,6 +56,7 @@ fn bad_input_ends_with_one_line_error_and_nonzero_exit() {
     let cases: Vec<(Vec<String>, &str)> = vec![
         (vec!["gait".into(), "--preset".into(), "moonwalk".into()], "unknown preset"),
         (vec!["gait".into(), "--seconds".into(), "-1".into()], "--seconds"),
+        (vec!["gait".into(), "--params".into(), "1,0.5".into()], "exactly 7 numbers"),
         (vec!["plan".into(), "--maze".into(), "0x3".into()], "maze size"),
         (vec!["plan".into(), "--maze".into(), "3x3".into(), "--goal".into(), "100,100".into()], "outside the map"),
         (vec!["plan".into(), "--maze".into(), "3x3".into(), "--goal".into(), "0.0,1.5".into()], "goal (0.00, 1.50) is inside an obstacle"),

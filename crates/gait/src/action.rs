@@ -73,14 +73,16 @@ impl CpgParams {
     /// Parameters from a normalised action (each entry clamped to [-1, 1]).
     pub fn from_action(action: &[f64]) -> CpgParams {
         assert_eq!(action.len(), ACTION_DIM, "a CPG action has {ACTION_DIM} entries");
-        let v: Vec<f64> = action
-            .iter()
-            .zip(RANGES)
-            .map(|(&a, (lo, hi))| {
-                let a = if a.is_finite() { a.clamp(-1.0, 1.0) } else { 0.0 };
-                lo + (a + 1.0) * 0.5 * (hi - lo)
-            })
-            .collect();
+        let mut v = [0.0; ACTION_DIM];
+        for (k, (&a, (lo, hi))) in action.iter().zip(RANGES).enumerate() {
+            let a = if a.is_finite() { a.clamp(-1.0, 1.0) } else { 0.0 };
+            v[k] = lo + (a + 1.0) * 0.5 * (hi - lo);
+        }
+        CpgParams::from_array(v)
+    }
+
+    /// From values in action order (inverse of [`CpgParams::as_array`]).
+    pub fn from_array(v: [f64; ACTION_DIM]) -> CpgParams {
         CpgParams {
             amplitude_yaw: v[0],
             amplitude_pitch: v[1],
