@@ -67,7 +67,11 @@ fn bad_input_ends_with_one_line_error_and_nonzero_exit() {
             "cannot create output directory",
         ),
     ];
-    for (args, expect) in cases {
+    for (mut args, expect) in cases {
+        // Should a case ever succeed, its outputs land in the temporary folder.
+        if !args.contains(&"--out".to_string()) {
+            args.extend(["--out".to_string(), dir.join("out").to_string_lossy().into_owned()]);
+        }
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let (ok, _, stderr) = slither(&args);
         assert!(!ok, "{args:?} should fail");

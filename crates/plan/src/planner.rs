@@ -270,13 +270,13 @@ pub fn astar_cells(costs: &CostMap, start: usize, goal: usize, cost_weight: f64)
 
 /// Plans from `start` to `goal` (world, m) on `grid`.
 pub fn plan(grid: &OccupancyGrid, start: (f64, f64), goal: (f64, f64), cfg: &PlanConfig) -> Result<Plan, PlanError> {
-    cfg.validate()?;
     let costs = inflate(grid, cfg);
     plan_on(grid, &costs, start, goal, cfg)
 }
 
 /// [`plan`] with a cost map already inflated (replanning reuses it).
 pub fn plan_on(grid: &OccupancyGrid, costs: &CostMap, start: (f64, f64), goal: (f64, f64), cfg: &PlanConfig) -> Result<Plan, PlanError> {
+    cfg.validate()?;
     let s = snap(grid, costs, "start", start.0, start.1, cfg.snap_tolerance_m)?;
     let g = snap(grid, costs, "goal", goal.0, goal.1, cfg.snap_tolerance_m)?;
     let (cells, _) = astar_cells(costs, s, g, cfg.cost_weight).ok_or_else(|| {
