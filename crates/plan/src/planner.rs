@@ -36,6 +36,11 @@ pub struct PlanConfig {
     pub waypoint_max_m: f64,
     /// Direction change (deg) that makes a path point a corner.
     pub corner_angle_deg: f64,
+    /// A* runs on blocks of grid cells about this size, m (each block as costly
+    /// as its worst cell, so clearance is never lost); a grid already this
+    /// coarse is searched as it is. 0.2 m keeps a 3 m corridor 15 nodes wide
+    /// and cuts a 1000×1000 search 4×.
+    pub search_resolution_m: f64,
 }
 
 impl Default for PlanConfig {
@@ -49,6 +54,7 @@ impl Default for PlanConfig {
             waypoint_min_m: 1.0,
             waypoint_max_m: 2.5,
             corner_angle_deg: 30.0,
+            search_resolution_m: 0.2,
         }
     }
 }
@@ -64,6 +70,7 @@ impl PlanConfig {
             ("snap_tolerance_m", self.snap_tolerance_m),
             ("waypoint_min_m", self.waypoint_min_m),
             ("corner_angle_deg", self.corner_angle_deg),
+            ("search_resolution_m", self.search_resolution_m),
         ];
         for (name, v) in fields {
             if !(v.is_finite() && v >= 0.0) {
@@ -101,6 +108,23 @@ impl CostMap {
     #[inline]
     pub fn passable(&self, k: usize) -> bool {
         self.cost[k] < INSCRIBED
+    }
+
+    /// Blocks of `factor`×`factor` cells, each with the highest cost inside it
+    /// (so a path through passable blocks only crosses passable cells).
+    pub fn coarsen(&self, factor: usize) -> CostMap {
+        let factor = factor.max(1);
+        let (w, h) = (self.width.div_ceil(factor), self.height.div_ceil(factor));
+        let mut cost = vec![0u8; w * h];
+        for j in 0..self.height {
+            let row = &self.cost[j * self.width..(j + 1) * self.width];
+            let out = &mut cost[(j / factor) * w..(j / factor + 1) * w];
+            for (i, &c) in row.iter().enumerate() {
+                let o = &mut out[i / factor];
+                *o = (*o).max(c);
+            }
+        }
+        CostMap { width: w, height: h, cost }
     }
 }
 
@@ -232,6 +256,26 @@ fn snap(grid: &OccupancyGrid, costs: &CostMap, what: &str, x: f64, y: f64, toler
     })
 }
 
+/// The passable block nearest to block (bi, bj) among it and its 8 neighbours:
+/// a snapped cell can sit in a block whose far corner is inscribed.
+fn nearest_passable_block(coarse: &CostMap, bi: usize, bj: usize) -> Option<usize> {
+    let mut best: Option<(usize, usize)> = None;
+    for dj in -1i64..=1 {
+        for di in -1i64..=1 {
+            let (i, j) = (bi as i64 + di, bj as i64 + dj);
+            if i < 0 || j < 0 || i >= coarse.width as i64 || j >= coarse.height as i64 {
+                continue;
+            }
+            let k = j as usize * coarse.width + i as usize;
+            let rank = (di.abs() + dj.abs()) as usize;
+            if coarse.passable(k) && best.is_none_or(|(r, _)| rank < r) {
+                best = Some((rank, k));
+            }
+        }
+    }
+    best.map(|(_, k)| k)
+}
+
 /// Shortest inflated-cost path on the 8-connected grid between two cells.
 pub fn astar_cells(costs: &CostMap, start: usize, goal: usize, cost_weight: f64) -> Option<(Vec<usize>, u64)> {
     let w = costs.width as i64;
@@ -279,7 +323,8 @@ pub fn plan_on(grid: &OccupancyGrid, costs: &CostMap, start: (f64, f64), goal: (
     cfg.validate()?;
     let s = snap(grid, costs, "start", start.0, start.1, cfg.snap_tolerance_m)?;
     let g = snap(grid, costs, "goal", goal.0, goal.1, cfg.snap_tolerance_m)?;
-    let (cells, _) = astar_cells(costs, s, g, cfg.cost_weight).ok_or_else(|| {
+    let factor = ((cfg.search_resolution_m / grid.resolution_m) + 1e-9).floor().max(1.0) as usize;
+    let unreachable = || {
         PlanError::Unreachable(format!(
             "no path from ({:.2}, {:.2}) to ({:.2}, {:.2}) with {:.2} m clearance",
             start.0,
@@ -288,8 +333,31 @@ pub fn plan_on(grid: &OccupancyGrid, costs: &CostMap, start: (f64, f64), goal: (
             goal.1,
             cfg.robot_half_width_m + cfg.margin_m
         ))
-    })?;
-    let path: Vec<(f64, f64)> = cells.iter().map(|&k| grid.cell_centre(k % grid.width, k / grid.width)).collect();
+    };
+    let centre = |k: usize| grid.cell_centre(k % grid.width, k / grid.width);
+    let path: Vec<(f64, f64)> = if factor == 1 {
+        let (cells, _) = astar_cells(costs, s, g, cfg.cost_weight).ok_or_else(unreachable)?;
+        cells.into_iter().map(centre).collect()
+    } else {
+        let coarse = costs.coarsen(factor);
+        let block_of = |k: usize| nearest_passable_block(&coarse, (k % grid.width) / factor, (k / grid.width) / factor);
+        let (cs, cg) = (block_of(s).ok_or_else(unreachable)?, block_of(g).ok_or_else(unreachable)?);
+        let (blocks, _) = astar_cells(&coarse, cs, cg, cfg.cost_weight).ok_or_else(unreachable)?;
+        // A block's centre in world coordinates: the middle of its cells.
+        let block_centre = |b: usize| {
+            let (bi, bj) = (b % coarse.width, b / coarse.width);
+            let last_i = ((bi + 1) * factor).min(grid.width) - 1;
+            let last_j = ((bj + 1) * factor).min(grid.height) - 1;
+            let (x0, y0) = grid.cell_centre(bi * factor, bj * factor);
+            let (x1, y1) = grid.cell_centre(last_i, last_j);
+            (0.5 * (x0 + x1), 0.5 * (y0 + y1))
+        };
+        let mut path = vec![centre(s)];
+        path.extend(blocks.into_iter().map(block_centre));
+        path.push(centre(g));
+        path.dedup_by(|a, b| dist(*a, *b) < 1e-9);
+        path
+    };
     let length_m = path.windows(2).map(|p| dist(p[0], p[1])).sum();
     let waypoints = waypoints(&path, cfg);
     Ok(Plan { start: path[0], goal: *path.last().unwrap_or(&path[0]), path, length_m, waypoints })

@@ -80,9 +80,14 @@ fn paths_keep_clear_of_inflated_cells_and_waypoints_keep_their_spacing() {
         let start = maze.cell_centre(rng.random_range(0..w), rng.random_range(0..h));
         let goal = maze.cell_centre(rng.random_range(0..w), rng.random_range(0..h));
         let p = plan(&grid, start, goal, &cfg).unwrap();
-        for &(x, y) in &p.path {
-            let (i, j) = grid.world_to_cell(x, y).unwrap();
-            assert!(costs.passable(j * grid.width + i), "path enters an inflated cell at ({x}, {y})");
+        // Every point of every segment, not only the vertices.
+        for seg in p.path.windows(2) {
+            for t in 0..=10 {
+                let f = t as f64 / 10.0;
+                let (x, y) = (seg[0].0 + f * (seg[1].0 - seg[0].0), seg[0].1 + f * (seg[1].1 - seg[0].1));
+                let (i, j) = grid.world_to_cell(x, y).unwrap();
+                assert!(costs.passable(j * grid.width + i), "path enters an inflated cell at ({x}, {y})");
+            }
         }
         let wps = &p.waypoints;
         let last = wps.last().unwrap();
@@ -98,6 +103,22 @@ fn paths_keep_clear_of_inflated_cells_and_waypoints_keep_their_spacing() {
             assert!((heading - wp.heading_rad).abs() < 1e-9);
             from = (wp.x, wp.y);
         }
+    }
+}
+
+#[test]
+fn coarse_search_costs_little_length_against_a_full_resolution_search() {
+    let fine_cfg = PlanConfig { search_resolution_m: 0.0, ..PlanConfig::default() };
+    let coarse_cfg = PlanConfig::default();
+    for seed in 0..10 {
+        let maze = Maze::kruskal(6, 5, seed, MazeConfig::default());
+        let grid = OccupancyGrid::from_maze(&maze, 0.1);
+        let (start, goal) = (maze.cell_centre(0, 0), maze.cell_centre(5, 4));
+        let fine = plan(&grid, start, goal, &fine_cfg).unwrap();
+        let coarse = plan(&grid, start, goal, &coarse_cfg).unwrap();
+        let ratio = coarse.length_m / fine.length_m;
+        assert!((0.97..1.03).contains(&ratio), "seed {seed}: coarse {} m vs fine {} m", coarse.length_m, fine.length_m);
+        assert_eq!((coarse.start, coarse.goal), (fine.start, fine.goal));
     }
 }
 
