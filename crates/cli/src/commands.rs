@@ -299,3 +299,11 @@ pub fn bench_plan(json_out: bool) -> Result<()> {
     }
     Ok(())
 }
+
+/// A policy file, or the shipped one.
+pub fn load_policy(path: Option<&Path>) -> Result<slither_learn::checkpoint::Policy> {
+    match path {
+        Some(p) => Ok(slither_learn::checkpoint::Policy::load(p)?),
+        None => bail!("no policy shipped yet: pass --policy FILE"),
+    }
+}

@@ -1,6 +1,7 @@
 //! `slither`: argument parsing and wiring only; the work lives in the crates.
 
 mod commands;
+mod learning;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -70,6 +71,38 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Train the local-navigation policy (SPEC §4).
+    Train {
+        /// TOML config (defaults otherwise; the effective one is written to OUT/config.toml).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Method: ddpg, td3, bc, dagger, dagger-td3bc.
+        #[arg(long)]
+        algo: Option<slither_nav::Method>,
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Wall-time budget, minutes (overrides the config).
+        #[arg(long)]
+        minutes: Option<f64>,
+        #[arg(long, default_value = "slither-out/train")]
+        out: PathBuf,
+        /// Continue from the checkpoint in OUT.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Evaluate a policy: `--local` runs SPEC §4's local evaluation.
+    Eval {
+        #[arg(long)]
+        local: bool,
+        #[arg(long, default_value_t = 100)]
+        episodes: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        policy: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Benchmarks (SPEC §7).
     Bench {
         /// What to time.
@@ -86,6 +119,8 @@ enum BenchWhat {
     Sim,
     /// Maze generation and A* time.
     Plan,
+    /// Learner updates and env decisions per second.
+    Learn,
 }
 
 /// Parses "x,y".
@@ -113,8 +148,16 @@ fn main() {
         Command::Plan { maze, map, start, goal, seed, out, json } => {
             commands::plan(maze.as_deref(), map.as_deref(), start, goal, seed, &out, json)
         }
+        Command::Train { config, algo, seed, minutes, out, resume } => {
+            learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
+        }
+        Command::Eval { local: true, episodes, seed, policy, json } => {
+            commands::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))
+        }
+        Command::Eval { .. } => Err(anyhow::anyhow!("maze evaluation arrives with the navigator; use --local for now")),
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),
         Command::Bench { what: BenchWhat::Plan, json } => commands::bench_plan(json),
+        Command::Bench { what: BenchWhat::Learn, json } => learning::bench_learn(json),
     };
     if let Err(e) = result {
         eprintln!("error: {}", format!("{e:#}").replace('\n', " "));

@@ -80,6 +80,11 @@ impl GaitController {
         self.params = params;
     }
 
+    /// The configuration it was built with.
+    pub fn config(&self) -> &GaitConfig {
+        &self.config
+    }
+
     /// The parameters in force.
     pub fn params(&self) -> CpgParams {
         self.params

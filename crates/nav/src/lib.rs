@@ -5,9 +5,15 @@
 //! environment, the hierarchical navigator and the training and evaluation
 //! loops.
 
+pub mod local;
 pub mod open_loop;
+pub mod robot;
+pub mod train;
 
 pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, time_gait_layer};
 pub mod world;
 
+pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval};
+pub use robot::{Frame, FrameKind, Robot};
+pub use train::{Method, MetricsRow, ScheduleConfig, TrainConfig, TrainOutcome, train};
 pub use world::maze_walls;

@@ -9,7 +9,7 @@ pub mod map;
 pub mod plot;
 
 pub use map::{MapFigure, save_map};
-pub use plot::{LinePlot, Series};
+pub use plot::{LinePlot, Series, save_grid};
 
 use std::path::{Path, PathBuf};
 

@@ -123,15 +123,7 @@ impl LinePlot {
 
     /// Writes the figure; `.svg` gives SVG, anything else PNG.
     pub fn save(&self, path: &Path) -> Result<()> {
-        register_font();
-        let tmp = temp_path(path);
-        let is_svg = path.extension().is_some_and(|e| e == "svg");
-        if is_svg {
-            self.draw(SVGBackend::new(&tmp, self.size).into_drawing_area())?;
-        } else {
-            self.draw(BitMapBackend::new(&tmp, self.size).into_drawing_area())?;
-        }
-        std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+        save_grid(path, std::slice::from_ref(self), 1)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<()>
@@ -174,9 +166,42 @@ impl LinePlot {
                 .draw()
                 .map_err(err)?;
         }
+        Ok(())
+    }
+}
+
+/// Writes several plots as panels of one figure, `columns` per row, each
+/// panel the size of its plot (the first plot's size); `.svg` gives SVG.
+pub fn save_grid(path: &Path, plots: &[LinePlot], columns: usize) -> Result<()> {
+    register_font();
+    let columns = columns.clamp(1, plots.len().max(1));
+    let rows = plots.len().div_ceil(columns).max(1);
+    let panel = plots.first().map(|p| p.size).unwrap_or((900, 600));
+    let size = (panel.0 * columns as u32, panel.1 * rows as u32);
+    let tmp = temp_path(path);
+    fn draw_all<DB: DrawingBackend>(
+        root: DrawingArea<DB, plotters::coord::Shift>,
+        plots: &[LinePlot],
+        rows: usize,
+        columns: usize,
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("drawing failed: {e:?}");
+        root.fill(&WHITE).map_err(err)?;
+        for (area, plot) in root.split_evenly((rows, columns)).into_iter().zip(plots) {
+            plot.draw(area)?;
+        }
         root.present().map_err(err)?;
         Ok(())
     }
+    if path.extension().is_some_and(|e| e == "svg") {
+        draw_all(SVGBackend::new(&tmp, size).into_drawing_area(), plots, rows, columns)?;
+    } else {
+        draw_all(BitMapBackend::new(&tmp, size).into_drawing_area(), plots, rows, columns)?;
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
 }
 
 #[cfg(test)]

@@ -1,0 +1,195 @@
+//! `slither train`, `slither eval --local`, `slither bench learn`.
+
+use std::io::IsTerminal;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde_json::json;
+use slither_learn::checkpoint::Policy;
+use slither_nav::{LocalNavConfig, Method, MetricsRow, OBS_DIM, TrainConfig, local_eval};
+use slither_viz::{LinePlot, Series, save_grid, write_atomic};
+
+/// Success and return against wall time and env steps, as four panels.
+pub fn learning_curve(rows: &[MetricsRow], title: &str, path: &Path) -> Result<()> {
+    let pts = |x: fn(&MetricsRow) -> f64, y: fn(&MetricsRow) -> f64| rows.iter().map(|r| (x(r), y(r))).collect::<Vec<_>>();
+    let minutes = |r: &MetricsRow| r.wall_s / 60.0;
+    let steps = |r: &MetricsRow| r.env_steps as f64;
+    let success = |r: &MetricsRow| r.success_rate;
+    let ret = |r: &MetricsRow| r.episode_return;
+    let panel = |t: &str, xl: &str, yl: &str, s: Series| {
+        let mut p = LinePlot::new(format!("{title}: {t}"), xl, yl).with(s);
+        p.size = (700, 450);
+        p
+    };
+    let plots = [
+        panel("local success", "wall time, min", "success rate (SPEC §4 eval)", Series::new("success", pts(minutes, success))),
+        panel("local success", "env decisions", "success rate (SPEC §4 eval)", Series::new("success", pts(steps, success))),
+        panel("episode return", "wall time, min", "mean training return", Series::new("return", pts(minutes, ret)).colored(1)),
+        panel("episode return", "env decisions", "mean training return", Series::new("return", pts(steps, ret)).colored(1)),
+    ];
+    save_grid(path, &plots, 2)
+}
+
+/// Reads a training config (TOML), or the defaults.
+pub fn load_train_config(path: Option<&Path>) -> Result<TrainConfig> {
+    match path {
+        None => Ok(TrainConfig::default()),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).with_context(|| format!("cannot read config {}", p.display()))?;
+            TrainConfig::from_toml(&text).with_context(|| p.display().to_string())
+        }
+    }
+}
+
+/// `slither train`.
+pub fn train(
+    config: Option<&Path>,
+    method: Option<Method>,
+    seed: Option<u64>,
+    minutes: Option<f64>,
+    out: &Path,
+    resume: bool,
+) -> Result<()> {
+    let mut cfg = load_train_config(config)?;
+    if let Some(m) = method {
+        cfg.method = m;
+    }
+    if let Some(s) = seed {
+        cfg.seed = s;
+    }
+    if let Some(m) = minutes {
+        cfg.schedule.max_minutes = m;
+    }
+    cfg.validate()?;
+    if resume {
+        anyhow::bail!("--resume: no resumable state in {} (resume lands with issue 8's checkpoint work)", out.display());
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create output directory {}", out.display()))?;
+    let effective = toml::to_string(&cfg).context("serialising the config")?;
+    write_atomic(&out.join("config.toml"), effective.as_bytes()).with_context(|| format!("cannot write into {}", out.display()))?;
+    let tty = std::io::stderr().is_terminal();
+    let bar = tty.then(|| {
+        let bar = indicatif::ProgressBar::new((cfg.schedule.max_minutes * 60.0) as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let title = format!("{:?} seed {}", cfg.method, cfg.seed).to_lowercase();
+    let curve = out.join("learning_curve.png");
+    eprintln!("training {title} for up to {:.0} min into {}", cfg.schedule.max_minutes, out.display());
+    let outcome = slither_nav::train(&cfg, out, |rows| {
+        let r = rows.last().expect("a row per evaluation");
+        let line = format!(
+            "{} decisions, {:.1} min: local success {:.2} (median {:.1} s), return {:.1}, loss {:.4}",
+            r.env_steps,
+            r.wall_s / 60.0,
+            r.success_rate,
+            r.median_time_s,
+            r.episode_return,
+            r.loss
+        );
+        match &bar {
+            Some(b) => {
+                b.set_position(r.wall_s as u64);
+                b.set_message(line);
+            }
+            None => eprintln!("{line}"),
+        }
+        if let Err(e) = learning_curve(rows, &title, &curve) {
+            eprintln!("warning: learning curve not drawn: {e:#}");
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish();
+    }
+    eprintln!("best local success {:.2}; policy in {}", outcome.best_success, outcome.policy_path.display());
+    Ok(())
+}
+
+/// `slither eval --local`.
+pub fn eval_local(policy: &Policy, episodes: usize, seed: u64, json_out: bool) -> Result<()> {
+    policy.check_shape(OBS_DIM, slither_gait::ACTION_DIM).map_err(anyhow::Error::msg)?;
+    let cfg = LocalNavConfig::default();
+    let act = |obs: &[f32]| policy.act(obs);
+    let start = std::time::Instant::now();
+    let e = local_eval(&cfg, &act, episodes, seed, 60.0)?;
+    if json_out {
+        println!(
+            "{}",
+            json!({"episodes": e.episodes, "success_rate": e.success_rate, "median_time_s": e.median_time_s, "wall_time_s": start.elapsed().as_secs_f64()})
+        );
+    } else {
+        println!(
+            "local evaluation: {} goals 1–4 m away, 60 s each: success rate {:.2}, median time {}",
+            e.episodes,
+            e.success_rate,
+            e.median_time_s.map(|t| format!("{t:.1} s")).unwrap_or_else(|| "–".into())
+        );
+    }
+    Ok(())
+}
+
+/// `slither bench learn`: learner updates per second (batch 256, one
+/// thread) for the default and the paper networks, and local-navigation
+/// env decisions per second on one core.
+pub fn bench_learn(json_out: bool) -> Result<()> {
+    use slither_learn::{Agent, AgentConfig, Algo, Replay, Transition};
+    use std::time::Instant;
+    let (obs_dim, act_dim) = (OBS_DIM, slither_gait::ACTION_DIM);
+    let mut replay = Replay::new(obs_dim, act_dim, 10_000);
+    let mut x = 0.1f32;
+    for _ in 0..10_000 {
+        // Deterministic filler data; the cost of an update does not depend on it.
+        let obs: Vec<f32> = (0..obs_dim).map(|k| (x * (k + 1) as f32).sin()).collect();
+        let act: Vec<f32> = (0..act_dim).map(|k| (x * (k + 3) as f32).cos()).collect();
+        replay.push(&Transition { obs: &obs, action: &act, label: &act, reward: x.sin(), next_obs: &obs, discount: 0.95 });
+        x += 0.37;
+    }
+    let rate = |cfg: AgentConfig, seconds: f64| {
+        let mut agent = Agent::new(obs_dim, act_dim, cfg, 1);
+        for _ in 0..5 {
+            agent.update(&replay);
+        }
+        let start = Instant::now();
+        let mut n = 0u64;
+        while start.elapsed().as_secs_f64() < seconds {
+            agent.update(&replay);
+            n += 1;
+        }
+        n as f64 / start.elapsed().as_secs_f64()
+    };
+    let default = rate(AgentConfig::default(), 3.0);
+    let paper_ddpg = rate(AgentConfig::paper(), 5.0);
+    let paper_td3 = rate(AgentConfig { algo: Algo::Td3, ..AgentConfig::paper() }, 5.0);
+    // One env on this thread only.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().context("thread pool")?;
+    let decisions_per_s = pool.install(|| -> Result<f64> {
+        use slither_learn::Env;
+        let mut env = slither_nav::LocalNavEnv::new(LocalNavConfig::default())?;
+        env.reset(1);
+        let action = [0.33f32, -0.33, 1.0, 0.32, 0.32, 0.0, 0.0];
+        let start = Instant::now();
+        let mut n = 0;
+        while start.elapsed().as_secs_f64() < 3.0 {
+            if env.step(&action).truncated {
+                env.reset(n);
+            }
+            n += 1;
+        }
+        Ok(n as f64 / start.elapsed().as_secs_f64())
+    })?;
+    if json_out {
+        println!(
+            "{}",
+            json!({"updates_per_s": {"default": default, "paper": paper_ddpg, "paper_td3": paper_td3}, "decisions_per_s": decisions_per_s})
+        );
+    } else {
+        println!(
+            "updates/s, batch 256, one thread: default (TD3, 128-128) {default:.0}, paper (DDPG, actor 512-256-128, critic 512-512-256) {paper_ddpg:.0}, paper with TD3 {paper_td3:.0}"
+        );
+        println!("local-navigation decisions (2 s simulated) per second, one core: {decisions_per_s:.0}");
+    }
+    Ok(())
+}

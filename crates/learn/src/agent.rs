@@ -1,0 +1,338 @@
+//! DDPG (Lillicrap et al. 2016, the paper's algorithm) and TD3 (Fujimoto et
+//! al. 2018), with an optional behaviour-cloning term in the actor loss
+//! (TD3+BC, Fujimoto & Gu 2021) and a pure behaviour-cloning step for
+//! imitation. One file, read top to bottom: config, networks, update.
+//!
+//! TD3 differs from DDPG in three switches, all in [`AgentConfig`]: twin
+//! critics with the minimum as target (clipped double Q), noise on the
+//! target action (target smoothing), and an actor updated every
+//! `policy_delay` critic updates.
+
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use crate::adam::Adam;
+use crate::mlp::{Cache, Mlp, Output};
+use crate::normalizer::Normalizer;
+use crate::replay::{Batch, Replay};
+
+/// Which actor-critic algorithm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Algo {
+    /// One critic, no target smoothing, actor updated every step.
+    Ddpg,
+    /// Twin critics, target smoothing, delayed actor.
+    Td3,
+}
+
+/// Every hyper-parameter of the agent, with its default.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AgentConfig {
+    /// DDPG or TD3.
+    pub algo: Algo,
+    /// Hidden layer widths of the actor (ReLU, tanh output).
+    pub actor_hidden: Vec<usize>,
+    /// Hidden layer widths of each critic (ReLU, linear output).
+    pub critic_hidden: Vec<usize>,
+    /// Adam step size of the actor.
+    pub actor_lr: f32,
+    /// Adam step size of the critics.
+    pub critic_lr: f32,
+    /// Discount per decision.
+    pub gamma: f32,
+    /// Polyak factor of the target networks per update.
+    pub tau: f32,
+    /// Minibatch size.
+    pub batch_size: usize,
+    /// TD3: std of the noise on target actions.
+    pub target_noise: f32,
+    /// TD3: clip of that noise.
+    pub target_noise_clip: f32,
+    /// TD3: critic updates per actor update (DDPG uses 1).
+    pub policy_delay: usize,
+    /// TD3+BC's α: weight of Q against the squared distance to the labelled
+    /// action in the actor loss, λ = α / mean|Q|. 0 = plain RL.
+    pub bc_alpha: f32,
+    /// Initial weights of the last layers are drawn in ±this (DDPG paper).
+    pub last_layer_scale: f32,
+    /// Normalise observations by running mean and std.
+    pub normalize_obs: bool,
+}
+
+impl Default for AgentConfig {
+    fn default() -> Self {
+        AgentConfig {
+            algo: Algo::Td3,
+            actor_hidden: vec![128, 128],
+            critic_hidden: vec![128, 128],
+            actor_lr: 1e-3,
+            critic_lr: 1e-3,
+            gamma: 0.95,
+            tau: 0.005,
+            batch_size: 256,
+            target_noise: 0.2,
+            target_noise_clip: 0.5,
+            policy_delay: 2,
+            bc_alpha: 0.0,
+            last_layer_scale: 3e-3,
+            normalize_obs: false,
+        }
+    }
+}
+
+impl AgentConfig {
+    /// The paper's networks: actor 512-256-128, critic 512-512-256.
+    pub fn paper() -> AgentConfig {
+        AgentConfig { algo: Algo::Ddpg, actor_hidden: vec![512, 256, 128], critic_hidden: vec![512, 512, 256], ..AgentConfig::default() }
+    }
+
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive =
+            [("actor_lr", self.actor_lr), ("critic_lr", self.critic_lr), ("tau", self.tau), ("last_layer_scale", self.last_layer_scale)];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be a finite number > 0, got {v}"));
+            }
+        }
+        for (name, v) in [("target_noise", self.target_noise), ("target_noise_clip", self.target_noise_clip), ("bc_alpha", self.bc_alpha)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name} must be a finite number ≥ 0, got {v}"));
+            }
+        }
+        if !(self.gamma.is_finite() && (0.0..1.0).contains(&self.gamma)) {
+            return Err(format!("gamma must be in [0, 1), got {}", self.gamma));
+        }
+        if self.tau > 1.0 {
+            return Err(format!("tau must be ≤ 1, got {}", self.tau));
+        }
+        if self.batch_size == 0 || self.policy_delay == 0 {
+            return Err("batch_size and policy_delay must be ≥ 1".into());
+        }
+        for (name, h) in [("actor_hidden", &self.actor_hidden), ("critic_hidden", &self.critic_hidden)] {
+            if h.is_empty() || h.iter().any(|&w| w == 0 || w > 4096) {
+                return Err(format!("{name} must list 1 or more widths in 1..=4096, got {h:?}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Losses of one update, for metrics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct UpdateStats {
+    /// Mean squared TD error of the first critic.
+    pub critic_loss: f32,
+    /// Mean Q of the actor's actions (when the actor was updated).
+    pub mean_q: f32,
+    /// Mean squared distance of the actor's actions to the labels.
+    pub bc_loss: f32,
+}
+
+/// An actor, its critics, their targets and optimisers.
+#[derive(Debug)]
+pub struct Agent {
+    /// Hyper-parameters.
+    pub cfg: AgentConfig,
+    /// The policy: observation → action in (-1, 1).
+    pub actor: Mlp,
+    actor_target: Mlp,
+    critics: Vec<Mlp>,
+    critic_targets: Vec<Mlp>,
+    actor_opt: Adam,
+    critic_opts: Vec<Adam>,
+    /// Observation statistics (applied when `cfg.normalize_obs`).
+    pub normalizer: Normalizer,
+    /// Updates done.
+    pub updates: u64,
+    rng: StdRng,
+    scratch: Scratch,
+}
+
+/// Buffers reused by every update.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    batch: Batch,
+    actor_cache: Cache,
+    critic_cache: Cache,
+    critic_input: Vec<f32>,
+    target: Vec<f32>,
+    grad: Vec<f32>,
+    out_grad: Vec<f32>,
+}
+
+/// Row-wise concatenation [obs | action] for the critics.
+fn concat_rows(obs: &[f32], obs_dim: usize, action: &[f32], act_dim: usize, out: &mut Vec<f32>) {
+    out.clear();
+    for (o, a) in obs.chunks_exact(obs_dim).zip(action.chunks_exact(act_dim)) {
+        out.extend_from_slice(o);
+        out.extend_from_slice(a);
+    }
+}
+
+impl Agent {
+    /// A freshly initialised agent for `obs_dim` observations and `act_dim`
+    /// actions. Panics on a config that fails [`AgentConfig::validate`].
+    pub fn new(obs_dim: usize, act_dim: usize, cfg: AgentConfig, seed: u64) -> Agent {
+        if let Err(e) = cfg.validate() {
+            panic!("invalid agent config: {e}");
+        }
+        let mut rng = StdRng::seed_from_u64(seed);
+        let sizes = |input: usize, hidden: &[usize], out: usize| [vec![input], hidden.to_vec(), vec![out]].concat();
+        let actor = Mlp::new(&sizes(obs_dim, &cfg.actor_hidden, act_dim), Output::Tanh, cfg.last_layer_scale, &mut rng);
+        let n_critics = if cfg.algo == Algo::Td3 { 2 } else { 1 };
+        let critics: Vec<Mlp> = (0..n_critics)
+            .map(|_| Mlp::new(&sizes(obs_dim + act_dim, &cfg.critic_hidden, 1), Output::Linear, cfg.last_layer_scale, &mut rng))
+            .collect();
+        Agent {
+            actor_target: actor.clone(),
+            actor_opt: Adam::new(actor.params.len(), cfg.actor_lr),
+            critic_opts: critics.iter().map(|c| Adam::new(c.params.len(), cfg.critic_lr)).collect(),
+            critic_targets: critics.clone(),
+            critics,
+            actor,
+            normalizer: Normalizer::new(obs_dim, cfg.normalize_obs),
+            cfg,
+            updates: 0,
+            rng,
+            scratch: Scratch::default(),
+        }
+    }
+
+    /// Restarts the minibatch / target-noise random stream (trainers reseed
+    /// per iteration so a resumed run draws what an uninterrupted one would).
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = StdRng::seed_from_u64(seed);
+    }
+
+    /// Observation length.
+    pub fn obs_dim(&self) -> usize {
+        self.actor.input_dim()
+    }
+
+    /// Action length.
+    pub fn act_dim(&self) -> usize {
+        self.actor.output_dim()
+    }
+
+    /// The deterministic policy's action for one raw observation.
+    pub fn act(&self, obs: &[f32]) -> Vec<f32> {
+        let mut x = obs.to_vec();
+        self.normalizer.normalize(&mut x);
+        self.actor.predict(&x)
+    }
+
+    /// Samples a minibatch and normalises its observations.
+    fn sample(&mut self, replay: &Replay) {
+        let s = &mut self.scratch;
+        replay.sample(self.cfg.batch_size, &mut self.rng, &mut s.batch);
+        let dim = self.actor.input_dim();
+        for row in s.batch.obs.chunks_exact_mut(dim).chain(s.batch.next_obs.chunks_exact_mut(dim)) {
+            self.normalizer.normalize(row);
+        }
+    }
+
+    /// One actor-critic update from a uniform minibatch of `replay`.
+    pub fn update(&mut self, replay: &Replay) -> UpdateStats {
+        self.sample(replay);
+        let (obs_dim, act_dim, n) = (self.obs_dim(), self.act_dim(), self.cfg.batch_size);
+        let td3 = self.cfg.algo == Algo::Td3;
+        let mut stats = UpdateStats::default();
+        let s = &mut self.scratch;
+
+        // 1. TD target y = r + discount · min_i Q'_i(s', π'(s') + clipped noise).
+        let mut next_action = self.actor_target.forward(&s.batch.next_obs, n, &mut s.actor_cache).to_vec();
+        if td3 {
+            let clip = self.cfg.target_noise_clip;
+            for a in next_action.iter_mut() {
+                let z: f32 = StandardNormal.sample(&mut self.rng);
+                *a = (*a + (self.cfg.target_noise * z).clamp(-clip, clip)).clamp(-1.0, 1.0);
+            }
+        }
+        concat_rows(&s.batch.next_obs, obs_dim, &next_action, act_dim, &mut s.critic_input);
+        s.target.clear();
+        s.target.resize(n, f32::INFINITY);
+        for critic in &self.critic_targets {
+            let q = critic.forward(&s.critic_input, n, &mut s.critic_cache);
+            s.target.iter_mut().zip(q).for_each(|(t, &q)| *t = t.min(q));
+        }
+        for ((t, &r), &d) in s.target.iter_mut().zip(&s.batch.reward).zip(&s.batch.discount) {
+            *t = r + d * *t;
+        }
+
+        // 2. Critics regress on y: loss = mean (Q(s, a) − y)².
+        concat_rows(&s.batch.obs, obs_dim, &s.batch.action, act_dim, &mut s.critic_input);
+        for (i, (critic, opt)) in self.critics.iter_mut().zip(self.critic_opts.iter_mut()).enumerate() {
+            let q = critic.forward(&s.critic_input, n, &mut s.critic_cache);
+            s.out_grad.clear();
+            s.out_grad.extend(q.iter().zip(&s.target).map(|(&q, &y)| 2.0 * (q - y) / n as f32));
+            if i == 0 {
+                stats.critic_loss = q.iter().zip(&s.target).map(|(&q, &y)| (q - y) * (q - y)).sum::<f32>() / n as f32;
+            }
+            s.grad.clear();
+            s.grad.resize(critic.params.len(), 0.0);
+            critic.backward(&mut s.critic_cache, &s.out_grad, Some(&mut s.grad));
+            opt.step(&mut critic.params, &s.grad);
+        }
+
+        // 3. Actor (every `policy_delay` updates for TD3): maximise λ·Q(s, π(s))
+        //    − ‖π(s) − label‖² when bc_alpha > 0, else Q alone.
+        self.updates += 1;
+        let delay = if td3 { self.cfg.policy_delay as u64 } else { 1 };
+        if self.updates.is_multiple_of(delay) {
+            let action = self.actor.forward(&s.batch.obs, n, &mut s.actor_cache).to_vec();
+            concat_rows(&s.batch.obs, obs_dim, &action, act_dim, &mut s.critic_input);
+            let q = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache);
+            let mean_abs_q = q.iter().map(|q| q.abs()).sum::<f32>() / n as f32;
+            stats.mean_q = q.iter().sum::<f32>() / n as f32;
+            let lambda = if self.cfg.bc_alpha > 0.0 { self.cfg.bc_alpha / mean_abs_q.max(1e-6) } else { 1.0 };
+            s.out_grad.clear();
+            s.out_grad.resize(n, -lambda / n as f32);
+            self.critics[0].backward(&mut s.critic_cache, &s.out_grad, None);
+            let input_grad = s.critic_cache.input_grad();
+            s.out_grad.clear();
+            for (row, (a, l)) in
+                input_grad.chunks_exact(obs_dim + act_dim).zip(action.chunks_exact(act_dim).zip(s.batch.label.chunks_exact(act_dim)))
+            {
+                for k in 0..act_dim {
+                    let bc = if self.cfg.bc_alpha > 0.0 { 2.0 * (a[k] - l[k]) / n as f32 } else { 0.0 };
+                    s.out_grad.push(row[obs_dim + k] + bc);
+                }
+            }
+            stats.bc_loss = action.iter().zip(&s.batch.label).map(|(a, l)| (a - l) * (a - l)).sum::<f32>() / n as f32;
+            s.grad.clear();
+            s.grad.resize(self.actor.params.len(), 0.0);
+            self.actor.backward(&mut s.actor_cache, &s.out_grad, Some(&mut s.grad));
+            self.actor_opt.step(&mut self.actor.params, &s.grad);
+
+            // 4. Targets trail the learners.
+            self.actor_target.soft_update(&self.actor, self.cfg.tau);
+            for (t, c) in self.critic_targets.iter_mut().zip(&self.critics) {
+                t.soft_update(c, self.cfg.tau);
+            }
+        }
+        stats
+    }
+
+    /// One supervised step of the actor toward the labels of a minibatch
+    /// (behaviour cloning: loss = mean ‖π(s) − label‖²). Returns the loss.
+    pub fn bc_update(&mut self, replay: &Replay) -> f32 {
+        self.sample(replay);
+        let n = self.cfg.batch_size;
+        let s = &mut self.scratch;
+        let action = self.actor.forward(&s.batch.obs, n, &mut s.actor_cache);
+        s.out_grad.clear();
+        s.out_grad.extend(action.iter().zip(&s.batch.label).map(|(a, l)| 2.0 * (a - l) / n as f32));
+        let loss = action.iter().zip(&s.batch.label).map(|(a, l)| (a - l) * (a - l)).sum::<f32>() / n as f32;
+        s.grad.clear();
+        s.grad.resize(self.actor.params.len(), 0.0);
+        self.actor.backward(&mut s.actor_cache, &s.out_grad, Some(&mut s.grad));
+        self.actor_opt.step(&mut self.actor.params, &s.grad);
+        self.actor_target.params.copy_from_slice(&self.actor.params);
+        loss
+    }
+}

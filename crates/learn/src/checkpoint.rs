@@ -1,0 +1,238 @@
+//! Policies and training state as `safetensors` files.
+//!
+//! A policy file holds the actor's layers as PyTorch `nn.Linear` tensors
+//! (`actor.{l}.weight` of shape out × in, `actor.{l}.bias`), the observation
+//! statistics (`obs_mean`, `obs_std`) and, under the safetensors metadata key
+//! `slither`, a JSON header: format version, sizes, output activation and
+//! whatever the trainer adds (its config, seed). The same JSON is written
+//! beside it as `<name>.json` for people to read; loading needs only the
+//! `.safetensors` file, so a binary can embed one file.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use safetensors::tensor::{Dtype, SafeTensors, TensorView};
+use serde::{Deserialize, Serialize};
+
+use crate::mlp::{Mlp, Output};
+use crate::normalizer::Normalizer;
+
+/// Version of the policy format this build reads and writes.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Why a checkpoint could not be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// File system trouble.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Not a safetensors file, or one cut short.
+    #[error("{0}: not a readable safetensors file ({1}); was it truncated or is it another format?")]
+    Format(String, String),
+    /// A safetensors file, but not a slither policy of this version and shape.
+    #[error("{0}: {1}")]
+    Content(String, String),
+}
+
+/// The JSON header of a policy file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolicyHeader {
+    /// [`FORMAT_VERSION`] of the writer.
+    pub format_version: u32,
+    /// Layer widths, observation first.
+    pub sizes: Vec<usize>,
+    /// Output activation.
+    pub output: Output,
+    /// Whether observations are normalised by `obs_mean` / `obs_std`.
+    pub normalize_obs: bool,
+    /// Free-form provenance (training config, seed, algorithm…).
+    #[serde(default)]
+    pub extra: serde_json::Value,
+}
+
+/// A loaded policy: normalise, then run the actor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Policy {
+    /// The actor.
+    pub actor: Mlp,
+    /// Observation mean and std, applied when `header.normalize_obs`.
+    pub obs_mean: Vec<f32>,
+    /// See `obs_mean`.
+    pub obs_std: Vec<f32>,
+    /// The header it was saved with.
+    pub header: PolicyHeader,
+}
+
+impl Policy {
+    /// A policy from an actor and its observation statistics.
+    pub fn new(actor: &Mlp, normalizer: &Normalizer, extra: serde_json::Value) -> Policy {
+        Policy {
+            obs_mean: normalizer.mean.iter().map(|&m| m as f32).collect(),
+            obs_std: normalizer.std().iter().map(|&s| s as f32).collect(),
+            header: PolicyHeader {
+                format_version: FORMAT_VERSION,
+                sizes: actor.sizes.clone(),
+                output: actor.output,
+                normalize_obs: normalizer.active(),
+                extra,
+            },
+            actor: actor.clone(),
+        }
+    }
+
+    /// Observation length.
+    pub fn obs_dim(&self) -> usize {
+        self.actor.input_dim()
+    }
+
+    /// Action length.
+    pub fn act_dim(&self) -> usize {
+        self.actor.output_dim()
+    }
+
+    /// The action for one raw observation.
+    pub fn act(&self, obs: &[f32]) -> Vec<f32> {
+        let mut x = obs.to_vec();
+        if self.header.normalize_obs {
+            crate::normalizer::apply(&mut x, &self.obs_mean, &self.obs_std);
+        }
+        self.actor.predict(&x)
+    }
+
+    /// Serialises to safetensors bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut tensors: Vec<(String, Vec<usize>, Vec<f32>)> = Vec::new();
+        let mut offset = 0;
+        for (l, w) in self.actor.sizes.windows(2).enumerate() {
+            let (n_in, n_out) = (w[0], w[1]);
+            let weights = &self.actor.params[offset..offset + n_in * n_out];
+            // Ours is in × out; PyTorch's Linear is out × in.
+            let transposed: Vec<f32> = (0..n_out).flat_map(|o| (0..n_in).map(move |i| weights[i * n_out + o])).collect();
+            tensors.push((format!("actor.{l}.weight"), vec![n_out, n_in], transposed));
+            offset += n_in * n_out;
+            tensors.push((format!("actor.{l}.bias"), vec![n_out], self.actor.params[offset..offset + n_out].to_vec()));
+            offset += n_out;
+        }
+        tensors.push(("obs_mean".into(), vec![self.obs_dim()], self.obs_mean.clone()));
+        tensors.push(("obs_std".into(), vec![self.obs_dim()], self.obs_std.clone()));
+        let header = serde_json::to_string(&self.header).expect("header serialises");
+        tensors_to_bytes(&tensors, HashMap::from([("slither".to_string(), header)]))
+    }
+
+    /// Parses safetensors bytes; `name` labels errors.
+    pub fn from_bytes(bytes: &[u8], name: &str) -> Result<Policy, CheckpointError> {
+        let (tensors, meta) = tensors_from_bytes(bytes, name)?;
+        let content = |m: String| CheckpointError::Content(name.to_string(), m);
+        let header_json = meta.get("slither").ok_or_else(|| content("no slither header: not a slither policy file".into()))?;
+        let header: PolicyHeader = serde_json::from_str(header_json).map_err(|e| content(format!("bad slither header: {e}")))?;
+        if header.format_version != FORMAT_VERSION {
+            return Err(content(format!(
+                "policy format version {} but this build reads version {FORMAT_VERSION}; retrain or use a matching slither",
+                header.format_version
+            )));
+        }
+        if header.sizes.len() < 2 || header.sizes.iter().any(|&s| s == 0 || s > 65536) {
+            return Err(content(format!("implausible layer sizes {:?}", header.sizes)));
+        }
+        let get = |key: &str, shape: &[usize]| -> Result<Vec<f32>, CheckpointError> {
+            let (s, v) = tensors.get(key).ok_or_else(|| content(format!("tensor {key} is missing")))?;
+            if s != shape {
+                return Err(content(format!("tensor {key} has shape {s:?}, the header says {shape:?}")));
+            }
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(content(format!("tensor {key} holds non-finite values")));
+            }
+            Ok(v.clone())
+        };
+        let mut params = Vec::with_capacity(Mlp::param_count(&header.sizes));
+        for (l, w) in header.sizes.windows(2).enumerate() {
+            let (n_in, n_out) = (w[0], w[1]);
+            let t = get(&format!("actor.{l}.weight"), &[n_out, n_in])?;
+            params.extend((0..n_in).flat_map(|i| (0..n_out).map(move |o| (i, o))).map(|(i, o)| t[o * n_in + i]));
+            params.extend(get(&format!("actor.{l}.bias"), &[n_out])?);
+        }
+        let obs_dim = header.sizes[0];
+        let obs_mean = get("obs_mean", &[obs_dim])?;
+        let obs_std = get("obs_std", &[obs_dim])?;
+        if obs_std.iter().any(|&s| s <= 0.0) {
+            return Err(content("obs_std holds values ≤ 0".into()));
+        }
+        let actor = Mlp { sizes: header.sizes.clone(), output: header.output, params };
+        Ok(Policy { actor, obs_mean, obs_std, header })
+    }
+
+    /// Writes `path` (atomically) and the readable `path` with `.json`.
+    pub fn save(&self, path: &Path) -> Result<(), CheckpointError> {
+        write_atomic(path, &self.to_bytes())?;
+        let json = serde_json::to_vec_pretty(&self.header).expect("header serialises");
+        write_atomic(&path.with_extension("json"), &json)
+    }
+
+    /// Reads a policy file.
+    pub fn load(path: &Path) -> Result<Policy, CheckpointError> {
+        let name = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io { path: name.clone(), source })?;
+        Policy::from_bytes(&bytes, &name)
+    }
+
+    /// Checks the policy fits an env with these sizes.
+    pub fn check_shape(&self, obs_dim: usize, act_dim: usize) -> Result<(), String> {
+        if self.obs_dim() != obs_dim || self.act_dim() != act_dim {
+            return Err(format!(
+                "the policy maps {} observations to {} actions, this task needs {obs_dim} → {act_dim}",
+                self.obs_dim(),
+                self.act_dim()
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Named f32 tensors: (name, shape, values).
+pub type Tensors = Vec<(String, Vec<usize>, Vec<f32>)>;
+
+/// Serialises f32 tensors with string metadata.
+pub fn tensors_to_bytes(tensors: &[(String, Vec<usize>, Vec<f32>)], meta: HashMap<String, String>) -> Vec<u8> {
+    let raw: Vec<(String, Vec<usize>, Vec<u8>)> =
+        tensors.iter().map(|(n, s, v)| (n.clone(), s.clone(), v.iter().flat_map(|x| x.to_le_bytes()).collect())).collect();
+    let views: Vec<(String, TensorView)> = raw
+        .iter()
+        .map(|(n, s, b)| (n.clone(), TensorView::new(Dtype::F32, s.clone(), b).expect("shape matches data by construction")))
+        .collect();
+    safetensors::serialize(views, Some(meta)).expect("f32 tensors serialise")
+}
+
+/// Parses f32 tensors and metadata; any other dtype is an error.
+#[allow(clippy::type_complexity)]
+pub fn tensors_from_bytes(
+    bytes: &[u8],
+    name: &str,
+) -> Result<(HashMap<String, (Vec<usize>, Vec<f32>)>, HashMap<String, String>), CheckpointError> {
+    let st = SafeTensors::deserialize(bytes).map_err(|e| CheckpointError::Format(name.to_string(), e.to_string()))?;
+    let (_, metadata) = SafeTensors::read_metadata(bytes).map_err(|e| CheckpointError::Format(name.to_string(), e.to_string()))?;
+    let meta = metadata.metadata().clone().unwrap_or_default();
+    let mut out = HashMap::new();
+    for (tname, view) in st.tensors() {
+        if view.dtype() != Dtype::F32 {
+            return Err(CheckpointError::Content(name.to_string(), format!("tensor {tname} is {:?}, expected F32", view.dtype())));
+        }
+        let values = view.data().chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
+        out.insert(tname, (view.shape().to_vec(), values));
+    }
+    Ok((out, meta))
+}
+
+/// Writes to a temporary sibling, then renames, so a reader (or a kill)
+/// never sees half a file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CheckpointError> {
+    let io = |source| CheckpointError::Io { path: path.display().to_string(), source };
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".tmp-{}-{name}", std::process::id()));
+    std::fs::write(&tmp, bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}

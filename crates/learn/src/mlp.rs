@@ -1,0 +1,196 @@
+//! A small f32 multi-layer perceptron with hand-written backprop.
+//!
+//! Parameters live in one flat vector (layer by layer: weights, then biases)
+//! so the optimiser, target-network updates and checkpoints all work on one
+//! slice. Weights are stored `in × out` row-major, so a batch forward pass is
+//! one `sgemm` per layer: `Y = X · W + b` with `X` of shape `batch × in`.
+
+use rand::RngExt;
+use rand::rngs::StdRng;
+use serde::{Deserialize, Serialize};
+
+/// The activation of the output layer (hidden layers are ReLU).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Output {
+    /// No squashing (critics).
+    Linear,
+    /// tanh, so outputs lie in (-1, 1) (actors).
+    Tanh,
+}
+
+/// An MLP: `sizes[0]` inputs, ReLU hidden layers, `sizes.last()` outputs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mlp {
+    /// Layer widths, input first.
+    pub sizes: Vec<usize>,
+    /// Output activation.
+    pub output: Output,
+    /// All parameters, layer by layer: `W` (in × out, row-major) then `b` (out).
+    pub params: Vec<f32>,
+}
+
+/// Per-layer activations of the last batch forward pass, kept for backprop.
+/// Reused between calls so training allocates nothing per update.
+#[derive(Clone, Debug, Default)]
+pub struct Cache {
+    /// `acts[0]` is the input; `acts[l]` the output of layer `l`.
+    acts: Vec<Vec<f32>>,
+    /// Scratch gradients w.r.t. each layer's output.
+    grad: Vec<Vec<f32>>,
+    batch: usize,
+}
+
+impl Cache {
+    /// The network's output from the last forward pass (`batch × out`).
+    pub fn output(&self) -> &[f32] {
+        self.acts.last().map(|v| v.as_slice()).unwrap_or(&[])
+    }
+
+    /// The gradient w.r.t. the input from the last backward pass (`batch × in`).
+    pub fn input_grad(&self) -> &[f32] {
+        self.grad.first().map(|v| v.as_slice()).unwrap_or(&[])
+    }
+}
+
+/// `C = A · B` for row-major `A` (m × k) and `B` (k × n), with arbitrary
+/// strides so transposes cost nothing; `beta` = 1 accumulates into `C`.
+#[allow(clippy::too_many_arguments)]
+fn gemm(m: usize, k: usize, n: usize, a: &[f32], rsa: isize, csa: isize, b: &[f32], rsb: isize, csb: isize, c: &mut [f32], beta: f32) {
+    debug_assert!(c.len() >= m * n);
+    // SAFETY: the strides describe matrices that lie inside the given slices
+    // (checked by the callers' shapes and the debug assertion above).
+    unsafe {
+        matrixmultiply::sgemm(m, k, n, 1.0, a.as_ptr(), rsa, csa, b.as_ptr(), rsb, csb, beta, c.as_mut_ptr(), n as isize, 1);
+    }
+}
+
+impl Mlp {
+    /// A network with PyTorch's default initialisation (uniform ±1/√fan_in),
+    /// except the last layer's weights, drawn in ±`last_layer_scale` as in the
+    /// DDPG paper so initial outputs are near zero.
+    pub fn new(sizes: &[usize], output: Output, last_layer_scale: f32, rng: &mut StdRng) -> Mlp {
+        assert!(sizes.len() >= 2 && sizes.iter().all(|&s| s > 0), "an MLP needs at least input and output sizes, all > 0");
+        let mut params = Vec::with_capacity(Self::param_count(sizes));
+        for l in 0..sizes.len() - 1 {
+            let (fan_in, fan_out) = (sizes[l], sizes[l + 1]);
+            let bound = 1.0 / (fan_in as f32).sqrt();
+            let w_bound = if l + 2 == sizes.len() { last_layer_scale.min(bound) } else { bound };
+            params.extend((0..fan_in * fan_out).map(|_| rng.random_range(-w_bound..=w_bound)));
+            params.extend((0..fan_out).map(|_| rng.random_range(-bound..=bound)));
+        }
+        Mlp { sizes: sizes.to_vec(), output, params }
+    }
+
+    /// Number of parameters of a network with these layer widths.
+    pub fn param_count(sizes: &[usize]) -> usize {
+        sizes.windows(2).map(|w| w[0] * w[1] + w[1]).sum()
+    }
+
+    /// Inputs.
+    pub fn input_dim(&self) -> usize {
+        self.sizes[0]
+    }
+
+    /// Outputs.
+    pub fn output_dim(&self) -> usize {
+        *self.sizes.last().unwrap_or(&0)
+    }
+
+    /// (offset of W, offset of b) of layer `l` in `params`.
+    fn offsets(&self, l: usize) -> (usize, usize) {
+        let w = Self::param_count(&self.sizes[..=l]);
+        (w, w + self.sizes[l] * self.sizes[l + 1])
+    }
+
+    /// Forward pass over `batch` rows of `input`, keeping activations in `cache`.
+    pub fn forward<'c>(&self, input: &[f32], batch: usize, cache: &'c mut Cache) -> &'c [f32] {
+        assert_eq!(input.len(), batch * self.input_dim(), "input must be batch × {} values", self.input_dim());
+        let layers = self.sizes.len() - 1;
+        cache.acts.resize_with(layers + 1, Vec::new);
+        cache.batch = batch;
+        cache.acts[0].clear();
+        cache.acts[0].extend_from_slice(input);
+        for l in 0..layers {
+            let (n_in, n_out) = (self.sizes[l], self.sizes[l + 1]);
+            let (wo, bo) = self.offsets(l);
+            let (w, b) = (&self.params[wo..bo], &self.params[bo..bo + n_out]);
+            let (before, after) = cache.acts.split_at_mut(l + 1);
+            let (x, y) = (&before[l], &mut after[0]);
+            y.clear();
+            for _ in 0..batch {
+                y.extend_from_slice(b);
+            }
+            gemm(batch, n_in, n_out, x, n_in as isize, 1, w, n_out as isize, 1, y, 1.0);
+            if l + 1 < layers {
+                y.iter_mut().for_each(|v| *v = v.max(0.0));
+            } else if self.output == Output::Tanh {
+                y.iter_mut().for_each(|v| *v = v.tanh());
+            }
+        }
+        cache.output()
+    }
+
+    /// Backward pass for the batch last run through `forward` with this
+    /// `cache`: given dLoss/dOutput, accumulates dLoss/dParams into
+    /// `param_grad` (when given) and leaves dLoss/dInput in the cache
+    /// ([`Cache::input_grad`]).
+    pub fn backward(&self, cache: &mut Cache, output_grad: &[f32], mut param_grad: Option<&mut [f32]>) {
+        let layers = self.sizes.len() - 1;
+        let batch = cache.batch;
+        assert_eq!(output_grad.len(), batch * self.output_dim(), "output gradient must be batch × {}", self.output_dim());
+        if let Some(g) = param_grad.as_deref() {
+            assert_eq!(g.len(), self.params.len(), "parameter gradient has the wrong length");
+        }
+        cache.grad.resize_with(layers + 1, Vec::new);
+        let mut upstream = std::mem::take(&mut cache.grad[layers]);
+        upstream.clear();
+        upstream.extend_from_slice(output_grad);
+        for l in (0..layers).rev() {
+            let (n_in, n_out) = (self.sizes[l], self.sizes[l + 1]);
+            let y = &cache.acts[l + 1];
+            // Through the activation: tanh' = 1 − y², relu' = [y > 0].
+            if l + 1 == layers {
+                if self.output == Output::Tanh {
+                    upstream.iter_mut().zip(y).for_each(|(g, &y)| *g *= 1.0 - y * y);
+                }
+            } else {
+                upstream.iter_mut().zip(y).for_each(|(g, &y)| {
+                    if y <= 0.0 {
+                        *g = 0.0
+                    }
+                });
+            }
+            let (wo, bo) = self.offsets(l);
+            let x = &cache.acts[l];
+            if let Some(g) = param_grad.as_deref_mut() {
+                // dW += Xᵀ · dY ; db += column sums of dY.
+                gemm(n_in, batch, n_out, x, 1, n_in as isize, &upstream, n_out as isize, 1, &mut g[wo..bo], 1.0);
+                let db = &mut g[bo..bo + n_out];
+                for row in upstream.chunks_exact(n_out) {
+                    db.iter_mut().zip(row).for_each(|(d, &r)| *d += r);
+                }
+            }
+            // dX = dY · Wᵀ.
+            let mut down = std::mem::take(&mut cache.grad[l]);
+            down.clear();
+            down.resize(batch * n_in, 0.0);
+            gemm(batch, n_out, n_in, &upstream, n_out as isize, 1, &self.params[wo..bo], 1, n_out as isize, &mut down, 0.0);
+            cache.grad[l + 1] = upstream;
+            upstream = down;
+        }
+        cache.grad[0] = upstream;
+    }
+
+    /// One input row through the network (allocates; for acting, not training).
+    pub fn predict(&self, input: &[f32]) -> Vec<f32> {
+        let mut cache = Cache::default();
+        self.forward(input, 1, &mut cache).to_vec()
+    }
+
+    /// Polyak averaging toward `source`: θ ← (1 − τ)·θ + τ·θ_source.
+    pub fn soft_update(&mut self, source: &Mlp, tau: f32) {
+        assert_eq!(self.sizes, source.sizes, "networks differ in shape");
+        self.params.iter_mut().zip(&source.params).for_each(|(t, &s)| *t += tau * (s - *t));
+    }
+}

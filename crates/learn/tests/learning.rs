@@ -1,0 +1,308 @@
+//! The learning layer's contracts: gradients, optimiser, replay, the
+//! algorithms on a small control task, checkpoints.
+
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use slither_learn::checkpoint::{CheckpointError, Policy};
+use slither_learn::mlp::Cache;
+use slither_learn::{
+    Agent, AgentConfig, Algo, Dagger, Env, LoopConfig, Mlp, NStep, NoiseKind, OffPolicy, Output, Replay, Step, Teacher, Transition,
+};
+
+/// Central finite differences of `loss(params)` against the analytic gradient.
+fn check_gradients(net: &Mlp, input: &[f32], batch: usize, upstream: &[f32]) {
+    let loss = |n: &Mlp| -> f64 {
+        let mut c = Cache::default();
+        n.forward(input, batch, &mut c).iter().zip(upstream).map(|(&y, &g)| y as f64 * g as f64).sum()
+    };
+    let mut cache = Cache::default();
+    net.forward(input, batch, &mut cache);
+    let mut grad = vec![0.0f32; net.params.len()];
+    net.backward(&mut cache, upstream, Some(&mut grad));
+    // Small enough that no perturbation crosses a ReLU kink for these seeds.
+    let h = 2e-4f32;
+    let mut worst: f64 = 0.0;
+    for k in 0..net.params.len() {
+        let (mut plus, mut minus) = (net.clone(), net.clone());
+        plus.params[k] += h;
+        minus.params[k] -= h;
+        let fd = (loss(&plus) - loss(&minus)) / (2.0 * h as f64);
+        let err = (fd - grad[k] as f64).abs() / (1e-2 + fd.abs().max((grad[k] as f64).abs()));
+        worst = worst.max(err);
+    }
+    assert!(worst < 2e-2, "parameter gradient off by {worst:.3e} (relative)");
+    // Input gradient (what the actor update takes from the critic).
+    let input_grad = cache.input_grad().to_vec();
+    for k in 0..input.len() {
+        let (mut plus, mut minus) = (input.to_vec(), input.to_vec());
+        plus[k] += h;
+        minus[k] -= h;
+        let f = |x: &[f32]| -> f64 {
+            let mut c = Cache::default();
+            net.forward(x, batch, &mut c).iter().zip(upstream).map(|(&y, &g)| y as f64 * g as f64).sum()
+        };
+        let fd = (f(&plus) - f(&minus)) / (2.0 * h as f64);
+        let err = (fd - input_grad[k] as f64).abs() / (1e-2 + fd.abs().max((input_grad[k] as f64).abs()));
+        assert!(err < 2e-2, "input gradient {k}: finite difference {fd}, backprop {}", input_grad[k]);
+    }
+}
+
+#[test]
+fn actor_and_critic_gradients_match_finite_differences() {
+    let mut rng = StdRng::seed_from_u64(3);
+    let batch = 5;
+    // Actor-shaped (tanh output) and critic-shaped (linear, one output) nets.
+    for (sizes, output) in [(vec![6, 16, 12, 3], Output::Tanh), (vec![9, 16, 16, 1], Output::Linear)] {
+        let net = Mlp::new(&sizes, output, 0.5, &mut rng);
+        let input: Vec<f32> = (0..batch * sizes[0]).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let upstream: Vec<f32> = (0..batch * sizes[sizes.len() - 1]).map(|_| rng.random_range(-1.0..1.0)).collect();
+        check_gradients(&net, &input, batch, &upstream);
+    }
+}
+
+#[test]
+fn adam_minimises_a_quadratic() {
+    // f(x) = Σ c_k (x_k − t_k)², minimum at t.
+    let target = [3.0f32, -1.5, 0.25, 10.0];
+    let scale = [1.0f32, 10.0, 0.1, 2.0];
+    let mut x = vec![0.0f32; 4];
+    let mut opt = slither_learn::adam::Adam::new(4, 0.05);
+    for _ in 0..4000 {
+        let g: Vec<f32> = x.iter().zip(target.iter().zip(&scale)).map(|(x, (t, c))| 2.0 * c * (x - t)).collect();
+        opt.step(&mut x, &g);
+    }
+    for (x, t) in x.iter().zip(&target) {
+        assert!((x - t).abs() < 1e-2, "Adam ended at {x}, minimum at {t}");
+    }
+}
+
+#[test]
+fn replay_samples_uniformly_and_overwrites_the_oldest() {
+    let mut replay = Replay::new(1, 1, 50);
+    for k in 0..80 {
+        let v = [k as f32];
+        replay.push(&Transition { obs: &v, action: &v, label: &v, reward: k as f32, next_obs: &v, discount: 1.0 });
+    }
+    assert_eq!(replay.len(), 50);
+    let mut counts = [0usize; 80];
+    let mut rng = StdRng::seed_from_u64(1);
+    let mut batch = Default::default();
+    let draws = 200_000;
+    for _ in 0..draws / 100 {
+        replay.sample(100, &mut rng, &mut batch);
+        for r in &batch.reward {
+            counts[*r as usize] += 1;
+        }
+    }
+    assert!(counts[..30].iter().all(|&c| c == 0), "overwritten transitions were sampled");
+    // Each of the 50 stored rows expects 4000 draws; a χ² over 49 dof stays far below 100.
+    let expected = draws as f64 / 50.0;
+    let chi2: f64 = counts[30..].iter().map(|&c| (c as f64 - expected).powi(2) / expected).sum();
+    assert!(chi2 < 100.0, "χ² = {chi2:.1} for 49 degrees of freedom: not uniform");
+}
+
+#[test]
+fn n_step_returns_discount_and_stop_at_episode_ends() {
+    let mut replay = Replay::new(1, 1, 100);
+    let mut n = NStep::new(3, 0.5);
+    let z = [0.0f32];
+    // Rewards 1, 2, 4, 8 then a truncation; then 1, 1 and a terminal.
+    let steps = [(1.0, false, false), (2.0, false, false), (4.0, false, false), (8.0, false, true)];
+    for (k, &(r, term, trunc)) in steps.iter().enumerate() {
+        n.push(&mut replay, &[k as f32], &z, &z, r, &[k as f32 + 1.0], term, trunc);
+    }
+    n.push(&mut replay, &[10.0], &z, &z, 1.0, &[11.0], false, false);
+    n.push(&mut replay, &[11.0], &z, &z, 1.0, &[12.0], true, false);
+    let rows: Vec<(f32, f32, f32, f32)> =
+        (0..replay.len()).map(|k| replay.get(k)).map(|t| (t.obs[0], t.reward, t.next_obs[0], t.discount)).collect();
+    assert_eq!(
+        rows,
+        vec![
+            (0.0, 1.0 + 1.0 + 1.0, 3.0, 0.125), // 1 + 0.5·2 + 0.25·4, bootstraps from obs 3
+            (1.0, 2.0 + 2.0 + 2.0, 4.0, 0.125), // 2 + 0.5·4 + 0.25·8, truncation still bootstraps
+            (2.0, 4.0 + 4.0, 4.0, 0.25),        // cut at the episode end
+            (3.0, 8.0, 4.0, 0.5),
+            (10.0, 1.5, 12.0, 0.0), // terminal: no bootstrap
+            (11.0, 1.0, 12.0, 0.0),
+        ]
+    );
+}
+
+/// A point mass on a plane that must reach a random goal: the action is a
+/// velocity command, the observation the goal's offset. Success: within 0.1.
+struct PointMass {
+    pos: [f32; 2],
+    goal: [f32; 2],
+    t: u32,
+    rng: StdRng,
+}
+
+impl PointMass {
+    fn new() -> PointMass {
+        PointMass { pos: [0.0; 2], goal: [0.5; 2], t: 0, rng: StdRng::seed_from_u64(0) }
+    }
+    fn offset(&self) -> Vec<f32> {
+        vec![self.goal[0] - self.pos[0], self.goal[1] - self.pos[1]]
+    }
+    fn dist(&self) -> f32 {
+        let o = self.offset();
+        (o[0] * o[0] + o[1] * o[1]).sqrt()
+    }
+}
+
+impl Env for PointMass {
+    fn obs_dim(&self) -> usize {
+        2
+    }
+    fn act_dim(&self) -> usize {
+        2
+    }
+    fn reset(&mut self, seed: u64) -> Vec<f32> {
+        self.rng = StdRng::seed_from_u64(seed);
+        self.pos = [0.0; 2];
+        self.goal = [self.rng.random_range(-1.0..1.0), self.rng.random_range(-1.0..1.0)];
+        self.t = 0;
+        self.offset()
+    }
+    fn step(&mut self, action: &[f32]) -> Step {
+        let before = self.dist();
+        for k in 0..2 {
+            self.pos[k] += 0.1 * action[k].clamp(-1.0, 1.0);
+        }
+        self.t += 1;
+        let reached = self.dist() < 0.1;
+        Step {
+            obs: self.offset(),
+            reward: 10.0 * (before - self.dist()),
+            terminated: reached,
+            truncated: self.t >= 30,
+            successes: reached as u32,
+        }
+    }
+}
+
+/// Goes straight at the goal.
+struct Straight;
+impl Teacher<PointMass> for Straight {
+    fn label(&self, env: &PointMass, _student: &[f32]) -> Vec<f32> {
+        env.offset().iter().map(|v| (v * 10.0).clamp(-1.0, 1.0)).collect()
+    }
+}
+
+fn success_rate(mut act: impl FnMut(&[f32]) -> Vec<f32>) -> f64 {
+    let mut env = PointMass::new();
+    let mut ok = 0;
+    for k in 0..100 {
+        let mut obs = env.reset(10_000 + k);
+        for _ in 0..30 {
+            let s = env.step(&act(&obs));
+            obs = s.obs;
+            if s.terminated {
+                ok += 1;
+                break;
+            }
+        }
+    }
+    ok as f64 / 100.0
+}
+
+fn train_rl(algo: Algo, seed: u64) -> f64 {
+    let cfg = AgentConfig { algo, actor_hidden: vec![64, 64], critic_hidden: vec![64, 64], gamma: 0.9, ..AgentConfig::default() };
+    let mut agent = Agent::new(2, 2, cfg.clone(), seed);
+    let noise = if algo == Algo::Ddpg { NoiseKind::Ou { sigma: 0.3, theta: 0.15 } } else { NoiseKind::Gaussian { sigma: 0.3 } };
+    let lc = LoopConfig { n_envs: 2, warmup_steps: 500, noise, buffer_size: 20_000, ..LoopConfig::default() };
+    let envs = vec![PointMass::new(), PointMass::new()];
+    let mut lp = OffPolicy::new(envs, lc, cfg.gamma, seed, None);
+    while lp.env_steps < 6000 {
+        lp.iterate(&mut agent);
+    }
+    success_rate(|o| agent.act(o))
+}
+
+#[test]
+fn ddpg_solves_point_mass_reaching_in_6000_steps() {
+    let rate = train_rl(Algo::Ddpg, 1);
+    assert!(rate >= 0.9, "DDPG reached {rate} of the goals (random actions reach ≈ 0.1)");
+}
+
+#[test]
+fn td3_solves_point_mass_reaching_in_6000_steps() {
+    let rate = train_rl(Algo::Td3, 1);
+    assert!(rate >= 0.9, "TD3 reached {rate} of the goals");
+}
+
+#[test]
+fn random_actions_do_not_solve_point_mass_reaching() {
+    let mut rng = StdRng::seed_from_u64(9);
+    let rate = success_rate(|_| vec![rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)]);
+    assert!(rate < 0.5, "the task is too easy to test anything: random reaches {rate}");
+}
+
+#[test]
+fn dagger_imitates_the_teacher_from_a_few_hundred_labels() {
+    let cfg = AgentConfig { actor_hidden: vec![64, 64], critic_hidden: vec![8], ..AgentConfig::default() };
+    let mut agent = Agent::new(2, 2, cfg.clone(), 4);
+    let lc = LoopConfig { n_envs: 2, teacher_steps: 100, updates_per_step: 4.0, ..LoopConfig::default() };
+    let mut d = Dagger::new(vec![PointMass::new(), PointMass::new()], lc, cfg.gamma, 4);
+    while d.labels < 600 {
+        d.iterate(&mut agent, &Straight);
+    }
+    let rate = success_rate(|o| agent.act(o));
+    assert!(
+        rate >= 0.9,
+        "DAgger student reached {rate} of the goals (teacher: {})",
+        success_rate(|o| Straight.label(&PointMass { pos: [0.0; 2], goal: [o[0], o[1]], t: 0, rng: StdRng::seed_from_u64(0) }, &[]))
+    );
+}
+
+#[test]
+fn training_is_deterministic_for_a_seed() {
+    let run = || {
+        let cfg = AgentConfig { actor_hidden: vec![16], critic_hidden: vec![16], batch_size: 32, ..AgentConfig::default() };
+        let mut agent = Agent::new(2, 2, cfg.clone(), 7);
+        let lc = LoopConfig { n_envs: 3, warmup_steps: 60, ..LoopConfig::default() };
+        let mut lp = OffPolicy::new(vec![PointMass::new(), PointMass::new(), PointMass::new()], lc, cfg.gamma, 7, None);
+        for _ in 0..100 {
+            lp.iterate(&mut agent);
+        }
+        agent.actor.params.clone()
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn policy_checkpoint_round_trip_restores_identical_actions() {
+    let mut rng = StdRng::seed_from_u64(2);
+    let actor = Mlp::new(&[5, 32, 16, 3], Output::Tanh, 0.3, &mut rng);
+    let mut norm = slither_learn::Normalizer::new(5, true);
+    for _ in 0..100 {
+        let x: Vec<f32> = (0..5).map(|_| rng.random_range(-3.0..3.0)).collect();
+        norm.observe(&x);
+    }
+    let policy = Policy::new(&actor, &norm, serde_json::json!({"seed": 2}));
+    let dir = std::env::temp_dir().join(format!("slither-ckpt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("p.safetensors");
+    policy.save(&path).unwrap();
+    let back = Policy::load(&path).unwrap();
+    for _ in 0..20 {
+        let x: Vec<f32> = (0..5).map(|_| rng.random_range(-3.0..3.0)).collect();
+        assert_eq!(policy.act(&x), back.act(&x));
+        let mut n = x.clone();
+        norm.normalize(&mut n);
+        assert_eq!(actor.predict(&n), back.act(&x), "the file holds the normaliser the agent used");
+    }
+    assert!(dir.join("p.json").exists(), "readable sidecar");
+
+    // Truncated, foreign and mismatched files are refused with a reason.
+    let bytes = std::fs::read(&path).unwrap();
+    let err = Policy::from_bytes(&bytes[..bytes.len() / 2], "cut").unwrap_err();
+    assert!(matches!(err, CheckpointError::Format(..)), "{err}");
+    let err = Policy::from_bytes(b"GIF89a not a policy", "foreign").unwrap_err();
+    assert!(err.to_string().contains("not a readable safetensors file"), "{err}");
+    let other = slither_learn::checkpoint::tensors_to_bytes(&[("x".into(), vec![2], vec![1.0, 2.0])], Default::default());
+    let err = Policy::from_bytes(&other, "other").unwrap_err();
+    assert!(err.to_string().contains("not a slither policy"), "{err}");
+    assert!(back.check_shape(21, 7).unwrap_err().contains("5 observations to 3 actions"));
+    std::fs::remove_dir_all(&dir).ok();
+}

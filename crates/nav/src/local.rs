@@ -1,0 +1,425 @@
+//! The local-navigation task of SPEC §4: every 2 s the agent sets the 7 CPG
+//! parameters from 21 ego-centric observations to reach a goal on open
+//! ground; a look-ahead teacher for imitation; the local evaluation.
+
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use slither_gait::{ACTION_DIM, CpgParams, GaitConfig};
+use slither_learn::{Env, Step, Teacher};
+use slither_sim::{SimConfig, Vec3};
+
+use crate::robot::{FrameKind, Robot, axis_angle, yaw_rotation};
+
+/// Length of the observation.
+pub const OBS_DIM: usize = 21;
+
+/// Weights of the reward terms (SPEC §4):
+/// r = proximity/(0.1 + d) + progress·(d_prev − d) − smoothness·‖a − a_prev‖ (+ reach_bonus).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RewardWeights {
+    /// w1: closeness. Kept small: with re-spawning goals a large w1 makes
+    /// reaching a goal lower the reward (the next one is farther).
+    pub proximity: f64,
+    /// w2: per metre of progress toward the goal.
+    pub progress: f64,
+    /// w3: per unit of action change (‖·‖₂ in [-1, 1]⁷ units).
+    pub smoothness: f64,
+    /// Paid once per goal reached.
+    pub reach_bonus: f64,
+}
+
+impl RewardWeights {
+    /// The reward of one decision that moved the frame origin from
+    /// `d_prev` to `d` metres from the goal while changing the action from
+    /// `a_prev` to `a`.
+    pub fn reward(&self, d_prev: f64, d: f64, a: &[f32], a_prev: &[f32], reached: bool) -> f64 {
+        let change = a.iter().zip(a_prev).map(|(x, y)| ((x - y) as f64).powi(2)).sum::<f64>().sqrt();
+        let bonus = if reached { self.reach_bonus } else { 0.0 };
+        self.proximity / (0.1 + d) + self.progress * (d_prev - d) - self.smoothness * change + bonus
+    }
+}
+
+impl Default for RewardWeights {
+    fn default() -> Self {
+        RewardWeights { proximity: 0.1, progress: 10.0, smoothness: 0.02, reach_bonus: 10.0 }
+    }
+}
+
+/// The local-navigation task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LocalNavConfig {
+    /// Physics.
+    pub sim: SimConfig,
+    /// Gait layer.
+    pub gait: GaitConfig,
+    /// Observation frame.
+    pub frame: FrameKind,
+    /// How long an action is held, s.
+    pub decision_s: f64,
+    /// Decisions per training episode (80 × 2 s = 160 s); the end is a truncation.
+    pub episode_decisions: u32,
+    /// Side of the square, centred on the robot, goals spawn in, m.
+    pub goal_square_m: f64,
+    /// A goal within this distance of the frame origin is reached, m.
+    pub reach_m: f64,
+    /// Reward weights.
+    pub reward: RewardWeights,
+    /// Time lying still before an episode, s.
+    pub settle_s: f64,
+    /// Displacements are multiplied by this in the observation, 1/m.
+    pub displacement_scale: f64,
+}
+
+impl Default for LocalNavConfig {
+    fn default() -> Self {
+        LocalNavConfig {
+            sim: SimConfig::default(),
+            gait: GaitConfig::default(),
+            frame: FrameKind::Robot,
+            decision_s: 2.0,
+            episode_decisions: 80,
+            goal_square_m: 8.0,
+            reach_m: 0.4,
+            reward: RewardWeights::default(),
+            settle_s: 0.5,
+            displacement_scale: 0.25,
+        }
+    }
+}
+
+impl LocalNavConfig {
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        self.sim.validate().map_err(|e| e.to_string())?;
+        self.gait.validate().map_err(|e| e.to_string())?;
+        let positive = [
+            ("decision_s", self.decision_s),
+            ("goal_square_m", self.goal_square_m),
+            ("reach_m", self.reach_m),
+            ("displacement_scale", self.displacement_scale),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("env.{name} must be a finite number > 0, got {v}"));
+            }
+        }
+        let r = &self.reward;
+        for (name, v) in [
+            ("settle_s", self.settle_s),
+            ("reward.proximity", r.proximity),
+            ("reward.progress", r.progress),
+            ("reward.smoothness", r.smoothness),
+            ("reward.reach_bonus", r.reach_bonus),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("env.{name} must be a finite number ≥ 0, got {v}"));
+            }
+        }
+        if self.episode_decisions == 0 {
+            return Err("env.episode_decisions must be ≥ 1".into());
+        }
+        Ok(())
+    }
+}
+
+/// A goal and the heading of the waypoint frame's x axis there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Goal {
+    /// Position, m.
+    pub x: f64,
+    /// Position, m.
+    pub y: f64,
+    /// Direction of the path segment ending at the goal, rad.
+    pub heading_rad: f64,
+}
+
+/// The SPEC §4 environment. Goals re-spawn when reached (training); in
+/// [`LocalNavEnv::evaluate`] each episode has one fixed goal.
+#[derive(Clone, Debug)]
+pub struct LocalNavEnv {
+    cfg: LocalNavConfig,
+    /// The robot.
+    pub robot: Robot,
+    /// Settled robot every episode starts from.
+    start: Robot,
+    /// Current goal.
+    pub goal: Goal,
+    prev_action: [f32; ACTION_DIM],
+    prev_distance: f64,
+    decisions: u32,
+    /// Whether reached goals re-spawn.
+    pub respawn: bool,
+    episode_seed: u64,
+    spawns: u64,
+    /// Simulator divergences caught (each ends its episode).
+    pub divergences: u64,
+}
+
+impl LocalNavEnv {
+    /// An env; panics never, fails on a bad config.
+    pub fn new(cfg: LocalNavConfig) -> anyhow::Result<LocalNavEnv> {
+        cfg.validate().map_err(anyhow::Error::msg)?;
+        let mut start = Robot::new(&cfg.sim, &cfg.gait, vec![])?;
+        start.settle(cfg.settle_s)?;
+        let mut env = LocalNavEnv {
+            robot: start.clone(),
+            start,
+            goal: Goal { x: 1.0, y: 0.0, heading_rad: 0.0 },
+            prev_action: [0.0; ACTION_DIM],
+            prev_distance: 1.0,
+            decisions: 0,
+            respawn: true,
+            episode_seed: 0,
+            spawns: 0,
+            divergences: 0,
+            cfg,
+        };
+        env.prev_distance = env.distance();
+        Ok(env)
+    }
+
+    /// The config.
+    pub fn config(&self) -> &LocalNavConfig {
+        &self.cfg
+    }
+
+    /// Distance from the frame origin to the goal in the ground plane, m.
+    pub fn distance(&self) -> f64 {
+        let o = self.robot.frame(self.cfg.frame).origin;
+        ((self.goal.x - o.x).powi(2) + (self.goal.y - o.y).powi(2)).sqrt()
+    }
+
+    /// Sets the goal; the waypoint frame points from the robot toward it
+    /// unless `heading_rad` is given.
+    pub fn set_goal(&mut self, x: f64, y: f64, heading_rad: Option<f64>) {
+        let o = self.robot.frame(self.cfg.frame).origin;
+        let heading_rad = heading_rad.unwrap_or_else(|| (y - o.y).atan2(x - o.x));
+        self.goal = Goal { x, y, heading_rad };
+        self.prev_distance = self.distance();
+    }
+
+    /// A new goal uniform in the square around the robot (not already reached).
+    fn spawn_goal(&mut self) {
+        let mut rng = StdRng::seed_from_u64(self.episode_seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(self.spawns));
+        self.spawns += 1;
+        let o = self.robot.frame(self.cfg.frame).origin;
+        let half = 0.5 * self.cfg.goal_square_m;
+        loop {
+            let (x, y) = (o.x + rng.random_range(-half..half), o.y + rng.random_range(-half..half));
+            if ((x - o.x).powi(2) + (y - o.y).powi(2)).sqrt() > self.cfg.reach_m {
+                self.set_goal(x, y, None);
+                return;
+            }
+        }
+    }
+
+    /// The observation (SPEC §4), each block scaled to order 1.
+    pub fn observe(&self) -> Vec<f32> {
+        let frame = self.robot.frame(self.cfg.frame);
+        let mut obs = Vec::with_capacity(OBS_DIM);
+        obs.extend(self.robot.sim.state.joint_pos.iter().map(|&q| q as f32));
+        obs.extend(self.robot.imu_mean().iter().map(|&f| (f / 9.81) as f32));
+        let to_goal = Vec3::new(self.goal.x - frame.origin.x, self.goal.y - frame.origin.y, 0.0);
+        let local = frame.rot.transpose() * to_goal;
+        obs.extend(local.iter().map(|&d| (d * self.cfg.displacement_scale) as f32));
+        let (axis, angle) = axis_angle(&(frame.rot.transpose() * yaw_rotation(self.goal.heading_rad)));
+        obs.extend(axis.iter().map(|&a| a as f32));
+        obs.push((angle / std::f64::consts::PI) as f32);
+        obs
+    }
+
+    /// Holds `action` for one decision, stopping early if the goal is
+    /// reached. Returns (reached, diverged).
+    fn advance(&mut self, action: &[f32]) -> (bool, bool) {
+        let a: Vec<f64> = action.iter().map(|&v| v as f64).collect();
+        let (goal, reach, kind) = (self.goal, self.cfg.reach_m, self.cfg.frame);
+        let close = move |sim: &slither_sim::Sim| {
+            let o = if kind == FrameKind::Head { sim.state.head_pos } else { sim.com() };
+            (goal.x - o.x).powi(2) + (goal.y - o.y).powi(2) < reach * reach
+        };
+        match self.robot.hold(CpgParams::from_action(&a), self.cfg.decision_s, close) {
+            Ok(reached) => (reached, false),
+            Err(_) => (false, true),
+        }
+    }
+
+    /// Where the robot would be after holding `action` for one decision, as
+    /// distance to the goal (0 if it gets there); the env is not changed.
+    pub fn lookahead(&self, action: &[f32]) -> f64 {
+        let mut probe = self.clone();
+        match probe.advance(action) {
+            (true, _) => 0.0,
+            (false, true) => f64::INFINITY,
+            (false, false) => probe.distance(),
+        }
+    }
+
+    /// Runs `policy` from a fresh episode toward one goal at (dx, dy) from
+    /// the frame origin for at most `seconds`; returns the time it took to
+    /// reach within `reach_m`, or None.
+    pub fn evaluate(&mut self, seed: u64, dx: f64, dy: f64, seconds: f64, policy: &(impl Fn(&[f32]) -> Vec<f32> + ?Sized)) -> Option<f64> {
+        self.reset(seed);
+        self.respawn = false;
+        let o = self.robot.frame(self.cfg.frame).origin;
+        self.set_goal(o.x + dx, o.y + dy, None);
+        let t0 = self.robot.sim.state.time_s;
+        let mut obs = self.observe();
+        while self.robot.sim.state.time_s - t0 < seconds - 1e-9 {
+            let step = self.step(&policy(&obs));
+            if step.successes > 0 {
+                return Some(self.robot.sim.state.time_s - t0);
+            }
+            if step.terminated {
+                return None;
+            }
+            obs = step.obs;
+        }
+        None
+    }
+}
+
+impl Env for LocalNavEnv {
+    fn obs_dim(&self) -> usize {
+        OBS_DIM
+    }
+
+    fn act_dim(&self) -> usize {
+        ACTION_DIM
+    }
+
+    fn reset(&mut self, seed: u64) -> Vec<f32> {
+        self.robot = self.start.clone();
+        self.prev_action = [0.0; ACTION_DIM];
+        self.decisions = 0;
+        self.respawn = true;
+        self.episode_seed = seed;
+        self.spawns = 0;
+        self.spawn_goal();
+        self.observe()
+    }
+
+    fn step(&mut self, action: &[f32]) -> Step {
+        assert_eq!(action.len(), ACTION_DIM, "a local-navigation action has {ACTION_DIM} entries");
+        let action: Vec<f32> = action.iter().map(|&a| if a.is_finite() { a.clamp(-1.0, 1.0) } else { 0.0 }).collect();
+        let (reached, diverged) = self.advance(&action);
+        self.decisions += 1;
+        if diverged {
+            self.divergences += 1;
+            // The state is not finite: start over and end the episode.
+            self.robot = self.start.clone();
+            return Step { obs: self.observe(), reward: 0.0, terminated: true, truncated: false, successes: 0 };
+        }
+        let d = self.distance();
+        let reward = self.cfg.reward.reward(self.prev_distance, d, &action, &self.prev_action, reached);
+        self.prev_action.copy_from_slice(&action);
+        self.prev_distance = d;
+        if reached && self.respawn {
+            self.spawn_goal();
+        }
+        let truncated = self.decisions >= self.cfg.episode_decisions;
+        Step { obs: self.observe(), reward: reward as f32, terminated: false, truncated, successes: reached as u32 }
+    }
+}
+
+/// The look-ahead teacher (SPEC §4): tries each of a few fixed gaits for one
+/// decision on a copy of the simulator and picks the one that ends nearest
+/// the goal; among those within `tie_m` of the best, the one nearest the
+/// student's own action. Uses simulator snapshots, so it exists only in
+/// training.
+#[derive(Clone, Debug)]
+pub struct LookaheadTeacher {
+    /// Candidate actions, in [-1, 1]⁷.
+    pub candidates: Vec<[f32; ACTION_DIM]>,
+    /// Candidates ending within this much of the best count as equally good, m.
+    pub tie_m: f64,
+}
+
+impl Default for LookaheadTeacher {
+    /// The 12 gaits of SPEC §4: R_yaw 1.0, R_pitch 0.5, ω ±max, θ ±1 rad,
+    /// δ_yaw ∈ {−0.1, 0, 0.1}.
+    fn default() -> Self {
+        let mut candidates = Vec::new();
+        for omega in [-0.1, 0.1] {
+            for lag in [-1.0, 1.0] {
+                for offset in [-0.1, 0.0, 0.1] {
+                    let p = CpgParams {
+                        amplitude_yaw: 1.0,
+                        amplitude_pitch: 0.5,
+                        omega_rad_per_tick: omega,
+                        lag_yaw: lag,
+                        lag_pitch: lag,
+                        offset_yaw: offset,
+                        offset_pitch: 0.0,
+                    };
+                    let a = p.to_action();
+                    candidates.push(std::array::from_fn(|k| a[k] as f32));
+                }
+            }
+        }
+        LookaheadTeacher { candidates, tie_m: 0.0 }
+    }
+}
+
+impl LookaheadTeacher {
+    /// Remaining distance after each candidate, in candidate order.
+    pub fn scores(&self, env: &LocalNavEnv) -> Vec<f64> {
+        self.candidates.par_iter().map(|a| env.lookahead(a)).collect()
+    }
+}
+
+impl Teacher<LocalNavEnv> for LookaheadTeacher {
+    fn label(&self, env: &LocalNavEnv, student: &[f32]) -> Vec<f32> {
+        let scores = self.scores(env);
+        let best = scores.iter().copied().fold(f64::INFINITY, f64::min);
+        let gap = |c: &[f32; ACTION_DIM]| -> f32 { c.iter().zip(student).map(|(a, b)| (a - b) * (a - b)).sum() };
+        let pick = (0..scores.len())
+            .filter(|&k| scores[k] <= best + self.tie_m)
+            .min_by(|&a, &b| gap(&self.candidates[a]).total_cmp(&gap(&self.candidates[b])).then(scores[a].total_cmp(&scores[b])))
+            .unwrap_or(0);
+        self.candidates[pick].to_vec()
+    }
+}
+
+/// Result of the local evaluation.
+#[derive(Clone, Debug, Serialize)]
+pub struct LocalEval {
+    /// Goals.
+    pub episodes: usize,
+    /// Fraction reached.
+    pub success_rate: f64,
+    /// Median time to reach, s, over the reached goals.
+    pub median_time_s: Option<f64>,
+}
+
+/// SPEC §4's local evaluation: `episodes` goals 1–4 m away in a random
+/// direction, `seconds` each (60 in the SPEC), success within `reach_m`.
+/// Goal k uses seed `seed + k`, so results do not depend on thread count.
+pub fn local_eval(
+    cfg: &LocalNavConfig,
+    policy: &(dyn Fn(&[f32]) -> Vec<f32> + Sync),
+    episodes: usize,
+    seed: u64,
+    seconds: f64,
+) -> anyhow::Result<LocalEval> {
+    let template = LocalNavEnv::new(cfg.clone())?;
+    let times: Vec<Option<f64>> = (0..episodes)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = StdRng::seed_from_u64(seed.wrapping_add(k as u64));
+            let (r, phi) = (rng.random_range(1.0..=4.0), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
+            let mut env = template.clone();
+            env.evaluate(seed.wrapping_add(k as u64), r * phi.cos(), r * phi.sin(), seconds, policy)
+        })
+        .collect();
+    let mut reached: Vec<f64> = times.iter().flatten().copied().collect();
+    reached.sort_by(f64::total_cmp);
+    Ok(LocalEval {
+        episodes,
+        success_rate: reached.len() as f64 / episodes.max(1) as f64,
+        median_time_s: (!reached.is_empty()).then(|| reached[reached.len() / 2]),
+    })
+}

@@ -1,0 +1,134 @@
+//! The robot below the RL layer: simulator + gait controller, stepped
+//! together, and the ego-centric frames the observation is expressed in.
+
+use nalgebra::{Rotation3, UnitQuaternion};
+use serde::{Deserialize, Serialize};
+use slither_gait::{CpgParams, GaitConfig, GaitController};
+use slither_sim::{Mat3, Sim, SimConfig, SimError, Vec3, WallBox};
+
+/// Which frame observations are expressed in (SPEC §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FrameKind {
+    /// Origin at the CoM, x along the body's mean axis (tail → head) in the
+    /// horizontal plane, z up: steady under the gait's swing.
+    Robot,
+    /// The head link's frame: swings with the gait.
+    Head,
+}
+
+/// A frame in the world: origin and orientation (frame → world).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// Origin, m.
+    pub origin: Vec3,
+    /// Rotation frame → world.
+    pub rot: Mat3,
+}
+
+impl Frame {
+    /// Heading of the frame's x axis in the horizontal plane, rad (CCW from +x).
+    pub fn yaw(&self) -> f64 {
+        self.rot[(1, 0)].atan2(self.rot[(0, 0)])
+    }
+}
+
+/// Simulator and gait layer as one machine.
+#[derive(Clone, Debug)]
+pub struct Robot {
+    /// Physics.
+    pub sim: Sim,
+    /// CPGs + PIDs.
+    pub gait: GaitController,
+    imu_sum: Vec3,
+    imu_samples: u32,
+}
+
+impl Robot {
+    /// The robot lying straight with its head at the origin facing +x.
+    pub fn new(sim: &SimConfig, gait: &GaitConfig, walls: Vec<WallBox>) -> anyhow::Result<Robot> {
+        let sim = Sim::new(sim.clone(), walls)?;
+        let gait = GaitController::new(gait.clone(), sim.model().n_joints())?;
+        Ok(Robot { sim, gait, imu_sum: Vec3::zeros(), imu_samples: 0 })
+    }
+
+    /// Time step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.sim.model().config.dt_s
+    }
+
+    /// Lets the robot lie for `seconds` with zero torque (gait at rest).
+    pub fn settle(&mut self, seconds: f64) -> Result<(), SimError> {
+        self.gait.set_params(CpgParams::REST);
+        let zero = vec![0.0; self.sim.model().n_joints()];
+        for _ in 0..(seconds / self.dt_s()).round() as usize {
+            self.sim.step(&zero)?;
+        }
+        Ok(())
+    }
+
+    /// Runs `params` for up to `seconds`, calling `stop` after each CPG tick
+    /// (every 20 ms); returns early with `true` when it says so. The IMU mean
+    /// restarts with each call.
+    pub fn hold(&mut self, params: CpgParams, seconds: f64, mut stop: impl FnMut(&Sim) -> bool) -> Result<bool, SimError> {
+        self.gait.set_params(params);
+        self.imu_sum = Vec3::zeros();
+        self.imu_samples = 0;
+        let dt = self.dt_s();
+        let steps = (seconds / dt).round() as usize;
+        let tick = (self.gait_tick_s() / dt).round().max(1.0) as usize;
+        for k in 1..=steps {
+            let state = &self.sim.state;
+            let torques = self.gait.torques(&state.joint_pos, &state.joint_vel, dt).to_vec();
+            self.sim.step(&torques)?;
+            if k % tick == 0 {
+                self.imu_sum += self.sim.sensors().imu_specific_force;
+                self.imu_samples += 1;
+                if stop(&self.sim) {
+                    return Ok(true);
+                }
+            }
+        }
+        Ok(false)
+    }
+
+    /// CPG tick, s.
+    pub fn gait_tick_s(&self) -> f64 {
+        self.gait.config().cpg.dt_s
+    }
+
+    /// Mean IMU specific force over the last `hold` (head frame, m/s²);
+    /// gravity alone before any.
+    pub fn imu_mean(&self) -> Vec3 {
+        if self.imu_samples == 0 { Vec3::new(0.0, 0.0, 9.81) } else { self.imu_sum / self.imu_samples as f64 }
+    }
+
+    /// The ego-centric frame of `kind`.
+    pub fn frame(&self, kind: FrameKind) -> Frame {
+        match kind {
+            FrameKind::Head => Frame { origin: self.sim.state.head_pos, rot: self.sim.state.head_rot.to_rotation_matrix().into_inner() },
+            FrameKind::Robot => {
+                // Mean of the links' x axes (each points toward the head),
+                // projected on the ground plane.
+                let links = self.sim.link_frames();
+                let axis: Vec3 = links.iter().map(|f| f.rot.column(0).into_owned()).sum();
+                let yaw = axis.y.atan2(axis.x);
+                Frame { origin: self.sim.com(), rot: yaw_rotation(yaw) }
+            }
+        }
+    }
+}
+
+/// Rotation by `yaw` about world z.
+pub fn yaw_rotation(yaw: f64) -> Mat3 {
+    UnitQuaternion::from_axis_angle(&Vec3::z_axis(), yaw).to_rotation_matrix().into_inner()
+}
+
+/// Axis-angle (unit axis, angle in [0, π]) of a rotation matrix; the z axis
+/// for the identity.
+pub fn axis_angle(rot: &Mat3) -> (Vec3, f64) {
+    match Rotation3::from_matrix_unchecked(*rot).axis_angle() {
+        Some((axis, angle)) => (axis.into_inner(), angle),
+        None => (Vec3::z(), 0.0),
+    }
+}
