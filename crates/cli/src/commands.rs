@@ -12,7 +12,7 @@ use slither_plan::{Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, load_ma
 use slither_sim::SimConfig;
 use slither_viz::{LinePlot, MapFigure, Series, save_map, write_atomic};
 
-fn create_dir(out: &Path) -> Result<()> {
+pub fn create_dir(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create output directory {} (check the path and permissions)", out.display()))
 }
@@ -57,22 +57,6 @@ fn write_gait_outputs(run: &GaitRun, out: &Path, title: &str) -> Result<()> {
         }
         plot.save(&out.join(format!("joints_{kind}.png")))?;
     }
-    Ok(())
-}
-
-/// `slither demo`: for now, the robot settling on the ground and sidewinding.
-pub fn demo(seed: u64, out: &Path) -> Result<()> {
-    let _ = seed; // the navigator (issue 6) draws its maze from it
-    let run = run_open_loop(&SimConfig::default(), &GaitConfig::default(), CpgParams::SIDEWIND, 10.0, 0.02)?;
-    write_gait_outputs(&run, out, "sidewind")?;
-    let s = run.summary;
-    println!("slither demo: the robot settled on the ground for 0.5 s, then sidewound for {:.0} s.", s.seconds);
-    println!(
-        "  CoM travelled {:.2} m ({:.2} m/s), direction of travel turned {:+.0}°.",
-        s.distance_m, s.mean_speed_mps, s.heading_change_deg
-    );
-    println!("  wrote {}/{{com.csv, joints.csv, com_trajectory.png, joints_yaw.png, joints_pitch.png}}", out.display());
-    println!("  (maze navigation with the trained policy arrives with the navigator.)");
     Ok(())
 }
 
@@ -298,12 +282,4 @@ pub fn bench_plan(json_out: bool) -> Result<()> {
         println!("{}", json!({"astar_ms": rows[0].0, "inflate_ms": rows[0].1, "astar_1201_ms": rows[1].0, "maze_ms": maze_ms}));
     }
     Ok(())
-}
-
-/// A policy file, or the shipped one.
-pub fn load_policy(path: Option<&Path>) -> Result<slither_learn::checkpoint::Policy> {
-    match path {
-        Some(p) => Ok(slither_learn::checkpoint::Policy::load(p)?),
-        None => bail!("no policy shipped yet: pass --policy FILE"),
-    }
 }

@@ -50,6 +50,9 @@ pub fn train(
     out: &Path,
     resume: bool,
 ) -> Result<()> {
+    // A resumed run keeps the config it started with unless told otherwise.
+    let saved = out.join("config.toml");
+    let config = if resume && config.is_none() && saved.exists() { Some(saved.as_path()) } else { config };
     let mut cfg = load_train_config(config)?;
     if let Some(m) = method {
         cfg.method = m;
@@ -61,9 +64,6 @@ pub fn train(
         cfg.schedule.max_minutes = m;
     }
     cfg.validate()?;
-    if resume {
-        anyhow::bail!("--resume: no resumable state in {} (resume lands with issue 8's checkpoint work)", out.display());
-    }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create output directory {}", out.display()))?;
     let effective = toml::to_string(&cfg).context("serialising the config")?;
     write_atomic(&out.join("config.toml"), effective.as_bytes()).with_context(|| format!("cannot write into {}", out.display()))?;
@@ -79,7 +79,7 @@ pub fn train(
     let title = format!("{:?} seed {}", cfg.method, cfg.seed).to_lowercase();
     let curve = out.join("learning_curve.png");
     eprintln!("training {title} for up to {:.0} min into {}", cfg.schedule.max_minutes, out.display());
-    let outcome = slither_nav::train(&cfg, out, |rows| {
+    let outcome = slither_nav::train(&cfg, out, resume, |rows| {
         let r = rows.last().expect("a row per evaluation");
         let line = format!(
             "{} decisions, {:.1} min: local success {:.2} (median {:.1} s), return {:.1}, loss {:.4}",
@@ -192,4 +192,34 @@ pub fn bench_learn(json_out: bool) -> Result<()> {
         println!("local-navigation decisions (2 s simulated) per second, one core: {decisions_per_s:.0}");
     }
     Ok(())
+}
+
+/// Reads the `metrics.csv` a training run wrote.
+pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    if header != MetricsRow::HEADER {
+        anyhow::bail!("{}: not a slither metrics.csv (header '{header}')", path.display());
+    }
+    lines
+        .enumerate()
+        .map(|(k, line)| MetricsRow::parse_csv(line).map_err(|e| anyhow::anyhow!("{} line {}: {e}", path.display(), k + 2)))
+        .collect()
+}
+
+/// `slither curves`: success against wall time and env steps for several
+/// training runs on one figure (each run named by its directory).
+pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()> {
+    let mut by_time = LinePlot::new(format!("{title}: local success vs wall time"), "wall time, min", "success rate (SPEC §4 eval)");
+    let mut by_steps = LinePlot::new(format!("{title}: local success vs env decisions"), "env decisions", "success rate (SPEC §4 eval)");
+    for (i, dir) in runs.iter().enumerate() {
+        let rows = read_metrics(&dir.join("metrics.csv"))?;
+        let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| format!("run {i}"));
+        by_time.series.push(Series::new(name.clone(), rows.iter().map(|r| (r.wall_s / 60.0, r.success_rate)).collect()).colored(i));
+        by_steps.series.push(Series::new(name, rows.iter().map(|r| (r.env_steps as f64, r.success_rate)).collect()).colored(i));
+    }
+    by_time.size = (800, 500);
+    by_steps.size = (800, 500);
+    save_grid(out, &[by_time, by_steps], 2)
 }

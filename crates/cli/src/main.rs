@@ -2,6 +2,7 @@
 
 mod commands;
 mod learning;
+mod navigation;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -90,18 +91,57 @@ enum Command {
         #[arg(long)]
         resume: bool,
     },
-    /// Evaluate a policy: `--local` runs SPEC §4's local evaluation.
+    /// Navigate a maze or a map with the hierarchical navigator (SPEC §6).
+    Navigate {
+        #[arg(long, conflicts_with = "map", required_unless_present = "map")]
+        maze: Option<String>,
+        #[arg(long)]
+        map: Option<PathBuf>,
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        start: Option<(f64, f64)>,
+        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+        goal: Option<(f64, f64)>,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Policy file (default: the shipped policy).
+        #[arg(long)]
+        policy: Option<PathBuf>,
+        #[arg(long, default_value = "slither-out/navigate")]
+        out: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Zero-shot evaluation over random mazes or map start/goal pairs; `--local` runs SPEC §4's local evaluation.
     Eval {
         #[arg(long)]
         local: bool,
         #[arg(long, default_value_t = 100)]
         episodes: usize,
+        /// One maze size for every episode.
+        #[arg(long, conflicts_with = "sizes")]
+        size: Option<String>,
+        /// Maze sizes A-B (square, uniform), default 4-8.
+        #[arg(long)]
+        sizes: Option<String>,
+        /// Random start/goal pairs on this map instead of mazes.
+        #[arg(long, conflicts_with_all = ["size", "sizes"])]
+        map: Option<PathBuf>,
         #[arg(long, default_value_t = 0)]
         seed: u64,
         #[arg(long)]
         policy: Option<PathBuf>,
         #[arg(long)]
         json: bool,
+    },
+    /// Overlay the learning curves of several `slither train` runs.
+    Curves {
+        /// Training output directories (each with a metrics.csv).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        #[arg(long, default_value = "slither-out/curves.png")]
+        out: PathBuf,
+        #[arg(long, default_value = "local navigation")]
+        title: String,
     },
     /// Benchmarks (SPEC §7).
     Bench {
@@ -142,7 +182,7 @@ fn main() {
         }
     };
     let result = match cli.command {
-        Command::Demo { seed, out } => commands::demo(seed, &out),
+        Command::Demo { seed, out } => navigation::demo(seed, &out),
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
         Command::Gait { preset, params, seconds, out, json, .. } => commands::gait(&preset, params, seconds, &out, json),
         Command::Plan { maze, map, start, goal, seed, out, json } => {
@@ -151,10 +191,16 @@ fn main() {
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Eval { local: true, episodes, seed, policy, json } => {
-            commands::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))
+        Command::Navigate { maze, map, start, goal, seed, policy, out, json } => {
+            navigation::navigate_cmd(maze.as_deref(), map.as_deref(), start, goal, seed, policy.as_deref(), &out, json)
         }
-        Command::Eval { .. } => Err(anyhow::anyhow!("maze evaluation arrives with the navigator; use --local for now")),
+        Command::Eval { local: true, episodes, seed, policy, json, .. } => {
+            navigation::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))
+        }
+        Command::Eval { episodes, size, sizes, map, seed, policy, json, .. } => {
+            navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json)
+        }
+        Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),
         Command::Bench { what: BenchWhat::Plan, json } => commands::bench_plan(json),
         Command::Bench { what: BenchWhat::Learn, json } => learning::bench_learn(json),

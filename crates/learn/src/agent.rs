@@ -209,6 +209,72 @@ impl Agent {
         self.rng = StdRng::seed_from_u64(seed);
     }
 
+    /// Every learned quantity as named tensors (networks, targets, optimiser
+    /// moments, observation statistics), for a resumable checkpoint.
+    pub fn state_tensors(&self) -> crate::checkpoint::Tensors {
+        let mut t: crate::checkpoint::Tensors = Vec::new();
+        let mut net = |name: String, n: &Mlp, opt: Option<&Adam>| {
+            t.push((format!("{name}.params"), vec![n.params.len()], n.params.clone()));
+            if let Some(opt) = opt {
+                let (m, v, step) = opt.state();
+                t.push((format!("{name}.adam_m"), vec![m.len()], m.to_vec()));
+                t.push((format!("{name}.adam_v"), vec![v.len()], v.to_vec()));
+                t.push((format!("{name}.adam_t"), vec![1], vec![step as f32]));
+            }
+        };
+        net("actor".into(), &self.actor, Some(&self.actor_opt));
+        net("actor_target".into(), &self.actor_target, None);
+        for (i, (c, o)) in self.critics.iter().zip(&self.critic_opts).enumerate() {
+            net(format!("critic{i}"), c, Some(o));
+        }
+        for (i, c) in self.critic_targets.iter().enumerate() {
+            net(format!("critic{i}_target"), c, None);
+        }
+        let n = &self.normalizer;
+        t.push(("obs_mean".into(), vec![n.mean.len()], n.mean.iter().map(|&x| x as f32).collect()));
+        t.push(("obs_m2".into(), vec![n.m2.len()], n.m2.iter().map(|&x| x as f32).collect()));
+        t.push(("obs_count".into(), vec![1], vec![n.count as f32]));
+        t.push(("updates".into(), vec![2], vec![(self.updates >> 24) as f32, (self.updates & 0xFF_FFFF) as f32]));
+        t
+    }
+
+    /// Restores [`Agent::state_tensors`] into an agent built with the same
+    /// config and sizes.
+    pub fn load_state_tensors(&mut self, t: &std::collections::HashMap<String, (Vec<usize>, Vec<f32>)>) -> Result<(), String> {
+        type Map = std::collections::HashMap<String, (Vec<usize>, Vec<f32>)>;
+        fn get<'a>(t: &'a Map, name: &str, len: usize) -> Result<&'a [f32], String> {
+            let (_, v) = t.get(name).ok_or_else(|| format!("checkpoint lacks {name}"))?;
+            if v.len() != len {
+                return Err(format!("{name} has {} values, this config needs {len}", v.len()));
+            }
+            Ok(v)
+        }
+        fn restore(t: &Map, name: &str, n: &mut Mlp, opt: Option<&mut Adam>) -> Result<(), String> {
+            let len = n.params.len();
+            n.params.copy_from_slice(get(t, &format!("{name}.params"), len)?);
+            if let Some(opt) = opt {
+                let step = get(t, &format!("{name}.adam_t"), 1)?[0] as i32;
+                opt.set_state(get(t, &format!("{name}.adam_m"), len)?, get(t, &format!("{name}.adam_v"), len)?, step)?;
+            }
+            Ok(())
+        }
+        restore(t, "actor", &mut self.actor, Some(&mut self.actor_opt))?;
+        restore(t, "actor_target", &mut self.actor_target, None)?;
+        for (i, (c, o)) in self.critics.iter_mut().zip(self.critic_opts.iter_mut()).enumerate() {
+            restore(t, &format!("critic{i}"), c, Some(o))?;
+        }
+        for (i, c) in self.critic_targets.iter_mut().enumerate() {
+            restore(t, &format!("critic{i}_target"), c, None)?;
+        }
+        let dim = self.normalizer.mean.len();
+        self.normalizer.mean = get(t, "obs_mean", dim)?.iter().map(|&x| x as f64).collect();
+        self.normalizer.m2 = get(t, "obs_m2", dim)?.iter().map(|&x| x as f64).collect();
+        self.normalizer.count = get(t, "obs_count", 1)?[0] as f64;
+        let u = get(t, "updates", 2)?;
+        self.updates = ((u[0] as u64) << 24) | u[1] as u64;
+        Ok(())
+    }
+
     /// Observation length.
     pub fn obs_dim(&self) -> usize {
         self.actor.input_dim()

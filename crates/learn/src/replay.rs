@@ -101,6 +101,47 @@ impl Replay {
         self.len = (self.len + 1).min(self.capacity);
     }
 
+    /// The stored rows as named tensors (for a resumable checkpoint).
+    pub fn to_tensors(&self, prefix: &str) -> crate::checkpoint::Tensors {
+        let (n, o, a) = (self.len, self.obs_dim, self.act_dim);
+        vec![
+            (format!("{prefix}.obs"), vec![n, o], self.obs[..n * o].to_vec()),
+            (format!("{prefix}.action"), vec![n, a], self.action[..n * a].to_vec()),
+            (format!("{prefix}.label"), vec![n, a], self.label[..n * a].to_vec()),
+            (format!("{prefix}.reward"), vec![n], self.reward[..n].to_vec()),
+            (format!("{prefix}.next_obs"), vec![n, o], self.next_obs[..n * o].to_vec()),
+            (format!("{prefix}.discount"), vec![n], self.discount[..n].to_vec()),
+            (format!("{prefix}.next"), vec![1], vec![self.next as f32]),
+        ]
+    }
+
+    /// Refills an empty buffer from [`Replay::to_tensors`].
+    pub fn load_tensors(&mut self, prefix: &str, t: &std::collections::HashMap<String, (Vec<usize>, Vec<f32>)>) -> Result<(), String> {
+        let get = |name: &str| {
+            t.get(&format!("{prefix}.{name}")).map(|(_, v)| v.as_slice()).ok_or_else(|| format!("checkpoint lacks {prefix}.{name}"))
+        };
+        let reward = get("reward")?;
+        let n = reward.len();
+        if n > self.capacity {
+            return Err(format!("checkpoint holds {n} transitions, more than the buffer's {}", self.capacity));
+        }
+        let (o, a) = (self.obs_dim, self.act_dim);
+        for (name, width) in [("obs", o), ("action", a), ("label", a), ("next_obs", o), ("discount", 1)] {
+            if get(name)?.len() != n * width {
+                return Err(format!("{prefix}.{name} does not match {n} transitions"));
+            }
+        }
+        self.obs[..n * o].copy_from_slice(get("obs")?);
+        self.action[..n * a].copy_from_slice(get("action")?);
+        self.label[..n * a].copy_from_slice(get("label")?);
+        self.reward[..n].copy_from_slice(reward);
+        self.next_obs[..n * o].copy_from_slice(get("next_obs")?);
+        self.discount[..n].copy_from_slice(get("discount")?);
+        self.len = n;
+        self.next = (get("next")?.first().copied().unwrap_or(0.0) as usize) % self.capacity;
+        Ok(())
+    }
+
     /// Row `k` (0 = oldest still stored is not guaranteed; storage order).
     pub fn get(&self, k: usize) -> Transition<'_> {
         assert!(k < self.len, "index {k} out of {} stored", self.len);

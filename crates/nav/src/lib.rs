@@ -6,6 +6,7 @@
 //! loops.
 
 pub mod local;
+pub mod navigator;
 pub mod open_loop;
 pub mod robot;
 pub mod train;
@@ -14,6 +15,7 @@ pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, time_gait_layer}
 pub mod world;
 
 pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval};
+pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
 pub use robot::{Frame, FrameKind, Robot};
 pub use train::{Method, MetricsRow, ScheduleConfig, TrainConfig, TrainOutcome, train};
-pub use world::maze_walls;
+pub use world::{grid_walls, maze_walls};

@@ -137,6 +137,24 @@ pub struct Goal {
     pub heading_rad: f64,
 }
 
+/// The SPEC §4 observation of `robot` toward `goal`, each block scaled to
+/// order 1: joints (rad), mean IMU specific force (g), displacement to the
+/// goal in the ego frame (× `displacement_scale`), rotation ego frame →
+/// waypoint frame as unit axis and angle/π.
+pub fn observation(robot: &Robot, cfg: &LocalNavConfig, goal: Goal) -> Vec<f32> {
+    let frame = robot.frame(cfg.frame);
+    let mut obs = Vec::with_capacity(OBS_DIM);
+    obs.extend(robot.sim.state.joint_pos.iter().map(|&q| q as f32));
+    obs.extend(robot.imu_mean().iter().map(|&f| (f / 9.81) as f32));
+    let to_goal = Vec3::new(goal.x - frame.origin.x, goal.y - frame.origin.y, 0.0);
+    let local = frame.rot.transpose() * to_goal;
+    obs.extend(local.iter().map(|&d| (d * cfg.displacement_scale) as f32));
+    let (axis, angle) = axis_angle(&(frame.rot.transpose() * yaw_rotation(goal.heading_rad)));
+    obs.extend(axis.iter().map(|&a| a as f32));
+    obs.push((angle / std::f64::consts::PI) as f32);
+    obs
+}
+
 /// The SPEC §4 environment. Goals re-spawn when reached (training); in
 /// [`LocalNavEnv::evaluate`] each episode has one fixed goal.
 #[derive(Clone, Debug)]
@@ -219,17 +237,7 @@ impl LocalNavEnv {
 
     /// The observation (SPEC §4), each block scaled to order 1.
     pub fn observe(&self) -> Vec<f32> {
-        let frame = self.robot.frame(self.cfg.frame);
-        let mut obs = Vec::with_capacity(OBS_DIM);
-        obs.extend(self.robot.sim.state.joint_pos.iter().map(|&q| q as f32));
-        obs.extend(self.robot.imu_mean().iter().map(|&f| (f / 9.81) as f32));
-        let to_goal = Vec3::new(self.goal.x - frame.origin.x, self.goal.y - frame.origin.y, 0.0);
-        let local = frame.rot.transpose() * to_goal;
-        obs.extend(local.iter().map(|&d| (d * self.cfg.displacement_scale) as f32));
-        let (axis, angle) = axis_angle(&(frame.rot.transpose() * yaw_rotation(self.goal.heading_rad)));
-        obs.extend(axis.iter().map(|&a| a as f32));
-        obs.push((angle / std::f64::consts::PI) as f32);
-        obs
+        observation(&self.robot, &self.cfg, self.goal)
     }
 
     /// Holds `action` for one decision, stopping early if the goal is
@@ -250,12 +258,20 @@ impl LocalNavEnv {
     /// Where the robot would be after holding `action` for one decision, as
     /// distance to the goal (0 if it gets there); the env is not changed.
     pub fn lookahead(&self, action: &[f32]) -> f64 {
+        self.lookahead_for(action, 1)
+    }
+
+    /// [`LocalNavEnv::lookahead`] holding `action` for `decisions` decisions.
+    pub fn lookahead_for(&self, action: &[f32], decisions: u32) -> f64 {
         let mut probe = self.clone();
-        match probe.advance(action) {
-            (true, _) => 0.0,
-            (false, true) => f64::INFINITY,
-            (false, false) => probe.distance(),
+        for _ in 0..decisions.max(1) {
+            match probe.advance(action) {
+                (true, _) => return 0.0,
+                (false, true) => return f64::INFINITY,
+                (false, false) => {}
+            }
         }
+        probe.distance()
     }
 
     /// Runs `policy` from a fresh episode toward one goal at (dx, dy) from
@@ -336,6 +352,11 @@ pub struct LookaheadTeacher {
     pub candidates: Vec<[f32; ACTION_DIM]>,
     /// Candidates ending within this much of the best count as equally good, m.
     pub tie_m: f64,
+    /// Also try the student's own action, and keep it as the label when it
+    /// is equally good (so the student is only corrected where it is worse).
+    pub accept_student: bool,
+    /// Decisions each candidate is held for in the look-ahead.
+    pub horizon: u32,
 }
 
 impl Default for LookaheadTeacher {
@@ -360,21 +381,28 @@ impl Default for LookaheadTeacher {
                 }
             }
         }
-        LookaheadTeacher { candidates, tie_m: 0.0 }
+        LookaheadTeacher { candidates, tie_m: 0.0, accept_student: false, horizon: 1 }
     }
 }
 
 impl LookaheadTeacher {
     /// Remaining distance after each candidate, in candidate order.
     pub fn scores(&self, env: &LocalNavEnv) -> Vec<f64> {
-        self.candidates.par_iter().map(|a| env.lookahead(a)).collect()
+        self.candidates.par_iter().map(|a| env.lookahead_for(a, self.horizon)).collect()
     }
 }
 
 impl Teacher<LocalNavEnv> for LookaheadTeacher {
     fn label(&self, env: &LocalNavEnv, student: &[f32]) -> Vec<f32> {
-        let scores = self.scores(env);
+        let (scores, own) = if self.accept_student {
+            rayon::join(|| self.scores(env), || env.lookahead_for(student, self.horizon))
+        } else {
+            (self.scores(env), f64::INFINITY)
+        };
         let best = scores.iter().copied().fold(f64::INFINITY, f64::min);
+        if own <= best + self.tie_m {
+            return student.to_vec();
+        }
         let gap = |c: &[f32; ACTION_DIM]| -> f32 { c.iter().zip(student).map(|(a, b)| (a - b) * (a - b)).sum() };
         let pick = (0..scores.len())
             .filter(|&k| scores[k] <= best + self.tie_m)

@@ -106,6 +106,11 @@ pub struct TrainConfig {
     /// distance of the best are equally good, and the one nearest the
     /// student's action is the label, m.
     pub teacher_tie_m: f64,
+    /// Look-ahead teacher: also try the student's action and keep it as the
+    /// label when it is within `teacher_tie_m` of the best candidate.
+    pub teacher_accepts_student: bool,
+    /// Look-ahead teacher: decisions each candidate is held for.
+    pub teacher_horizon: u32,
 }
 
 impl Default for TrainConfig {
@@ -118,6 +123,8 @@ impl Default for TrainConfig {
             rollout: LoopConfig { updates_per_step: 8.0, ..LoopConfig::default() },
             schedule: ScheduleConfig::default(),
             teacher_tie_m: 0.2,
+            teacher_accepts_student: false,
+            teacher_horizon: 1,
         }
     }
 }
@@ -145,6 +152,9 @@ impl TrainConfig {
         }
         if !(self.teacher_tie_m.is_finite() && self.teacher_tie_m >= 0.0) {
             return Err(bad("teacher_tie_m", format!("must be a finite number ≥ 0, got {}", self.teacher_tie_m)));
+        }
+        if self.teacher_horizon == 0 || self.teacher_horizon > 10 {
+            return Err(bad("teacher_horizon", format!("must be in 1..=10, got {}", self.teacher_horizon)));
         }
         if !s.stop_success.is_finite() {
             return Err(bad("schedule", "stop_success must be finite".into()));
@@ -184,6 +194,29 @@ impl MetricsRow {
     /// CSV header.
     pub const HEADER: &'static str =
         "env_steps,wall_s,updates,labels,episodes,episode_return,goals_per_episode,success_rate,median_time_s,loss,divergences";
+
+    /// Parses a line written by [`MetricsRow::csv`].
+    pub fn parse_csv(line: &str) -> Result<MetricsRow, String> {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 11 {
+            return Err(format!("expected 11 fields, got {}", f.len()));
+        }
+        let int = |k: usize| f[k].trim().parse::<u64>().map_err(|e| format!("field {}: {e}", k + 1));
+        let real = |k: usize| f[k].trim().parse::<f64>().map_err(|e| format!("field {}: {e}", k + 1));
+        Ok(MetricsRow {
+            env_steps: int(0)?,
+            wall_s: real(1)?,
+            updates: int(2)?,
+            labels: int(3)?,
+            episodes: int(4)?,
+            episode_return: real(5)?,
+            goals_per_episode: real(6)?,
+            success_rate: real(7)?,
+            median_time_s: real(8)?,
+            loss: real(9)?,
+            divergences: int(10)?,
+        })
+    }
 
     /// CSV line.
     pub fn csv(&self) -> String {
@@ -245,11 +278,46 @@ enum Phase {
     Rl(OffPolicy<LocalNavEnv>),
 }
 
+impl Phase {
+    fn replay(&mut self) -> &mut Replay {
+        match self {
+            Phase::Imitation(d) => &mut d.replay,
+            Phase::Rl(o) => &mut o.replay,
+        }
+    }
+
+    fn divergences(&self) -> u64 {
+        match self {
+            Phase::Imitation(d) => d.envs.envs.iter().map(|e| e.divergences).sum(),
+            Phase::Rl(o) => o.envs.envs.iter().map(|e| e.divergences).sum(),
+        }
+    }
+}
+
+/// Counters saved with a resumable checkpoint (`state.safetensors`).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct Counters {
+    format: String,
+    env_steps: u64,
+    updates: u64,
+    labels: u64,
+    episodes: u64,
+    iteration: u64,
+    next_eval: u64,
+    best: f64,
+    wall_s: f64,
+    fine_tuning: bool,
+    divergences: u64,
+}
+
+const STATE_FORMAT: &str = "slither-train-state-1";
+
 /// Trains per `cfg`, writing into `out`: `metrics.csv` (a row per
-/// evaluation), `policy.safetensors` (+ `.json`: the best evaluation so far)
-/// and `last.safetensors`. `on_eval` sees the rows after each evaluation
-/// (for plots and progress lines).
-pub fn train(cfg: &TrainConfig, out: &Path, mut on_eval: impl FnMut(&[MetricsRow])) -> anyhow::Result<TrainOutcome> {
+/// evaluation), `policy.safetensors` (+ `.json`: the best evaluation so far),
+/// `last.safetensors` and `state.safetensors` (everything needed to resume).
+/// With `resume`, continues from `out/state.safetensors`. `on_eval` sees the
+/// rows after each evaluation (for plots and progress lines).
+pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMut(&[MetricsRow])) -> anyhow::Result<TrainOutcome> {
     cfg.validate()?;
     std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out.display()))?;
     let mut agent_cfg = cfg.agent.clone();
@@ -260,105 +328,159 @@ pub fn train(cfg: &TrainConfig, out: &Path, mut on_eval: impl FnMut(&[MetricsRow
         agent_cfg.algo = Algo::Td3;
     }
     let mut agent = Agent::new(OBS_DIM, slither_gait::ACTION_DIM, agent_cfg, cfg.seed);
-    let envs: Vec<LocalNavEnv> = (0..cfg.rollout.n_envs).map(|_| LocalNavEnv::new(cfg.env.clone())).collect::<anyhow::Result<_>>()?;
-    let teacher = LookaheadTeacher { tie_m: cfg.teacher_tie_m, ..LookaheadTeacher::default() };
+    let make_envs = || -> anyhow::Result<Vec<LocalNavEnv>> { (0..cfg.rollout.n_envs).map(|_| LocalNavEnv::new(cfg.env.clone())).collect() };
+    let teacher = LookaheadTeacher {
+        tie_m: cfg.teacher_tie_m,
+        accept_student: cfg.teacher_accepts_student,
+        horizon: cfg.teacher_horizon,
+        ..LookaheadTeacher::default()
+    };
     let gamma = cfg.agent.gamma;
+    let fine_tune = |envs: Vec<LocalNavEnv>, replay: Replay, agent: &mut Agent, seed: u64| {
+        let rollout = LoopConfig { warmup_steps: 0, ..cfg.rollout.clone() };
+        if agent.cfg.bc_alpha == 0.0 {
+            agent.cfg.bc_alpha = 2.5;
+        }
+        Phase::Rl(OffPolicy::new(envs, rollout, gamma, seed ^ 0xF1E7, Some(replay)))
+    };
+    let metrics_path = out.join("metrics.csv");
+    let policy_path = out.join("policy.safetensors");
+    let state_path = out.join("state.safetensors");
+    let mut csv = format!("{}\n", MetricsRow::HEADER);
+    let mut c = Counters { format: STATE_FORMAT.into(), next_eval: cfg.schedule.eval_every, best: -1.0, ..Counters::default() };
+    let mut rows = Vec::new();
+
+    // Resuming: counters, networks and data from the last checkpoint; the
+    // envs start fresh episodes, seeded by the iteration reached.
+    let mut saved_replay = None;
+    if resume {
+        let name = state_path.display().to_string();
+        let bytes =
+            std::fs::read(&state_path).map_err(|e| anyhow::anyhow!("--resume: cannot read {name}: {e}; train without --resume first"))?;
+        let (tensors, meta) = slither_learn::checkpoint::tensors_from_bytes(&bytes, &name)?;
+        c = serde_json::from_str(meta.get("counters").map(|s| s.as_str()).unwrap_or(""))
+            .map_err(|e| anyhow::anyhow!("{name}: not a slither training state ({e})"))?;
+        if c.format != STATE_FORMAT {
+            anyhow::bail!("{name}: training state format '{}', this build reads '{STATE_FORMAT}'", c.format);
+        }
+        if c.fine_tuning && agent.cfg.bc_alpha == 0.0 {
+            agent.cfg.bc_alpha = 2.5;
+        }
+        agent.load_state_tensors(&tensors).map_err(|e| anyhow::anyhow!("{name}: {e} (was it written with another config?)"))?;
+        let mut replay = Replay::new(OBS_DIM, slither_gait::ACTION_DIM, cfg.rollout.buffer_size);
+        replay.load_tensors("replay", &tensors).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+        saved_replay = Some(replay);
+        // Rows up to the checkpoint (a kill between writes may have left one more).
+        if let Ok(text) = std::fs::read_to_string(&metrics_path) {
+            for line in text.lines().skip(1) {
+                if let Ok(row) = MetricsRow::parse_csv(line)
+                    && row.env_steps <= c.env_steps
+                {
+                    csv.push_str(line);
+                    csv.push('\n');
+                    rows.push(row);
+                }
+            }
+        }
+    }
+    let seed = cfg.seed.wrapping_add(c.iteration.wrapping_mul(0x9E37_79B9));
     let mut phase = match cfg.method {
-        Method::Ddpg | Method::Td3 => Phase::Rl(OffPolicy::new(envs, cfg.rollout.clone(), gamma, cfg.seed, None)),
+        Method::Ddpg | Method::Td3 => {
+            let mut o = OffPolicy::new(make_envs()?, cfg.rollout.clone(), gamma, seed, saved_replay.take());
+            o.env_steps = c.env_steps;
+            Phase::Rl(o)
+        }
+        Method::DaggerTd3bc if c.fine_tuning => {
+            let replay = saved_replay.take().unwrap_or_else(|| Replay::new(OBS_DIM, slither_gait::ACTION_DIM, cfg.rollout.buffer_size));
+            fine_tune(make_envs()?, replay, &mut agent, seed)
+        }
         Method::Bc | Method::Dagger | Method::DaggerTd3bc => {
             let mut rollout = cfg.rollout.clone();
             if cfg.method == Method::Bc {
                 rollout.teacher_steps = u64::MAX;
             }
-            Phase::Imitation(Dagger::new(envs, rollout, gamma, cfg.seed))
+            let mut d = Dagger::new(make_envs()?, rollout, gamma, seed);
+            d.labels = c.labels;
+            if let Some(r) = saved_replay.take() {
+                d.replay = r;
+            }
+            Phase::Imitation(d)
         }
     };
-    let metrics_path = out.join("metrics.csv");
-    let policy_path = out.join("policy.safetensors");
-    let mut csv = format!("{}\n", MetricsRow::HEADER);
+    let divergences_before = c.divergences;
     let start = Instant::now();
-    let (mut env_steps, mut updates, mut labels, mut episodes) = (0u64, 0u64, 0u64, 0u64);
-    let mut next_eval = cfg.schedule.eval_every;
     let mut tally = Tally::default();
-    let mut rows = Vec::new();
-    let mut best = -1.0;
-    let mut iteration = 0u64;
     loop {
-        // Reseeded per iteration so a resumed run draws the same minibatches.
-        agent.reseed(cfg.seed.wrapping_mul(0x2545_F491_4F6C_DD1D).wrapping_add(iteration));
-        iteration += 1;
+        // Reseeded per iteration so a resumed run draws fresh, reproducible minibatches.
+        agent.reseed(cfg.seed.wrapping_mul(0x2545_F491_4F6C_DD1D).wrapping_add(c.iteration));
+        c.iteration += 1;
         let p = match &mut phase {
             Phase::Imitation(d) => d.iterate(&mut agent, &teacher),
             Phase::Rl(o) => o.iterate(&mut agent),
         };
-        env_steps += p.env_steps;
-        updates += p.updates;
-        labels += p.labels;
-        episodes += p.episodes.len() as u64;
+        c.env_steps += p.env_steps;
+        c.updates += p.updates;
+        c.labels += p.labels;
+        c.episodes += p.episodes.len() as u64;
         tally.add(&p);
         if let Phase::Imitation(d) = &mut phase
             && cfg.method == Method::DaggerTd3bc
-            && env_steps >= cfg.schedule.dagger_decisions
+            && c.env_steps >= cfg.schedule.dagger_decisions
         {
             // Fine-tune on the labelled data and new experience, keeping the BC term.
-            let replay: Replay = std::mem::replace(&mut d.replay, Replay::new(1, 1, 1));
+            let replay = std::mem::replace(&mut d.replay, Replay::new(1, 1, 1));
             let envs = std::mem::take(&mut d.envs.envs);
-            let mut rollout = cfg.rollout.clone();
-            rollout.warmup_steps = 0;
-            phase = Phase::Rl(OffPolicy::new(envs, rollout, gamma, cfg.seed ^ 0xF1E7, Some(replay)));
-            if agent.cfg.bc_alpha == 0.0 {
-                agent.cfg.bc_alpha = 2.5;
-            }
+            phase = fine_tune(envs, replay, &mut agent, cfg.seed);
+            c.fine_tuning = true;
         }
-        let wall_s = start.elapsed().as_secs_f64();
-        let out_of_budget = wall_s >= cfg.schedule.max_minutes * 60.0 || env_steps >= cfg.schedule.max_decisions;
-        if env_steps >= next_eval || out_of_budget {
-            next_eval += cfg.schedule.eval_every;
-            let policy = Policy::new(
-                &agent.actor,
-                &agent.normalizer,
-                serde_json::json!({"method": cfg.method, "seed": cfg.seed, "env_steps": env_steps}),
-            );
-            let act = |obs: &[f32]| policy.act(obs);
-            let eval = local_eval(&cfg.env, &act, cfg.schedule.eval_episodes, cfg.schedule.eval_seed, cfg.schedule.eval_seconds)?;
-            let divergences = match &phase {
-                Phase::Imitation(d) => d.envs.envs.iter().map(|e| e.divergences).sum(),
-                Phase::Rl(o) => o.envs.envs.iter().map(|e| e.divergences).sum(),
-            };
-            let row = MetricsRow {
-                env_steps,
-                wall_s: start.elapsed().as_secs_f64(),
-                updates,
-                labels,
-                episodes,
-                episode_return: if tally.episodes > 0 { tally.returns / tally.episodes as f64 } else { f64::NAN },
-                goals_per_episode: if tally.episodes > 0 { tally.goals as f64 / tally.episodes as f64 } else { f64::NAN },
-                success_rate: eval.success_rate,
-                median_time_s: eval.median_time_s.unwrap_or(f64::NAN),
-                loss: if tally.loss_n > 0 { tally.loss / tally.loss_n as f64 } else { f64::NAN },
-                divergences,
-            };
-            tally = Tally::default();
-            csv.push_str(&row.csv());
-            csv.push('\n');
-            slither_learn::checkpoint::write_atomic(&metrics_path, csv.as_bytes())?;
-            let provenance = serde_json::json!({
-                "method": cfg.method, "seed": cfg.seed, "env_steps": env_steps, "wall_s": row.wall_s,
-                "success_rate": row.success_rate, "config": cfg,
-            });
-            let policy = Policy::new(&agent.actor, &agent.normalizer, provenance);
-            policy.save(&out.join("last.safetensors"))?;
-            if row.success_rate > best {
-                best = row.success_rate;
-                policy.save(&policy_path)?;
-            }
-            let stop = row.success_rate >= cfg.schedule.stop_success;
-            rows.push(row);
-            on_eval(&rows);
-            if stop || out_of_budget {
-                break;
-            }
+        let wall_s = c.wall_s + start.elapsed().as_secs_f64();
+        let out_of_budget = wall_s >= cfg.schedule.max_minutes * 60.0 || c.env_steps >= cfg.schedule.max_decisions;
+        if c.env_steps < c.next_eval && !out_of_budget {
+            continue;
+        }
+        c.next_eval += cfg.schedule.eval_every;
+        let policy = Policy::new(&agent.actor, &agent.normalizer, serde_json::Value::Null);
+        let act = |obs: &[f32]| policy.act(obs);
+        let eval = local_eval(&cfg.env, &act, cfg.schedule.eval_episodes, cfg.schedule.eval_seed, cfg.schedule.eval_seconds)?;
+        let row = MetricsRow {
+            env_steps: c.env_steps,
+            wall_s,
+            updates: c.updates,
+            labels: c.labels,
+            episodes: c.episodes,
+            episode_return: if tally.episodes > 0 { tally.returns / tally.episodes as f64 } else { f64::NAN },
+            goals_per_episode: if tally.episodes > 0 { tally.goals as f64 / tally.episodes as f64 } else { f64::NAN },
+            success_rate: eval.success_rate,
+            median_time_s: eval.median_time_s.unwrap_or(f64::NAN),
+            loss: if tally.loss_n > 0 { tally.loss / tally.loss_n as f64 } else { f64::NAN },
+            divergences: divergences_before + phase.divergences(),
+        };
+        tally = Tally::default();
+        csv.push_str(&row.csv());
+        csv.push('\n');
+        slither_learn::checkpoint::write_atomic(&metrics_path, csv.as_bytes())?;
+        let provenance = serde_json::json!({
+            "method": cfg.method, "seed": cfg.seed, "env_steps": c.env_steps, "wall_s": row.wall_s,
+            "success_rate": row.success_rate, "config": cfg,
+        });
+        let policy = Policy::new(&agent.actor, &agent.normalizer, provenance);
+        policy.save(&out.join("last.safetensors"))?;
+        if row.success_rate > c.best {
+            c.best = row.success_rate;
+            policy.save(&policy_path)?;
+        }
+        c.wall_s = wall_s;
+        c.divergences = row.divergences;
+        let mut tensors = agent.state_tensors();
+        tensors.extend(phase.replay().to_tensors("replay"));
+        let meta = std::collections::HashMap::from([("counters".to_string(), serde_json::to_string(&c)?)]);
+        slither_learn::checkpoint::write_atomic(&state_path, &slither_learn::checkpoint::tensors_to_bytes(&tensors, meta))?;
+        let stop = row.success_rate >= cfg.schedule.stop_success;
+        rows.push(row);
+        on_eval(&rows);
+        if stop || out_of_budget {
+            break;
         }
     }
-    Ok(TrainOutcome { rows, best_success: best, policy_path })
+    Ok(TrainOutcome { rows, best_success: c.best, policy_path })
 }

@@ -7,9 +7,11 @@
 
 pub mod map;
 pub mod plot;
+pub mod replay;
 
 pub use map::{MapFigure, save_map};
 pub use plot::{LinePlot, Series, save_grid};
+pub use replay::{Replay, ReplayFrame, save_replay};
 
 use std::path::{Path, PathBuf};
 

@@ -1,0 +1,304 @@
+//! `slither demo`, `slither navigate`, `slither eval` (SPEC §7).
+
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
+use serde_json::json;
+use slither_learn::checkpoint::Policy;
+use slither_nav::{NavConfig, NavOutcome, OBS_DIM, grid_walls, maze_walls, navigate};
+use slither_plan::planner::random_free_point;
+use slither_plan::{Maze, MazeConfig, OccupancyGrid, inflate, load_map};
+use slither_sim::WallBox;
+use slither_viz::{MapFigure, Replay, ReplayFrame, save_map, save_replay, write_atomic};
+
+use crate::commands::{create_dir, parse_size};
+
+/// The shipped local-navigation policy, compiled in so a fresh clone needs
+/// no other file (made by `slither train --config policies/local-nav.toml`).
+const SHIPPED_POLICY: &[u8] = include_bytes!("../../../policies/local-nav.safetensors");
+
+/// A policy file, or the shipped one; checked against the task's sizes.
+pub fn load_policy(path: Option<&Path>) -> Result<Policy> {
+    let policy = match path {
+        Some(p) => Policy::load(p)?,
+        None => Policy::from_bytes(SHIPPED_POLICY, "the shipped policy")?,
+    };
+    policy
+        .check_shape(OBS_DIM, slither_gait::ACTION_DIM)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.map(|p| p.display().to_string()).unwrap_or_default()))?;
+    Ok(policy)
+}
+
+/// A map to navigate: its grid, the simulator's walls, and for a maze the maze.
+struct World {
+    grid: OccupancyGrid,
+    walls: Vec<WallBox>,
+    maze: Option<Maze>,
+    label: String,
+}
+
+const MAP_WALL_HEIGHT_M: f64 = 0.3;
+
+fn world(maze: Option<&str>, map: Option<&Path>, seed: u64) -> Result<World> {
+    match (maze, map) {
+        (Some(size), _) => {
+            let (w, h) = parse_size(size)?;
+            Ok(maze_world(w, h, seed))
+        }
+        (None, Some(path)) => {
+            let grid = load_map(path)?;
+            let walls = grid_walls(&grid, MAP_WALL_HEIGHT_M);
+            Ok(World { grid, walls, maze: None, label: path.display().to_string() })
+        }
+        (None, None) => bail!("give --maze WxH or --map FILE.yaml"),
+    }
+}
+
+fn maze_world(w: usize, h: usize, seed: u64) -> World {
+    let maze = Maze::kruskal(
+        w,
+        h,
+        seed,
+        MazeConfig {
+            wall_height_m: std::env::var("SLITHER_WALL_H").ok().and_then(|v| v.parse().ok()).unwrap_or(0.3),
+            ..MazeConfig::default()
+        },
+    );
+    World {
+        grid: OccupancyGrid::from_maze(&maze, 0.1),
+        walls: maze_walls(&maze),
+        label: format!("{w}×{h} maze, seed {seed}"),
+        maze: Some(maze),
+    }
+}
+
+/// Random distinct start and goal: maze cell centres, or free points of a map.
+fn random_endpoints(world: &World, seed: u64) -> Result<((f64, f64), (f64, f64))> {
+    let mut rng = StdRng::seed_from_u64(seed ^ 0x57A2_7600);
+    match &world.maze {
+        Some(m) => {
+            let n = m.width * m.height;
+            let s = rng.random_range(0..n);
+            let mut g = rng.random_range(0..n - 1);
+            if g >= s {
+                g += 1;
+            }
+            Ok((m.cell_centre(s % m.width, s / m.width), m.cell_centre(g % m.width, g / m.width)))
+        }
+        None => {
+            let costs = inflate(&world.grid, &NavConfig::default().plan);
+            let a = random_free_point(&world.grid, &costs, rng.random()).context("the map has no free space to navigate in")?;
+            let b = random_free_point(&world.grid, &costs, rng.random()).context("the map has no free space to navigate in")?;
+            Ok((a, b))
+        }
+    }
+}
+
+fn write_outputs(out: &Path, world: &World, o: &NavOutcome) -> Result<()> {
+    create_dir(out)?;
+    write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&summary_json(o))?.as_bytes())?;
+    let mut csv = String::from("t_s,com_x,com_y,com_z,head_x,head_y,head_z,head_yaw,head_pitch,head_roll");
+    let joints = o.trajectory.first().map(|s| s.joints.len()).unwrap_or(0);
+    for j in 1..=joints {
+        write!(csv, ",q{j}")?;
+    }
+    csv.push_str(",waypoint\n");
+    for s in &o.trajectory {
+        write!(csv, "{:.3}", s.t)?;
+        for v in s.com.iter().chain(&s.head).chain(&s.head_ypr).chain(&s.joints) {
+            write!(csv, ",{v:.5}")?;
+        }
+        writeln!(csv, ",{}", s.waypoint)?;
+    }
+    write_atomic(&out.join("trajectory.csv"), csv.as_bytes())?;
+    let waypoints = o.plans.first().cloned().unwrap_or_default();
+    let fig = MapFigure {
+        title: format!(
+            "{}: {} in {:.0} s, {:.1} m plan, {} replans",
+            world.label,
+            o.reason.name(),
+            o.sim_time_s,
+            o.path_length_m,
+            o.replans
+        ),
+        path: o.path.clone(),
+        waypoints: waypoints.clone(),
+        trace: o.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect(),
+        start: Some(o.start),
+        goal: Some(o.goal),
+        ..Default::default()
+    };
+    save_map(&out.join("maze.png"), &world.grid, &fig)?;
+    let replay = Replay {
+        title: format!("{} — {}", world.label, o.reason.name()),
+        grid: &world.grid,
+        path: o.path.clone(),
+        waypoints,
+        start: o.start,
+        goal: o.goal,
+        frames: o.trajectory.iter().map(|s| ReplayFrame { t: s.t, links: s.links.clone(), waypoint: s.waypoint }).collect(),
+    };
+    save_replay(&out.join("replay.html"), &replay)
+}
+
+fn summary_json(o: &NavOutcome) -> serde_json::Value {
+    json!({
+        "reached": o.reached, "reason": o.reason.name(), "sim_time_s": o.sim_time_s, "wall_time_s": o.wall_time_s,
+        "path_length_m": o.path_length_m, "travelled_m": o.travelled_m, "waypoints": o.waypoints, "replans": o.replans,
+        "start": o.start, "goal": o.goal, "detail": o.detail, "samples_over_obstacles": o.samples_over_obstacles,
+    })
+}
+
+fn report(o: &NavOutcome, out: &Path, json_out: bool) -> Result<()> {
+    println!(
+        "{}: {} — {:.1} s simulated ({:.1} s wall), plan {:.1} m, travelled {:.1} m, {} waypoints, {} replans",
+        if o.reached { "reached" } else { "failed" },
+        o.detail,
+        o.sim_time_s,
+        o.wall_time_s,
+        o.path_length_m,
+        o.travelled_m,
+        o.waypoints,
+        o.replans
+    );
+    println!("  wrote {}/{{summary.json, trajectory.csv, maze.png, replay.html}}", out.display());
+    if json_out {
+        println!("{}", summary_json(o));
+    }
+    if !o.reached {
+        bail!("navigation failed: {} ({})", o.reason.name(), o.detail);
+    }
+    Ok(())
+}
+
+/// `slither navigate`.
+#[allow(clippy::too_many_arguments)]
+pub fn navigate_cmd(
+    maze: Option<&str>,
+    map: Option<&Path>,
+    start: Option<(f64, f64)>,
+    goal: Option<(f64, f64)>,
+    seed: u64,
+    policy: Option<&Path>,
+    out: &Path,
+    json_out: bool,
+) -> Result<()> {
+    let policy = load_policy(policy)?;
+    let world = world(maze, map, seed)?;
+    let (rs, rg) = random_endpoints(&world, seed)?;
+    // A maze's default route is corner to corner, a map's random.
+    let corners = world.maze.as_ref().map(|m| (m.cell_centre(0, 0), m.cell_centre(m.width - 1, m.height - 1)));
+    let start = start.or(corners.map(|c| c.0)).unwrap_or(rs);
+    let goal = goal.or(corners.map(|c| c.1)).unwrap_or(rg);
+    let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
+    write_outputs(out, &world, &o)?;
+    report(&o, out, json_out)
+}
+
+/// `slither demo`: a random maze, random start and goal, the shipped policy.
+pub fn demo(seed: u64, out: &Path) -> Result<()> {
+    let policy = load_policy(None)?;
+    let mut rng = StdRng::seed_from_u64(seed);
+    let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
+    let world = maze_world(w, h, seed);
+    let (start, goal) = random_endpoints(&world, seed)?;
+    println!(
+        "slither demo: {} from ({:.1}, {:.1}) to ({:.1}, {:.1}) with the shipped policy",
+        world.label, start.0, start.1, goal.0, goal.1
+    );
+    let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
+    write_outputs(out, &world, &o)?;
+    report(&o, out, false)?;
+    println!("  open {}/replay.html in a browser to watch the run", out.display());
+    Ok(())
+}
+
+/// `slither eval` over random mazes (or random start/goal pairs on a map).
+pub fn eval_cmd(
+    episodes: usize,
+    size: Option<&str>,
+    sizes: Option<&str>,
+    map: Option<&Path>,
+    seed: u64,
+    policy: Option<&Path>,
+    json_out: bool,
+) -> Result<()> {
+    let policy = load_policy(policy)?;
+    if episodes == 0 {
+        bail!("--episodes must be ≥ 1");
+    }
+    let (lo, hi) = match (size, sizes) {
+        (Some(s), _) => {
+            let (w, h) = parse_size(s)?;
+            ((w, h), (w, h))
+        }
+        (None, Some(r)) => {
+            let (a, b) = r.split_once('-').ok_or_else(|| anyhow::anyhow!("--sizes expects A-B (e.g. 4-8), got '{r}'"))?;
+            let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|&n| (1..=200).contains(&n));
+            match (parse(a), parse(b)) {
+                (Some(a), Some(b)) if a <= b => ((a, a), (b, b)),
+                _ => bail!("--sizes expects A-B with 1 ≤ A ≤ B ≤ 200, got '{r}'"),
+            }
+        }
+        (None, None) => ((4, 4), (8, 8)),
+    };
+    let map_world = map.map(|p| world(None, Some(p), seed)).transpose()?;
+    let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(episodes as u64));
+    let results: Vec<Result<(u64, NavOutcome)>> = (0..episodes as u64)
+        .into_par_iter()
+        .map(|k| {
+            let ep_seed = seed.wrapping_add(k);
+            let world = match &map_world {
+                Some(w) => World { grid: w.grid.clone(), walls: w.walls.clone(), maze: None, label: w.label.clone() },
+                None => {
+                    let mut rng = StdRng::seed_from_u64(ep_seed ^ 0x51CE);
+                    maze_world(rng.random_range(lo.0..=hi.0), rng.random_range(lo.1..=hi.1), ep_seed)
+                }
+            };
+            let (start, goal) = random_endpoints(&world, ep_seed)?;
+            let o = navigate(&NavConfig::default(), &world.grid, world.walls, start, goal, &policy)?;
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+            Ok((ep_seed, o))
+        })
+        .collect();
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let results: Vec<(u64, NavOutcome)> = results.into_iter().collect::<Result<_>>()?;
+    let reached: Vec<&NavOutcome> = results.iter().map(|(_, o)| o).filter(|o| o.reached).collect();
+    let median = |mut v: Vec<f64>| -> Option<f64> {
+        v.sort_by(f64::total_cmp);
+        (!v.is_empty()).then(|| v[v.len() / 2])
+    };
+    let median_time = median(reached.iter().map(|o| o.sim_time_s).collect());
+    let median_per_m = median(reached.iter().map(|o| o.sim_time_s / o.path_length_m.max(1e-6)).collect());
+    let over: Vec<u32> = results.iter().map(|(_, o)| o.samples_over_obstacles).collect();
+    eprintln!("runs with the CoM over an obstacle: {} of {}", over.iter().filter(|&&n| n > 0).count(), over.len());
+    let failures: Vec<serde_json::Value> =
+        results.iter().filter(|(_, o)| !o.reached).map(|(s, o)| json!({"seed": s, "reason": o.reason.name()})).collect();
+    let rate = reached.len() as f64 / episodes as f64;
+    let what = match &map_world {
+        Some(w) => format!("random start/goal pairs on {}", w.label),
+        None => format!("random mazes {}×{} to {}×{}", lo.0, lo.1, hi.0, hi.1),
+    };
+    println!(
+        "eval: {episodes} episodes on {what}: success rate {rate:.2}, median time {} ({} per metre of plan), {} failures",
+        median_time.map(|t| format!("{t:.0} s")).unwrap_or_else(|| "–".into()),
+        median_per_m.map(|t| format!("{t:.1} s")).unwrap_or_else(|| "–".into()),
+        failures.len()
+    );
+    if json_out {
+        println!(
+            "{}",
+            json!({"episodes": episodes, "success_rate": rate, "median_time_s": median_time, "median_time_per_m": median_per_m, "failures": failures})
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,214 @@
+//! End to end through the real binary with the shipped policy: navigation
+//! in a maze and on a map file, failure reasons, the replay page in a real
+//! headless browser, and training's outputs.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn slither(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_slither")).args(args).output().unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("slither-nav-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn last_json(stdout: &str) -> serde_json::Value {
+    serde_json::from_str(stdout.lines().last().expect("output")).expect("last line is JSON")
+}
+
+/// A 6 m × 5 m room (0.1 m cells) with a wall at x = 3 m from the bottom up
+/// to `wall_top` cells (50 closes it off completely).
+fn room_map(dir: &Path, wall_top: usize) -> PathBuf {
+    let (w, h) = (60, 50);
+    let mut pgm = format!("P2\n{w} {h}\n255\n");
+    for row in 0..h {
+        let j = h - 1 - row; // PGM rows run top to bottom
+        for i in 0..w {
+            let border = i == 0 || j == 0 || i == w - 1 || j == h - 1;
+            let wall = (29..31).contains(&i) && j < wall_top;
+            pgm.push_str(if border || wall { "0 " } else { "254 " });
+        }
+        pgm.push('\n');
+    }
+    std::fs::write(dir.join("room.pgm"), pgm).unwrap();
+    let yaml = "image: room.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    std::fs::write(dir.join("room.yaml"), yaml).unwrap();
+    dir.join("room.yaml")
+}
+
+#[test]
+fn shipped_policy_crosses_a_3x3_maze_corner_to_corner_visiting_waypoints_in_order() {
+    let dir = temp("maze");
+    let (ok, stdout, stderr) = slither(&["navigate", "--maze", "3x3", "--seed", "1", "--out", dir.to_str().unwrap(), "--json"]);
+    assert!(ok, "{stdout}\n{stderr}");
+    let s = last_json(&stdout);
+    assert_eq!(s["reached"], true, "{s}");
+    assert_eq!(s["reason"], "reached");
+    for key in ["sim_time_s", "wall_time_s", "path_length_m", "travelled_m", "waypoints", "replans"] {
+        assert!(s[key].is_number(), "{key} in {s}");
+    }
+    for f in ["summary.json", "trajectory.csv", "maze.png", "replay.html"] {
+        assert!(dir.join(f).metadata().unwrap().len() > 100, "{f}");
+    }
+    // The waypoint column only moves forward between replans, and ends at the last waypoint.
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 1 + 3 + 3 + 3 + 11 + 1, "time, CoM, head position, head angles, 11 joints, waypoint");
+    let wps: Vec<usize> = csv.lines().skip(1).map(|l| l.rsplit(',').next().unwrap().parse().unwrap()).collect();
+    if s["replans"] == 0 {
+        assert!(wps.windows(2).all(|w| w[1] == w[0] || w[1] == w[0] + 1), "waypoints out of order");
+        assert_eq!(*wps.last().unwrap() as u64 + 1, s["waypoints"].as_u64().unwrap());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn shipped_policy_navigates_a_map_file_around_a_wall() {
+    let dir = temp("map");
+    let map = room_map(&dir, 28);
+    let out = dir.join("out");
+    let (ok, stdout, stderr) = slither(&[
+        "navigate",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "1.2,1.2",
+        "--goal",
+        "4.8,1.2",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(ok, "{stdout}\n{stderr}");
+    let s = last_json(&stdout);
+    assert_eq!(s["reached"], true, "{s}");
+    assert!(s["path_length_m"].as_f64().unwrap() > 5.0, "the plan goes over the wall's end: {s}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn unreachable_goal_and_goal_in_a_wall_fail_with_their_reason() {
+    let dir = temp("fail");
+    let map = room_map(&dir, 50);
+    let out = dir.join("out");
+    let (ok, stdout, stderr) = slither(&[
+        "navigate",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "1.2,1.2",
+        "--goal",
+        "4.8,1.2",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(!ok, "an unreachable goal must not exit 0");
+    assert_eq!(last_json(&stdout)["reason"], "unreachable", "{stdout}");
+    assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
+    assert!(stderr.contains("unreachable"), "{stderr}");
+    let (ok, stdout, stderr) = slither(&[
+        "navigate",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "1.2,1.2",
+        "--goal",
+        "3.0,1.2",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(!ok);
+    assert_eq!(last_json(&stdout)["reason"], "invalid_endpoint", "{stdout}");
+    assert!(stderr.contains("inside an obstacle"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn replay_page_loads_in_headless_chromium_with_frames_and_a_drawn_canvas() {
+    let browser = ["chromium", "chromium-browser", "google-chrome"]
+        .into_iter()
+        .find(|b| Command::new(b).arg("--version").output().is_ok_and(|o| o.status.success()));
+    let Some(browser) = browser else {
+        // .ci/run installs Chromium and sets this, so CI cannot skip.
+        assert!(std::env::var_os("SLITHER_REQUIRE_BROWSER").is_none(), "Chromium is required here but not installed");
+        eprintln!("skipped: no chromium on this machine (apt-get install chromium)");
+        return;
+    };
+    let dir = temp("replay");
+    let (ok, stdout, stderr) = slither(&["navigate", "--maze", "3x3", "--seed", "1", "--out", dir.to_str().unwrap(), "--json"]);
+    assert!(ok, "{stdout}\n{stderr}");
+    let samples = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap().lines().count() - 1;
+    let page = format!("file://{}", dir.join("replay.html").display());
+    let out = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--virtual-time-budget=2000",
+            "--dump-dom",
+            &page,
+        ])
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let log = String::from_utf8_lossy(&out.stderr);
+    let console: Vec<&str> = log.lines().filter(|l| l.contains(":CONSOLE")).collect();
+    assert!(console.is_empty(), "console output (errors?) from the page: {console:?}");
+    let attr = |name: &str| -> usize {
+        let key = format!("{name}=\"");
+        let at = dom.find(&key).unwrap_or_else(|| panic!("page did not set {name}: {dom:.300}"));
+        dom[at + key.len()..].split('"').next().unwrap().parse().unwrap()
+    };
+    assert_eq!(attr("data-frames"), samples, "one frame per trajectory sample");
+    assert!(attr("data-drawn") > 5000, "canvas nearly blank");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn local_eval_reports_a_success_rate() {
+    let (ok, stdout, stderr) = slither(&["eval", "--local", "--episodes", "6", "--seed", "3", "--json"]);
+    assert!(ok, "{stderr}");
+    let s = last_json(&stdout);
+    assert_eq!(s["episodes"], 6);
+    let rate = s["success_rate"].as_f64().unwrap();
+    assert!(rate >= 0.5, "the shipped policy reaches most nearby goals: {rate}");
+}
+
+#[test]
+fn train_writes_metrics_policy_and_curve_then_resumes() {
+    let dir = temp("train");
+    let cfg = dir.join("tiny.toml");
+    std::fs::write(&cfg, "method = \"dagger\"\nseed = 5\n[loop]\nn_envs = 2\n[schedule]\nmax_decisions = 8\neval_every = 4\neval_episodes = 2\neval_seconds = 4.0\n").unwrap();
+    let out = dir.join("run");
+    let (ok, _, stderr) = slither(&["train", "--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    for f in ["metrics.csv", "policy.safetensors", "policy.json", "learning_curve.png", "config.toml", "state.safetensors"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let rows = |p: &Path| std::fs::read_to_string(p.join("metrics.csv")).unwrap().lines().count() - 1;
+    assert_eq!(rows(&out), 2, "an evaluation every 4 of 8 decisions");
+    // The policy it wrote drives the local evaluation.
+    let (ok, _, stderr) = slither(&["eval", "--local", "--episodes", "2", "--policy", out.join("policy.safetensors").to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    // --resume continues from the checkpoint with a larger budget.
+    std::fs::write(
+        out.join("config.toml"),
+        std::fs::read_to_string(out.join("config.toml")).unwrap().replace("max_decisions = 8", "max_decisions = 16"),
+    )
+    .unwrap();
+    let (ok, _, stderr) = slither(&["train", "--out", out.to_str().unwrap(), "--resume"]);
+    assert!(ok, "{stderr}");
+    assert_eq!(rows(&out), 4, "resumed at decision 8, two more evaluations");
+    let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    let steps: Vec<u64> = csv.lines().skip(1).map(|l| l.split(',').next().unwrap().parse().unwrap()).collect();
+    assert_eq!(steps, vec![4, 8, 12, 16]);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,137 @@
+//! `replay.html`: one self-contained page (no network, no files beside it)
+//! that plays a navigation run back: the map, the plan and waypoints, and
+//! the 12-link body from above, coloured by height, with play/pause, a time
+//! slider and a speed control.
+//!
+//! The page sets `data-frames` (frame count) and, after drawing, `data-drawn`
+//! (the number of non-background pixels) on `<body>`, so a headless browser
+//! can check it without a screenshot.
+
+use std::path::Path;
+
+use anyhow::Result;
+use serde::Serialize;
+use slither_plan::{Cell, OccupancyGrid, Waypoint};
+
+use crate::write_atomic;
+
+/// One frame of the replay.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReplayFrame {
+    /// Simulated time, s.
+    pub t: f64,
+    /// Link origins, head first, m.
+    pub links: Vec<[f32; 3]>,
+    /// Index of the waypoint being driven to.
+    pub waypoint: usize,
+}
+
+/// Everything the page shows.
+#[derive(Clone, Debug)]
+pub struct Replay<'a> {
+    /// Caption.
+    pub title: String,
+    /// The map.
+    pub grid: &'a OccupancyGrid,
+    /// Planned path, m.
+    pub path: Vec<(f64, f64)>,
+    /// Waypoints of the plan.
+    pub waypoints: Vec<Waypoint>,
+    /// Start, m.
+    pub start: (f64, f64),
+    /// Goal, m.
+    pub goal: (f64, f64),
+    /// Frames in time order.
+    pub frames: Vec<ReplayFrame>,
+}
+
+#[derive(Serialize)]
+struct Data<'a> {
+    title: &'a str,
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: [f64; 2],
+    /// Run-length encoded cells, row-major from the bottom row: value, count, …
+    /// (0 free, 1 occupied, 2 unknown).
+    cells: Vec<u32>,
+    path: Vec<[f32; 2]>,
+    waypoints: Vec<[f32; 2]>,
+    start: [f64; 2],
+    goal: [f64; 2],
+    frames: Vec<ReplayFrameOut>,
+}
+
+#[derive(Serialize)]
+struct ReplayFrameOut {
+    t: f32,
+    wp: usize,
+    /// x, y, z of each link, flattened, mm.
+    p: Vec<i32>,
+}
+
+fn run_length(grid: &OccupancyGrid) -> Vec<u32> {
+    let mut out = Vec::new();
+    let code = |c: Cell| match c {
+        Cell::Free => 0u32,
+        Cell::Occupied => 1,
+        Cell::Unknown => 2,
+    };
+    let mut cur = None;
+    let mut count = 0u32;
+    for &c in &grid.cells {
+        let v = code(c);
+        if Some(v) == cur {
+            count += 1;
+        } else {
+            if let Some(p) = cur {
+                out.extend([p, count]);
+            }
+            cur = Some(v);
+            count = 1;
+        }
+    }
+    if let Some(p) = cur {
+        out.extend([p, count]);
+    }
+    out
+}
+
+const PAGE: &str = include_str!("replay.html");
+
+/// Writes the page.
+pub fn save_replay(path: &Path, replay: &Replay) -> Result<()> {
+    let g = replay.grid;
+    let data = Data {
+        title: &replay.title,
+        width: g.width,
+        height: g.height,
+        resolution: g.resolution_m,
+        origin: [g.origin[0], g.origin[1]],
+        cells: run_length(g),
+        path: replay.path.iter().map(|p| [p.0 as f32, p.1 as f32]).collect(),
+        waypoints: replay.waypoints.iter().map(|w| [w.x as f32, w.y as f32]).collect(),
+        start: [replay.start.0, replay.start.1],
+        goal: [replay.goal.0, replay.goal.1],
+        frames: replay
+            .frames
+            .iter()
+            .map(|f| ReplayFrameOut {
+                t: f.t as f32,
+                wp: f.waypoint,
+                p: f.links.iter().flat_map(|l| l.iter().map(|v| (v * 1000.0).round() as i32)).collect(),
+            })
+            .collect(),
+    };
+    // `</` cannot occur in JSON numbers; escape it in strings so the data
+    // cannot close the script element.
+    let json = serde_json::to_string(&data)?.replace("</", "<\\/");
+    let title = html_escape(&replay.title);
+    let page = PAGE.replace("/*DATA*/null", &json).replace("<!--TITLE-->", &title);
+    write_atomic(path, page.as_bytes())?;
+    Ok(())
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
