@@ -110,6 +110,12 @@ enum Command {
         out: PathBuf,
         #[arg(long)]
         json: bool,
+        /// Height of the simulated walls, m (SPEC §5: 0.3; the gait can lift the body over that).
+        #[arg(long, default_value_t = 0.3, value_parser = parse_height)]
+        wall_height: f64,
+        /// Also write run.gif (an animation of the run).
+        #[arg(long)]
+        gif: bool,
     },
     /// Zero-shot evaluation over random mazes or map start/goal pairs; `--local` runs SPEC §4's local evaluation.
     Eval {
@@ -132,6 +138,9 @@ enum Command {
         policy: Option<PathBuf>,
         #[arg(long)]
         json: bool,
+        /// Height of the simulated walls, m (SPEC §5: 0.3).
+        #[arg(long, default_value_t = 0.3, value_parser = parse_height)]
+        wall_height: f64,
     },
     /// Overlay the learning curves of several `slither train` runs.
     Curves {
@@ -163,6 +172,11 @@ enum BenchWhat {
     Learn,
 }
 
+/// A wall height in metres: finite and > 0.
+fn parse_height(s: &str) -> Result<f64, String> {
+    s.trim().parse::<f64>().ok().filter(|h| h.is_finite() && *h > 0.0).ok_or_else(|| format!("expected a height in metres > 0, got '{s}'"))
+}
+
 /// Parses "x,y".
 fn parse_point(s: &str) -> Result<(f64, f64), String> {
     let (a, b) = s.split_once(',').ok_or_else(|| format!("expected x,y in metres, got '{s}'"))?;
@@ -191,14 +205,14 @@ fn main() {
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Navigate { maze, map, start, goal, seed, policy, out, json } => {
-            navigation::navigate_cmd(maze.as_deref(), map.as_deref(), start, goal, seed, policy.as_deref(), &out, json)
+        Command::Navigate { maze, map, start, goal, seed, policy, out, json, wall_height, gif } => {
+            navigation::navigate_cmd(maze.as_deref(), map.as_deref(), start, goal, seed, policy.as_deref(), &out, json, wall_height, gif)
         }
         Command::Eval { local: true, episodes, seed, policy, json, .. } => {
             navigation::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))
         }
-        Command::Eval { episodes, size, sizes, map, seed, policy, json, .. } => {
-            navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json)
+        Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, .. } => {
+            navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json, wall_height)
         }
         Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),

@@ -14,7 +14,7 @@ use slither_nav::{NavConfig, NavOutcome, OBS_DIM, grid_walls, maze_walls, naviga
 use slither_plan::planner::random_free_point;
 use slither_plan::{Maze, MazeConfig, OccupancyGrid, inflate, load_map};
 use slither_sim::WallBox;
-use slither_viz::{MapFigure, Replay, ReplayFrame, save_map, save_replay, write_atomic};
+use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
 
 use crate::commands::{create_dir, parse_size};
 
@@ -42,33 +42,23 @@ struct World {
     label: String,
 }
 
-const MAP_WALL_HEIGHT_M: f64 = 0.3;
-
-fn world(maze: Option<&str>, map: Option<&Path>, seed: u64) -> Result<World> {
+fn world(maze: Option<&str>, map: Option<&Path>, seed: u64, wall_height_m: f64) -> Result<World> {
     match (maze, map) {
         (Some(size), _) => {
             let (w, h) = parse_size(size)?;
-            Ok(maze_world(w, h, seed))
+            Ok(maze_world(w, h, seed, wall_height_m))
         }
         (None, Some(path)) => {
             let grid = load_map(path)?;
-            let walls = grid_walls(&grid, MAP_WALL_HEIGHT_M);
+            let walls = grid_walls(&grid, wall_height_m);
             Ok(World { grid, walls, maze: None, label: path.display().to_string() })
         }
         (None, None) => bail!("give --maze WxH or --map FILE.yaml"),
     }
 }
 
-fn maze_world(w: usize, h: usize, seed: u64) -> World {
-    let maze = Maze::kruskal(
-        w,
-        h,
-        seed,
-        MazeConfig {
-            wall_height_m: std::env::var("SLITHER_WALL_H").ok().and_then(|v| v.parse().ok()).unwrap_or(0.3),
-            ..MazeConfig::default()
-        },
-    );
+fn maze_world(w: usize, h: usize, seed: u64, wall_height_m: f64) -> World {
+    let maze = Maze::kruskal(w, h, seed, MazeConfig { wall_height_m, ..MazeConfig::default() });
     World {
         grid: OccupancyGrid::from_maze(&maze, 0.1),
         walls: maze_walls(&maze),
@@ -99,7 +89,7 @@ fn random_endpoints(world: &World, seed: u64) -> Result<((f64, f64), (f64, f64))
     }
 }
 
-fn write_outputs(out: &Path, world: &World, o: &NavOutcome) -> Result<()> {
+fn write_outputs(out: &Path, world: &World, o: &NavOutcome, gif: bool) -> Result<()> {
     create_dir(out)?;
     write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&summary_json(o))?.as_bytes())?;
     let mut csv = String::from("t_s,com_x,com_y,com_z,head_x,head_y,head_z,head_yaw,head_pitch,head_roll");
@@ -143,7 +133,12 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome) -> Result<()> {
         goal: o.goal,
         frames: o.trajectory.iter().map(|s| ReplayFrame { t: s.t, links: s.links.clone(), waypoint: s.waypoint }).collect(),
     };
-    save_replay(&out.join("replay.html"), &replay)
+    save_replay(&out.join("replay.html"), &replay)?;
+    if gif {
+        // About 5 frames per simulated second, played 4× faster than real time.
+        save_gif(&out.join("run.gif"), &replay, 420, 2, 50)?;
+    }
+    Ok(())
 }
 
 fn summary_json(o: &NavOutcome) -> serde_json::Value {
@@ -187,16 +182,18 @@ pub fn navigate_cmd(
     policy: Option<&Path>,
     out: &Path,
     json_out: bool,
+    wall_height_m: f64,
+    gif: bool,
 ) -> Result<()> {
     let policy = load_policy(policy)?;
-    let world = world(maze, map, seed)?;
+    let world = world(maze, map, seed, wall_height_m)?;
     let (rs, rg) = random_endpoints(&world, seed)?;
     // A maze's default route is corner to corner, a map's random.
     let corners = world.maze.as_ref().map(|m| (m.cell_centre(0, 0), m.cell_centre(m.width - 1, m.height - 1)));
     let start = start.or(corners.map(|c| c.0)).unwrap_or(rs);
     let goal = goal.or(corners.map(|c| c.1)).unwrap_or(rg);
     let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
-    write_outputs(out, &world, &o)?;
+    write_outputs(out, &world, &o, gif)?;
     report(&o, out, json_out)
 }
 
@@ -205,20 +202,21 @@ pub fn demo(seed: u64, out: &Path) -> Result<()> {
     let policy = load_policy(None)?;
     let mut rng = StdRng::seed_from_u64(seed);
     let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
-    let world = maze_world(w, h, seed);
+    let world = maze_world(w, h, seed, MazeConfig::default().wall_height_m);
     let (start, goal) = random_endpoints(&world, seed)?;
     println!(
         "slither demo: {} from ({:.1}, {:.1}) to ({:.1}, {:.1}) with the shipped policy",
         world.label, start.0, start.1, goal.0, goal.1
     );
     let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
-    write_outputs(out, &world, &o)?;
+    write_outputs(out, &world, &o, true)?;
     report(&o, out, false)?;
     println!("  open {}/replay.html in a browser to watch the run", out.display());
     Ok(())
 }
 
 /// `slither eval` over random mazes (or random start/goal pairs on a map).
+#[allow(clippy::too_many_arguments)]
 pub fn eval_cmd(
     episodes: usize,
     size: Option<&str>,
@@ -227,6 +225,7 @@ pub fn eval_cmd(
     seed: u64,
     policy: Option<&Path>,
     json_out: bool,
+    wall_height_m: f64,
 ) -> Result<()> {
     let policy = load_policy(policy)?;
     if episodes == 0 {
@@ -247,7 +246,7 @@ pub fn eval_cmd(
         }
         (None, None) => ((4, 4), (8, 8)),
     };
-    let map_world = map.map(|p| world(None, Some(p), seed)).transpose()?;
+    let map_world = map.map(|p| world(None, Some(p), seed, wall_height_m)).transpose()?;
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(episodes as u64));
     let results: Vec<Result<(u64, NavOutcome)>> = (0..episodes as u64)
         .into_par_iter()
@@ -257,7 +256,7 @@ pub fn eval_cmd(
                 Some(w) => World { grid: w.grid.clone(), walls: w.walls.clone(), maze: None, label: w.label.clone() },
                 None => {
                     let mut rng = StdRng::seed_from_u64(ep_seed ^ 0x51CE);
-                    maze_world(rng.random_range(lo.0..=hi.0), rng.random_range(lo.1..=hi.1), ep_seed)
+                    maze_world(rng.random_range(lo.0..=hi.0), rng.random_range(lo.1..=hi.1), ep_seed, wall_height_m)
                 }
             };
             let (start, goal) = random_endpoints(&world, ep_seed)?;

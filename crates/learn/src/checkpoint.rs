@@ -50,6 +50,9 @@ pub struct PolicyHeader {
     pub output: Output,
     /// Whether observations are normalised by `obs_mean` / `obs_std`.
     pub normalize_obs: bool,
+    /// Rows of `action_table` (0: the network's outputs are the action).
+    #[serde(default)]
+    pub action_table_rows: usize,
     /// Free-form provenance (training config, seed, algorithm…).
     #[serde(default)]
     pub extra: serde_json::Value,
@@ -64,8 +67,22 @@ pub struct Policy {
     pub obs_mean: Vec<f32>,
     /// See `obs_mean`.
     pub obs_std: Vec<f32>,
+    /// A discrete action head: the network scores these actions and the
+    /// highest-scoring row is the action.
+    pub action_table: Option<Vec<Vec<f32>>>,
     /// The header it was saved with.
     pub header: PolicyHeader,
+}
+
+/// Index of the largest entry (the first of equals; 0 for an empty slice).
+pub fn argmax(v: &[f32]) -> usize {
+    let mut best = 0;
+    for (k, &x) in v.iter().enumerate() {
+        if x > v[best] {
+            best = k;
+        }
+    }
+    best
 }
 
 impl Policy {
@@ -79,10 +96,20 @@ impl Policy {
                 sizes: actor.sizes.clone(),
                 output: actor.output,
                 normalize_obs: normalizer.active(),
+                action_table_rows: 0,
                 extra,
             },
+            action_table: None,
             actor: actor.clone(),
         }
+    }
+
+    /// With a discrete action head: the actor's outputs score `table`'s rows.
+    pub fn with_action_table(mut self, table: Vec<Vec<f32>>) -> Policy {
+        assert_eq!(table.len(), self.actor.output_dim(), "one table row per network output");
+        self.header.action_table_rows = table.len();
+        self.action_table = Some(table);
+        self
     }
 
     /// Observation length.
@@ -92,16 +119,28 @@ impl Policy {
 
     /// Action length.
     pub fn act_dim(&self) -> usize {
-        self.actor.output_dim()
+        match &self.action_table {
+            Some(t) => t.first().map(|r| r.len()).unwrap_or(0),
+            None => self.actor.output_dim(),
+        }
     }
 
-    /// The action for one raw observation.
-    pub fn act(&self, obs: &[f32]) -> Vec<f32> {
+    /// The network's raw outputs for one raw observation.
+    pub fn outputs(&self, obs: &[f32]) -> Vec<f32> {
         let mut x = obs.to_vec();
         if self.header.normalize_obs {
             crate::normalizer::apply(&mut x, &self.obs_mean, &self.obs_std);
         }
         self.actor.predict(&x)
+    }
+
+    /// The action for one raw observation.
+    pub fn act(&self, obs: &[f32]) -> Vec<f32> {
+        let out = self.outputs(obs);
+        match &self.action_table {
+            Some(t) => t[argmax(&out)].clone(),
+            None => out,
+        }
     }
 
     /// Serialises to safetensors bytes.
@@ -120,6 +159,9 @@ impl Policy {
         }
         tensors.push(("obs_mean".into(), vec![self.obs_dim()], self.obs_mean.clone()));
         tensors.push(("obs_std".into(), vec![self.obs_dim()], self.obs_std.clone()));
+        if let Some(t) = &self.action_table {
+            tensors.push(("action_table".into(), vec![t.len(), self.act_dim()], t.concat()));
+        }
         let header = serde_json::to_string(&self.header).expect("header serialises");
         tensors_to_bytes(&tensors, HashMap::from([("slither".to_string(), header)]))
     }
@@ -163,7 +205,18 @@ impl Policy {
             return Err(content("obs_std holds values ≤ 0".into()));
         }
         let actor = Mlp { sizes: header.sizes.clone(), output: header.output, params };
-        Ok(Policy { actor, obs_mean, obs_std, header })
+        let action_table = match header.action_table_rows {
+            0 => None,
+            rows if rows == actor.output_dim() => {
+                let (shape, values) = tensors.get("action_table").ok_or_else(|| content("tensor action_table is missing".into()))?;
+                if shape.len() != 2 || shape[0] != rows || shape[1] == 0 || values.iter().any(|v| !v.is_finite()) {
+                    return Err(content(format!("tensor action_table has shape {shape:?}, expected [{rows}, n] of finite values")));
+                }
+                Some(values.chunks_exact(shape[1]).map(|r| r.to_vec()).collect())
+            }
+            rows => return Err(content(format!("{rows} action-table rows for {} network outputs", actor.output_dim()))),
+        };
+        Ok(Policy { actor, obs_mean, obs_std, action_table, header })
     }
 
     /// Writes `path` (atomically) and the readable `path` with `.json`.

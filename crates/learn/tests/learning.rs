@@ -304,5 +304,19 @@ fn policy_checkpoint_round_trip_restores_identical_actions() {
     let err = Policy::from_bytes(&other, "other").unwrap_err();
     assert!(err.to_string().contains("not a slither policy"), "{err}");
     assert!(back.check_shape(21, 7).unwrap_err().contains("5 observations to 3 actions"));
+
+    // A discrete head: the network scores table rows, the best row is the action.
+    let table = vec![vec![0.5, -0.5], vec![-1.0, 1.0], vec![0.0, 0.25]];
+    let discrete = Policy::new(&actor, &norm, serde_json::Value::Null).with_action_table(table.clone());
+    let path = dir.join("d.safetensors");
+    discrete.save(&path).unwrap();
+    let back = Policy::load(&path).unwrap();
+    assert_eq!(back.act_dim(), 2);
+    for _ in 0..20 {
+        let x: Vec<f32> = (0..5).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let scores = back.outputs(&x);
+        assert_eq!(back.act(&x), table[slither_learn::checkpoint::argmax(&scores)]);
+        assert_eq!(back.act(&x), discrete.act(&x));
+    }
     std::fs::remove_dir_all(&dir).ok();
 }

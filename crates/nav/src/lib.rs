@@ -5,6 +5,7 @@
 //! environment, the hierarchical navigator and the training and evaluation
 //! loops.
 
+pub mod joint_space;
 pub mod local;
 pub mod navigator;
 pub mod open_loop;
@@ -14,6 +15,7 @@ pub mod train;
 pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, time_gait_layer};
 pub mod world;
 
+pub use joint_space::JointSpaceEnv;
 pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval};
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
 pub use robot::{Frame, FrameKind, Robot};

@@ -166,15 +166,18 @@ pub struct LocalNavEnv {
     start: Robot,
     /// Current goal.
     pub goal: Goal,
-    prev_action: [f32; ACTION_DIM],
+    prev_action: Vec<f32>,
     prev_distance: f64,
-    decisions: u32,
+    decisions: u64,
     /// Whether reached goals re-spawn.
     pub respawn: bool,
     episode_seed: u64,
     spawns: u64,
     /// Simulator divergences caught (each ends its episode).
     pub divergences: u64,
+    /// A discrete action head: when set, an action scores these gaits and
+    /// the best-scoring one is held (see [`LocalNavEnv::with_head`]).
+    pub head: Option<Vec<[f32; ACTION_DIM]>>,
 }
 
 impl LocalNavEnv {
@@ -187,17 +190,33 @@ impl LocalNavEnv {
             robot: start.clone(),
             start,
             goal: Goal { x: 1.0, y: 0.0, heading_rad: 0.0 },
-            prev_action: [0.0; ACTION_DIM],
+            prev_action: vec![0.0; ACTION_DIM],
             prev_distance: 1.0,
             decisions: 0,
             respawn: true,
             episode_seed: 0,
             spawns: 0,
             divergences: 0,
+            head: None,
             cfg,
         };
         env.prev_distance = env.distance();
         Ok(env)
+    }
+
+    /// The env with a discrete action head over `gaits`: actions are
+    /// `gaits.len()` scores and the best-scoring gait is held.
+    pub fn with_head(mut self, gaits: Vec<[f32; ACTION_DIM]>) -> LocalNavEnv {
+        self.head = Some(gaits);
+        self
+    }
+
+    /// The 7 CPG action values an env action stands for.
+    pub fn decode(&self, action: &[f32]) -> Vec<f32> {
+        match &self.head {
+            Some(gaits) => gaits[slither_learn::checkpoint::argmax(action)].to_vec(),
+            None => action.to_vec(),
+        }
     }
 
     /// The config.
@@ -242,13 +261,18 @@ impl LocalNavEnv {
 
     /// Holds `action` for one decision, stopping early if the goal is
     /// reached. Returns (reached, diverged).
-    fn advance(&mut self, action: &[f32]) -> (bool, bool) {
-        let a: Vec<f64> = action.iter().map(|&v| v as f64).collect();
+    /// A test, for each CPG tick, of whether the goal is reached.
+    pub(crate) fn reach_test(&self) -> impl FnMut(&slither_sim::Sim) -> bool + use<> {
         let (goal, reach, kind) = (self.goal, self.cfg.reach_m, self.cfg.frame);
-        let close = move |sim: &slither_sim::Sim| {
+        move |sim: &slither_sim::Sim| {
             let o = if kind == FrameKind::Head { sim.state.head_pos } else { sim.com() };
             (goal.x - o.x).powi(2) + (goal.y - o.y).powi(2) < reach * reach
-        };
+        }
+    }
+
+    fn advance(&mut self, action: &[f32]) -> (bool, bool) {
+        let a: Vec<f64> = action.iter().map(|&v| v as f64).collect();
+        let close = self.reach_test();
         match self.robot.hold(CpgParams::from_action(&a), self.cfg.decision_s, close) {
             Ok(reached) => (reached, false),
             Err(_) => (false, true),
@@ -304,12 +328,12 @@ impl Env for LocalNavEnv {
     }
 
     fn act_dim(&self) -> usize {
-        ACTION_DIM
+        self.head.as_ref().map(|h| h.len()).unwrap_or(ACTION_DIM)
     }
 
     fn reset(&mut self, seed: u64) -> Vec<f32> {
         self.robot = self.start.clone();
-        self.prev_action = [0.0; ACTION_DIM];
+        self.prev_action.fill(0.0);
         self.decisions = 0;
         self.respawn = true;
         self.episode_seed = seed;
@@ -319,9 +343,21 @@ impl Env for LocalNavEnv {
     }
 
     fn step(&mut self, action: &[f32]) -> Step {
-        assert_eq!(action.len(), ACTION_DIM, "a local-navigation action has {ACTION_DIM} entries");
+        assert_eq!(action.len(), self.act_dim(), "a local-navigation action has {} entries", self.act_dim());
+        let action = self.decode(action);
         let action: Vec<f32> = action.iter().map(|&a| if a.is_finite() { a.clamp(-1.0, 1.0) } else { 0.0 }).collect();
         let (reached, diverged) = self.advance(&action);
+        self.conclude(&action, reached, diverged, 1.0, self.cfg.episode_decisions as u64)
+    }
+}
+
+impl LocalNavEnv {
+    /// Bookkeeping after the robot moved under `action`: the reward (its
+    /// proximity and smoothness terms × `time_scale`, the step's share of a
+    /// decision, so a faster control rate pays the same per second), goal
+    /// re-spawn, truncation after `episode_steps` steps, and a reset after a
+    /// divergence.
+    pub(crate) fn conclude(&mut self, action: &[f32], reached: bool, diverged: bool, time_scale: f64, episode_steps: u64) -> Step {
         self.decisions += 1;
         if diverged {
             self.divergences += 1;
@@ -330,13 +366,18 @@ impl Env for LocalNavEnv {
             return Step { obs: self.observe(), reward: 0.0, terminated: true, truncated: false, successes: 0 };
         }
         let d = self.distance();
-        let reward = self.cfg.reward.reward(self.prev_distance, d, &action, &self.prev_action, reached);
-        self.prev_action.copy_from_slice(&action);
+        let w = &self.cfg.reward;
+        let scaled = RewardWeights { proximity: w.proximity * time_scale, smoothness: w.smoothness * time_scale, ..w.clone() };
+        if self.prev_action.len() != action.len() {
+            self.prev_action = vec![0.0; action.len()];
+        }
+        let reward = scaled.reward(self.prev_distance, d, action, &self.prev_action, reached);
+        self.prev_action.copy_from_slice(action);
         self.prev_distance = d;
         if reached && self.respawn {
             self.spawn_goal();
         }
-        let truncated = self.decisions >= self.cfg.episode_decisions;
+        let truncated = self.decisions >= episode_steps;
         Step { obs: self.observe(), reward: reward as f32, terminated: false, truncated, successes: reached as u32 }
     }
 }
@@ -394,6 +435,21 @@ impl LookaheadTeacher {
 
 impl Teacher<LocalNavEnv> for LookaheadTeacher {
     fn label(&self, env: &LocalNavEnv, student: &[f32]) -> Vec<f32> {
+        if let Some(head) = &env.head {
+            // Discrete head: the label is +1 for one gait and -1 for the rest.
+            // Among the gaits within `tie_m` of the best, keep the student's
+            // own choice when it is one of them, else take the best.
+            assert_eq!(head.len(), self.candidates.len(), "the head scores the teacher's candidates");
+            let scores = self.scores(env);
+            let best = scores.iter().copied().fold(f64::INFINITY, f64::min);
+            let own = slither_learn::checkpoint::argmax(student);
+            let pick = if scores[own] <= best + self.tie_m {
+                own
+            } else {
+                (0..scores.len()).min_by(|&a, &b| scores[a].total_cmp(&scores[b])).unwrap_or(0)
+            };
+            return (0..scores.len()).map(|k| if k == pick { 1.0 } else { -1.0 }).collect();
+        }
         let (scores, own) = if self.accept_student {
             rayon::join(|| self.scores(env), || env.lookahead_for(student, self.horizon))
         } else {

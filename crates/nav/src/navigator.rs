@@ -265,14 +265,16 @@ pub fn navigate(
             break;
         }
         let target = waypoints[wp];
-        let is_goal = wp + 1 == waypoints.len();
-        let radius = if is_goal { cfg.goal_m } else { cfg.switch_m };
         let obs = observation(&robot, &cfg.local, Goal { x: target.x, y: target.y, heading_rad: target.heading_rad });
         let action: Vec<f64> = policy.act(&obs).iter().map(|&a| a as f64).collect();
         let frame_kind = cfg.local.frame;
         let mut trace = Vec::new();
         let mut moved = 0.0;
         let mut prev = last_pos;
+        // Which waypoint the robot got close to: the current one, or a later
+        // one it reached first (then the ones between are skipped).
+        let mut arrived: Option<usize> = None;
+        let ahead = &waypoints[wp..];
         let held = robot.hold(CpgParams::from_action(&action), cfg.local.decision_s, |sim| {
             ticks += 1;
             let c = sim.com();
@@ -282,7 +284,12 @@ pub fn navigate(
                 trace.push(sample(sim, wp));
             }
             let o = if frame_kind == crate::robot::FrameKind::Head { sim.state.head_pos } else { c };
-            dist((o.x, o.y), (target.x, target.y)) < radius
+            let last = ahead.len() - 1;
+            arrived = (0..ahead.len()).rev().find(|&k| {
+                let r = if k == last { cfg.goal_m } else { cfg.switch_m };
+                dist((o.x, o.y), (ahead[k].x, ahead[k].y)) < r
+            });
+            arrived.is_some()
         });
         outcome.trajectory.extend(trace);
         outcome.travelled_m += moved;
@@ -293,20 +300,22 @@ pub fn navigate(
                 outcome.detail = e.to_string();
                 break;
             }
-            Ok(true) => {
-                outcome.visited.push((target.x, target.y));
-                if is_goal {
-                    outcome.reached = true;
-                    outcome.reason = Reason::Reached;
-                    outcome.detail = format!("reached the goal in {:.1} s", robot.sim.state.time_s - t0);
-                    break;
+            Ok(_) => {
+                if let Some(k) = arrived {
+                    let reached = wp + k;
+                    outcome.visited.push((waypoints[reached].x, waypoints[reached].y));
+                    if reached + 1 == waypoints.len() {
+                        outcome.reached = true;
+                        outcome.reason = Reason::Reached;
+                        outcome.detail = format!("reached the goal in {:.1} s", robot.sim.state.time_s - t0);
+                        break;
+                    }
+                    wp = reached + 1;
+                    best_d = f64::INFINITY;
+                    best_t = robot.sim.state.time_s;
+                    continue;
                 }
-                wp += 1;
-                best_d = f64::INFINITY;
-                best_t = robot.sim.state.time_s;
-                continue;
             }
-            Ok(false) => {}
         }
         // Progress monitoring toward the current waypoint.
         let here = com2(&robot);

@@ -70,26 +70,28 @@ impl Robot {
     /// Runs `params` for up to `seconds`, calling `stop` after each CPG tick
     /// (every 20 ms); returns early with `true` when it says so. The IMU mean
     /// restarts with each call.
-    pub fn hold(&mut self, params: CpgParams, seconds: f64, mut stop: impl FnMut(&Sim) -> bool) -> Result<bool, SimError> {
+    pub fn hold(&mut self, params: CpgParams, seconds: f64, stop: impl FnMut(&Sim) -> bool) -> Result<bool, SimError> {
         self.gait.set_params(params);
-        self.imu_sum = Vec3::zeros();
-        self.imu_samples = 0;
-        let dt = self.dt_s();
-        let steps = (seconds / dt).round() as usize;
-        let tick = (self.gait_tick_s() / dt).round().max(1.0) as usize;
-        for k in 1..=steps {
-            let state = &self.sim.state;
-            let torques = self.gait.torques(&state.joint_pos, &state.joint_vel, dt).to_vec();
-            self.sim.step(&torques)?;
-            if k % tick == 0 {
-                self.imu_sum += self.sim.sensors().imu_specific_force;
-                self.imu_samples += 1;
-                if stop(&self.sim) {
-                    return Ok(true);
-                }
-            }
-        }
-        Ok(false)
+        let tick = self.gait.config().cpg.dt_s;
+        let gait = &mut self.gait;
+        let control = |state: &slither_sim::State, dt: f64, torques: &mut Vec<f64>| {
+            torques.clear();
+            torques.extend_from_slice(gait.torques(&state.joint_pos, &state.joint_vel, dt));
+        };
+        drive(&mut self.sim, &mut self.imu_sum, &mut self.imu_samples, seconds, tick, control, stop)
+    }
+
+    /// Like [`Robot::hold`] with the joint torques from `control` (state,
+    /// dt → torques) instead of the gait layer; `stop` and the IMU sample
+    /// every `sample_s`.
+    pub fn run(
+        &mut self,
+        seconds: f64,
+        sample_s: f64,
+        control: impl FnMut(&slither_sim::State, f64, &mut Vec<f64>),
+        stop: impl FnMut(&Sim) -> bool,
+    ) -> Result<bool, SimError> {
+        drive(&mut self.sim, &mut self.imu_sum, &mut self.imu_samples, seconds, sample_s, control, stop)
     }
 
     /// CPG tick, s.
@@ -117,6 +119,36 @@ impl Robot {
             }
         }
     }
+}
+
+/// The stepping loop shared by the gait layer and direct joint control.
+fn drive(
+    sim: &mut Sim,
+    imu_sum: &mut Vec3,
+    imu_samples: &mut u32,
+    seconds: f64,
+    sample_s: f64,
+    mut control: impl FnMut(&slither_sim::State, f64, &mut Vec<f64>),
+    mut stop: impl FnMut(&Sim) -> bool,
+) -> Result<bool, SimError> {
+    *imu_sum = Vec3::zeros();
+    *imu_samples = 0;
+    let dt = sim.model().config.dt_s;
+    let steps = (seconds / dt).round() as usize;
+    let every = (sample_s / dt).round().max(1.0) as usize;
+    let mut torques = Vec::with_capacity(sim.model().n_joints());
+    for k in 1..=steps {
+        control(&sim.state, dt, &mut torques);
+        sim.step(&torques)?;
+        if k % every == 0 {
+            *imu_sum += sim.sensors().imu_specific_force;
+            *imu_samples += 1;
+            if stop(sim) {
+                return Ok(true);
+            }
+        }
+    }
+    Ok(false)
 }
 
 /// Rotation by `yaw` about world z.

@@ -73,10 +73,10 @@ pub struct ScheduleConfig {
 impl Default for ScheduleConfig {
     fn default() -> Self {
         ScheduleConfig {
-            max_minutes: 60.0,
+            max_minutes: 15.0,
             max_decisions: 1_000_000,
             stop_success: 2.0,
-            eval_every: 1000,
+            eval_every: 500,
             eval_episodes: 100,
             eval_seconds: 60.0,
             eval_seed: 424_242,
@@ -111,6 +111,10 @@ pub struct TrainConfig {
     pub teacher_accepts_student: bool,
     /// Look-ahead teacher: decisions each candidate is held for.
     pub teacher_horizon: u32,
+    /// Imitation methods: the policy scores the teacher's 12 gaits and holds
+    /// the best (a discrete head), instead of regressing on the 7 values —
+    /// regression averages between equally good but distant gaits.
+    pub discrete_head: bool,
 }
 
 impl Default for TrainConfig {
@@ -125,6 +129,7 @@ impl Default for TrainConfig {
             teacher_tie_m: 0.2,
             teacher_accepts_student: false,
             teacher_horizon: 1,
+            discrete_head: true,
         }
     }
 }
@@ -327,8 +332,28 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
     if cfg.method == Method::Td3 || cfg.method == Method::DaggerTd3bc {
         agent_cfg.algo = Algo::Td3;
     }
-    let mut agent = Agent::new(OBS_DIM, slither_gait::ACTION_DIM, agent_cfg, cfg.seed);
-    let make_envs = || -> anyhow::Result<Vec<LocalNavEnv>> { (0..cfg.rollout.n_envs).map(|_| LocalNavEnv::new(cfg.env.clone())).collect() };
+    let imitation = matches!(cfg.method, Method::Bc | Method::Dagger);
+    let head = (cfg.discrete_head && imitation).then(|| LookaheadTeacher::default().candidates);
+    let act_dim = head.as_ref().map(|h| h.len()).unwrap_or(slither_gait::ACTION_DIM);
+    let mut agent = Agent::new(OBS_DIM, act_dim, agent_cfg, cfg.seed);
+    let make_envs = || -> anyhow::Result<Vec<LocalNavEnv>> {
+        (0..cfg.rollout.n_envs)
+            .map(|_| {
+                let env = LocalNavEnv::new(cfg.env.clone())?;
+                Ok(match &head {
+                    Some(h) => env.with_head(h.clone()),
+                    None => env,
+                })
+            })
+            .collect()
+    };
+    let as_policy = |agent: &Agent, extra: serde_json::Value| {
+        let p = Policy::new(&agent.actor, &agent.normalizer, extra);
+        match &head {
+            Some(h) => p.with_action_table(h.iter().map(|r| r.to_vec()).collect()),
+            None => p,
+        }
+    };
     let teacher = LookaheadTeacher {
         tie_m: cfg.teacher_tie_m,
         accept_student: cfg.teacher_accepts_student,
@@ -367,7 +392,7 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
             agent.cfg.bc_alpha = 2.5;
         }
         agent.load_state_tensors(&tensors).map_err(|e| anyhow::anyhow!("{name}: {e} (was it written with another config?)"))?;
-        let mut replay = Replay::new(OBS_DIM, slither_gait::ACTION_DIM, cfg.rollout.buffer_size);
+        let mut replay = Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size);
         replay.load_tensors("replay", &tensors).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
         saved_replay = Some(replay);
         // Rows up to the checkpoint (a kill between writes may have left one more).
@@ -408,6 +433,8 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
         }
     };
     let divergences_before = c.divergences;
+    // Wall time of the run so far: what earlier sessions used plus this one.
+    let wall_before = c.wall_s;
     let start = Instant::now();
     let mut tally = Tally::default();
     loop {
@@ -433,18 +460,18 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
             phase = fine_tune(envs, replay, &mut agent, cfg.seed);
             c.fine_tuning = true;
         }
-        let wall_s = c.wall_s + start.elapsed().as_secs_f64();
+        let wall_s = wall_before + start.elapsed().as_secs_f64();
         let out_of_budget = wall_s >= cfg.schedule.max_minutes * 60.0 || c.env_steps >= cfg.schedule.max_decisions;
         if c.env_steps < c.next_eval && !out_of_budget {
             continue;
         }
         c.next_eval += cfg.schedule.eval_every;
-        let policy = Policy::new(&agent.actor, &agent.normalizer, serde_json::Value::Null);
+        let policy = as_policy(&agent, serde_json::Value::Null);
         let act = |obs: &[f32]| policy.act(obs);
         let eval = local_eval(&cfg.env, &act, cfg.schedule.eval_episodes, cfg.schedule.eval_seed, cfg.schedule.eval_seconds)?;
         let row = MetricsRow {
             env_steps: c.env_steps,
-            wall_s,
+            wall_s: wall_before + start.elapsed().as_secs_f64(),
             updates: c.updates,
             labels: c.labels,
             episodes: c.episodes,
@@ -463,7 +490,7 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
             "method": cfg.method, "seed": cfg.seed, "env_steps": c.env_steps, "wall_s": row.wall_s,
             "success_rate": row.success_rate, "config": cfg,
         });
-        let policy = Policy::new(&agent.actor, &agent.normalizer, provenance);
+        let policy = as_policy(&agent, provenance);
         policy.save(&out.join("last.safetensors"))?;
         if row.success_rate > c.best {
             c.best = row.success_rate;

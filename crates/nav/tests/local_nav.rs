@@ -130,3 +130,46 @@ fn teacher_reaches_a_goal_the_resting_robot_does_not() {
     }
     assert!(reached, "the look-ahead teacher reaches a goal 2.2 m away within 20 s");
 }
+
+#[test]
+fn discrete_head_holds_the_best_scoring_gait_and_the_teacher_labels_one_of_them() {
+    let teacher = LookaheadTeacher { tie_m: 0.2, ..LookaheadTeacher::default() };
+    let mut e = env().with_head(teacher.candidates.clone());
+    assert_eq!(e.act_dim(), 12);
+    let mut scores = vec![0.0f32; 12];
+    scores[7] = 0.9;
+    assert_eq!(e.decode(&scores), teacher.candidates[7].to_vec());
+    e.step(&scores);
+    let expected = CpgParams::from_action(&teacher.candidates[7].map(|a| a as f64));
+    assert_eq!(e.robot.gait.params(), expected);
+    let label = teacher.label(&e, &scores);
+    assert_eq!(label.len(), 12);
+    assert_eq!(label.iter().filter(|&&v| v == 1.0).count(), 1, "one-hot: {label:?}");
+    assert!(label.iter().all(|&v| v == 1.0 || v == -1.0));
+}
+
+#[test]
+fn map_obstacles_become_few_boxes_covering_exactly_the_occupied_cells() {
+    use slither_plan::{Cell, OccupancyGrid};
+    let mut grid = OccupancyGrid::new(30, 20, 0.1, [1.0, -2.0]);
+    for j in 0..20 {
+        for i in 0..30 {
+            let border = i == 0 || j == 0 || i == 29 || j == 19;
+            let wall = (10..12).contains(&i) && j < 14;
+            let blob = (20..25).contains(&i) && (5..9).contains(&j);
+            if border || wall || blob {
+                grid.cells[j * 30 + i] = Cell::Occupied;
+            }
+        }
+    }
+    let boxes = slither_nav::grid_walls(&grid, 0.3);
+    assert!(boxes.len() <= 8, "{} boxes for a border, a wall and a blob", boxes.len());
+    for j in 0..20 {
+        for i in 0..30 {
+            let (x, y) = grid.cell_centre(i, j);
+            let inside = boxes.iter().filter(|b| b.min[0] < x && x < b.max[0] && b.min[1] < y && y < b.max[1]).count();
+            let occupied = grid.get(i, j) == Cell::Occupied;
+            assert_eq!(inside, occupied as usize, "cell ({i}, {j}) covered {inside} times");
+        }
+    }
+}

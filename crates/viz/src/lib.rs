@@ -5,10 +5,12 @@
 //! fonts are needed. Every file is written to a temporary name first and
 //! renamed, so an interrupted run never leaves a half-written figure.
 
+pub mod anim;
 pub mod map;
 pub mod plot;
 pub mod replay;
 
+pub use anim::save_gif;
 pub use map::{MapFigure, save_map};
 pub use plot::{LinePlot, Series, save_grid};
 pub use replay::{Replay, ReplayFrame, save_replay};

@@ -1,0 +1,77 @@
+//! The joint-space baseline (paper Fig. 22, SPEC §4): the same task and
+//! observation as [`LocalNavEnv`], but the agent sets the 11 joint targets
+//! directly at 50 Hz — no CPG — tracked by the same PIDs.
+
+use slither_gait::Pid;
+use slither_learn::{Env, Step};
+
+use crate::local::{LocalNavConfig, LocalNavEnv, OBS_DIM};
+
+/// Joint-space local navigation.
+#[derive(Clone, Debug)]
+pub struct JointSpaceEnv {
+    /// The task (robot, goal, reward and episode bookkeeping) it shares with
+    /// the CPG env.
+    pub task: LocalNavEnv,
+    pids: Vec<Pid>,
+    /// Seconds each action is held (0.02: 50 Hz).
+    pub control_s: f64,
+}
+
+impl JointSpaceEnv {
+    /// The env for `cfg` (the same config as the CPG env).
+    pub fn new(cfg: LocalNavConfig) -> anyhow::Result<JointSpaceEnv> {
+        let task = LocalNavEnv::new(cfg)?;
+        let n = task.robot.sim.model().n_joints();
+        Ok(JointSpaceEnv { task, pids: vec![Pid::default(); n], control_s: 0.02 })
+    }
+
+    /// Joint target (rad) for an action entry in [-1, 1]: the joint range.
+    pub fn target_rad(&self, action: f32) -> f64 {
+        let limit = self.task.robot.sim.model().config.robot.joint_limit_rad;
+        action.clamp(-1.0, 1.0) as f64 * limit
+    }
+
+    /// Decisions in a training episode (160 s at 50 Hz = 8000).
+    pub fn episode_steps(&self) -> u64 {
+        let c = self.task.config();
+        (c.episode_decisions as f64 * c.decision_s / self.control_s).round() as u64
+    }
+}
+
+impl Env for JointSpaceEnv {
+    fn obs_dim(&self) -> usize {
+        OBS_DIM
+    }
+
+    fn act_dim(&self) -> usize {
+        self.pids.len()
+    }
+
+    fn reset(&mut self, seed: u64) -> Vec<f32> {
+        self.pids.iter_mut().for_each(|p| *p = Pid::default());
+        self.task.reset(seed)
+    }
+
+    fn step(&mut self, action: &[f32]) -> Step {
+        assert_eq!(action.len(), self.pids.len(), "a joint-space action has one target per joint");
+        let action: Vec<f32> = action.iter().map(|&a| if a.is_finite() { a.clamp(-1.0, 1.0) } else { 0.0 }).collect();
+        let targets: Vec<f64> = action.iter().map(|&a| self.target_rad(a)).collect();
+        let pid_cfg = self.task.config().gait.pid.clone();
+        let pids = &mut self.pids;
+        let control = |state: &slither_sim::State, dt: f64, torques: &mut Vec<f64>| {
+            torques.clear();
+            for (j, pid) in pids.iter_mut().enumerate() {
+                torques.push(pid.torque(&pid_cfg, targets[j], 0.0, state.joint_pos[j], state.joint_vel[j], dt));
+            }
+        };
+        let stop = self.task.reach_test();
+        let (reached, diverged) = match self.task.robot.run(self.control_s, self.control_s, control, stop) {
+            Ok(r) => (r, false),
+            Err(_) => (false, true),
+        };
+        let scale = self.control_s / self.task.config().decision_s;
+        let steps = self.episode_steps();
+        self.task.conclude(&action, reached, diverged, scale, steps)
+    }
+}

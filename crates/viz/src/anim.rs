@@ -1,0 +1,194 @@
+//! An animated GIF of a navigation run (the README's demo picture): the map
+//! from above, the plan, the CoM trace and the body, with a small fixed
+//! palette so frames need no colour quantisation.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use slither_plan::Cell;
+
+use crate::replay::Replay;
+
+/// Palette indices.
+const WHITE: u8 = 0;
+const WALL: u8 = 1;
+const UNKNOWN: u8 = 2;
+const PLAN: u8 = 3;
+const WAYPOINT: u8 = 4;
+const TRACE: u8 = 5;
+const BODY_LOW: u8 = 6;
+const BODY_HIGH: u8 = 7;
+const HEAD: u8 = 8;
+const GOAL: u8 = 9;
+const PALETTE: [u8; 30] = [
+    255, 255, 255, // white
+    40, 40, 40, // wall
+    160, 160, 160, // unknown
+    56, 161, 105, // plan
+    221, 107, 32, // waypoint
+    120, 120, 210, // trace
+    43, 108, 176, // body on the ground
+    229, 62, 62, // body lifted
+    15, 15, 15, // head
+    197, 48, 48, // goal
+];
+
+struct Canvas {
+    w: usize,
+    h: usize,
+    px: Vec<u8>,
+}
+
+impl Canvas {
+    fn set(&mut self, x: i64, y: i64, c: u8) {
+        if x >= 0 && y >= 0 && (x as usize) < self.w && (y as usize) < self.h {
+            self.px[y as usize * self.w + x as usize] = c;
+        }
+    }
+
+    fn disc(&mut self, x: f64, y: f64, r: f64, c: u8) {
+        let ri = r.ceil() as i64;
+        for dy in -ri..=ri {
+            for dx in -ri..=ri {
+                if (dx * dx + dy * dy) as f64 <= r * r {
+                    self.set(x.round() as i64 + dx, y.round() as i64 + dy, c);
+                }
+            }
+        }
+    }
+
+    fn line(&mut self, a: (f64, f64), b: (f64, f64), r: f64, c: u8) {
+        let steps = ((b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil() as usize).max(1);
+        for k in 0..=steps {
+            let t = k as f64 / steps as f64;
+            let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+            if r <= 0.5 {
+                self.set(x.round() as i64, y.round() as i64, c);
+            } else {
+                self.disc(x, y, r, c);
+            }
+        }
+    }
+}
+
+/// Writes `replay` as an animated GIF about `size_px` across, one frame per
+/// `every` replay frames, each shown for `frame_ms`.
+pub fn save_gif(path: &Path, replay: &Replay, size_px: usize, every: usize, frame_ms: u16) -> Result<()> {
+    let g = replay.grid;
+    let (ex, ey) = g.extent_m();
+    let scale = size_px as f64 / ex.max(ey);
+    let (w, h) = (((ex * scale).ceil() as usize).max(1), ((ey * scale).ceil() as usize).max(1));
+    let to_px = |x: f64, y: f64| ((x - g.origin[0]) * scale, h as f64 - (y - g.origin[1]) * scale);
+    // The static background: cells, plan, waypoints, goal.
+    let mut base = Canvas { w, h, px: vec![WHITE; w * h] };
+    for py in 0..h {
+        for px in 0..w {
+            let (x, y) = (g.origin[0] + (px as f64 + 0.5) / scale, g.origin[1] + (h as f64 - py as f64 - 0.5) / scale);
+            if let Some((i, j)) = g.world_to_cell(x, y) {
+                base.px[py * w + px] = match g.get(i, j) {
+                    Cell::Free => WHITE,
+                    Cell::Occupied => WALL,
+                    Cell::Unknown => UNKNOWN,
+                };
+            }
+        }
+    }
+    // Thin walls would vanish when scaled down: draw every occupied cell at least a pixel.
+    for j in 0..g.height {
+        for i in 0..g.width {
+            if g.get(i, j) == Cell::Occupied {
+                let (x, y) = g.cell_centre(i, j);
+                let (px, py) = to_px(x, y);
+                base.set(px as i64, py as i64, WALL);
+            }
+        }
+    }
+    for seg in replay.path.windows(2) {
+        base.line(to_px(seg[0].0, seg[0].1), to_px(seg[1].0, seg[1].1), 0.5, PLAN);
+    }
+    for wp in &replay.waypoints {
+        let (x, y) = to_px(wp.x, wp.y);
+        base.disc(x, y, 2.0, WAYPOINT);
+    }
+    let (gx, gy) = to_px(replay.goal.0, replay.goal.1);
+    base.disc(gx, gy, 3.5, GOAL);
+
+    let file = std::fs::File::create(crate::temp_path(path)).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut enc = gif::Encoder::new(std::io::BufWriter::new(file), w as u16, h as u16, &PALETTE).context("gif encoder")?;
+    enc.set_repeat(gif::Repeat::Infinite).context("gif encoder")?;
+    let body_r = (0.04 * scale).max(1.5);
+    let mut trace = base.px.clone();
+    let mut last_com: Option<(f64, f64)> = None;
+    let frames = &replay.frames;
+    for (k, f) in frames.iter().enumerate() {
+        let n = f.links.len().max(1) as f64;
+        let com = f.links.iter().fold((0.0, 0.0), |a, l| (a.0 + l[0] as f64 / n, a.1 + l[1] as f64 / n));
+        let p = to_px(com.0, com.1);
+        if let Some(q) = last_com {
+            let mut c = Canvas { w, h, px: std::mem::take(&mut trace) };
+            c.line(q, p, 0.5, TRACE);
+            trace = c.px;
+        }
+        last_com = Some(p);
+        if k % every.max(1) != 0 && k + 1 != frames.len() {
+            continue;
+        }
+        let mut c = Canvas { w, h, px: trace.clone() };
+        for pair in f.links.windows(2) {
+            let z = 0.5 * (pair[0][2] + pair[1][2]) as f64;
+            let colour = if z > 0.08 { BODY_HIGH } else { BODY_LOW };
+            c.line(to_px(pair[0][0] as f64, pair[0][1] as f64), to_px(pair[1][0] as f64, pair[1][1] as f64), body_r, colour);
+        }
+        if let Some(head) = f.links.first() {
+            let (x, y) = to_px(head[0] as f64, head[1] as f64);
+            c.disc(x, y, body_r + 1.0, HEAD);
+        }
+        let mut frame = gif::Frame::from_indexed_pixels(w as u16, h as u16, c.px, None);
+        frame.delay = (frame_ms / 10).max(2);
+        enc.write_frame(&frame).context("writing a gif frame")?;
+    }
+    drop(enc);
+    std::fs::rename(crate::temp_path(path), path).with_context(|| format!("cannot write {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::replay::ReplayFrame;
+    use slither_plan::{Maze, MazeConfig, OccupancyGrid};
+
+    #[test]
+    fn writes_an_animated_gif_with_one_frame_per_step() {
+        let maze = Maze::kruskal(3, 3, 1, MazeConfig::default());
+        let grid = OccupancyGrid::from_maze(&maze, 0.1);
+        let frames = (0..10)
+            .map(|k| ReplayFrame {
+                t: k as f64 * 0.1,
+                links: (0..12).map(|l| [1.5 + 0.15 * l as f32, 1.5 + 0.1 * k as f32, 0.04]).collect(),
+                waypoint: 0,
+            })
+            .collect();
+        let replay = Replay {
+            title: "t".into(),
+            grid: &grid,
+            path: vec![(1.5, 1.5), (7.5, 7.5)],
+            waypoints: vec![],
+            start: (1.5, 1.5),
+            goal: (7.5, 7.5),
+            frames,
+        };
+        let dir = std::env::temp_dir().join(format!("slither-gif-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.gif");
+        save_gif(&path, &replay, 200, 2, 50).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(&bytes[..6], b"GIF89a");
+        let mut decoder = gif::DecodeOptions::new().read_info(std::fs::File::open(&path).unwrap()).unwrap();
+        let mut n = 0;
+        while decoder.read_next_frame().unwrap().is_some() {
+            n += 1;
+        }
+        assert_eq!(n, 6, "every second of 10 frames, and the last");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
