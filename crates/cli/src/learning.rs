@@ -223,3 +223,65 @@ pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()
     by_steps.size = (800, 500);
     save_grid(out, &[by_time, by_steps], 2)
 }
+
+/// `slither compare`: RL over CPG parameters vs RL in joint space (paper Fig. 22).
+pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, eval_episodes: usize) -> Result<()> {
+    use slither_nav::{CompareConfig, CompareRow};
+    if evaluations == 0 || eval_episodes == 0 {
+        anyhow::bail!("--evaluations and --eval-episodes must be ≥ 1");
+    }
+    let cfg = CompareConfig { budget_minutes, seed, evaluations, eval_episodes, ..CompareConfig::default() };
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create output directory {}", out.display()))?;
+    let total = 2 * cfg.evaluations as u64;
+    let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(total));
+    eprintln!("training both agents with TD3, {budget_minutes} min of training each (evaluations not counted)");
+    let (rows, summaries) = slither_nav::compare(&cfg, |r: &CompareRow| {
+        let line = format!("{}: {:.1} min, {} steps, local success {:.2}", r.agent, r.wall_s / 60.0, r.env_steps, r.success_rate);
+        match &bar {
+            Some(b) => {
+                b.inc(1);
+                b.set_message(line);
+            }
+            None => eprintln!("{line}"),
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let mut csv = String::from("agent,env_steps,updates,wall_s,success_rate\n");
+    for r in &rows {
+        csv.push_str(&format!("{},{},{},{:.2},{:.4}\n", r.agent, r.env_steps, r.updates, r.wall_s, r.success_rate));
+    }
+    write_atomic(&out.join("compare.csv"), csv.as_bytes())?;
+    write_atomic(
+        &out.join("compare.json"),
+        serde_json::to_string_pretty(&json!({"budget_minutes": budget_minutes, "seed": seed, "agents": summaries}))?.as_bytes(),
+    )?;
+    let mut by_time =
+        LinePlot::new("RL-CPG vs joint-space RL (TD3): local success vs wall time", "training wall time, min", "success rate");
+    let mut by_steps = LinePlot::new("RL-CPG vs joint-space RL (TD3): local success vs env steps", "env steps (log10)", "success rate");
+    for (i, name) in ["rl-cpg", "joint-space"].into_iter().enumerate() {
+        let mine: Vec<&CompareRow> = rows.iter().filter(|r| r.agent == name).collect();
+        by_time.series.push(Series::new(name, mine.iter().map(|r| (r.wall_s / 60.0, r.success_rate)).collect()).colored(i));
+        by_steps
+            .series
+            .push(Series::new(name, mine.iter().map(|r| ((r.env_steps.max(1) as f64).log10(), r.success_rate)).collect()).colored(i));
+    }
+    by_time.size = (800, 500);
+    by_steps.size = (800, 500);
+    save_grid(&out.join("compare.png"), &[by_time, by_steps], 2)?;
+    for s in &summaries {
+        println!(
+            "{}: {} env steps, {} updates, {:.1} min; 50 %: {}, 90 %: {}; final success {:.2}",
+            s.agent,
+            s.env_steps,
+            s.updates,
+            s.wall_time_s / 60.0,
+            s.time_to_50,
+            s.time_to_90,
+            s.final_success
+        );
+    }
+    println!("wrote {}/{{compare.csv, compare.json, compare.png}}", out.display());
+    Ok(())
+}

@@ -142,6 +142,22 @@ enum Command {
         #[arg(long, default_value_t = 0.3, value_parser = parse_height)]
         wall_height: f64,
     },
+    /// RL over CPG parameters vs RL in joint space, same algorithm and budget (paper Fig. 22).
+    Compare {
+        /// Training wall time per agent, minutes.
+        #[arg(long, default_value_t = 30.0)]
+        budget_minutes: f64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long, default_value = "slither-out/compare")]
+        out: PathBuf,
+        /// Evaluations per agent over the budget.
+        #[arg(long, default_value_t = 20)]
+        evaluations: usize,
+        /// Goals per evaluation.
+        #[arg(long, default_value_t = 50)]
+        eval_episodes: usize,
+    },
     /// Overlay the learning curves of several `slither train` runs.
     Curves {
         /// Training output directories (each with a metrics.csv).
@@ -213,6 +229,9 @@ fn main() {
         }
         Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, .. } => {
             navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json, wall_height)
+        }
+        Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes } => {
+            learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes)
         }
         Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),

@@ -145,7 +145,7 @@ fn summary_json(o: &NavOutcome) -> serde_json::Value {
     json!({
         "reached": o.reached, "reason": o.reason.name(), "sim_time_s": o.sim_time_s, "wall_time_s": o.wall_time_s,
         "path_length_m": o.path_length_m, "travelled_m": o.travelled_m, "waypoints": o.waypoints, "replans": o.replans,
-        "start": o.start, "goal": o.goal, "detail": o.detail, "samples_over_obstacles": o.samples_over_obstacles,
+        "start": o.start, "goal": o.goal, "detail": o.detail, "samples_over_walls": o.samples_over_walls,
     })
 }
 
@@ -278,8 +278,7 @@ pub fn eval_cmd(
     };
     let median_time = median(reached.iter().map(|o| o.sim_time_s).collect());
     let median_per_m = median(reached.iter().map(|o| o.sim_time_s / o.path_length_m.max(1e-6)).collect());
-    let over: Vec<u32> = results.iter().map(|(_, o)| o.samples_over_obstacles).collect();
-    eprintln!("runs with the CoM over an obstacle: {} of {}", over.iter().filter(|&&n| n > 0).count(), over.len());
+    let over_walls = results.iter().filter(|(_, o)| o.samples_over_walls > 0).count();
     let failures: Vec<serde_json::Value> =
         results.iter().filter(|(_, o)| !o.reached).map(|(s, o)| json!({"seed": s, "reason": o.reason.name()})).collect();
     let rate = reached.len() as f64 / episodes as f64;
@@ -288,7 +287,7 @@ pub fn eval_cmd(
         None => format!("random mazes {}×{} to {}×{}", lo.0, lo.1, hi.0, hi.1),
     };
     println!(
-        "eval: {episodes} episodes on {what}: success rate {rate:.2}, median time {} ({} per metre of plan), {} failures",
+        "eval: {episodes} episodes on {what}: success rate {rate:.2}, median time {} ({} per metre of plan), {} failures; {over_walls} runs had the body on top of a wall",
         median_time.map(|t| format!("{t:.0} s")).unwrap_or_else(|| "–".into()),
         median_per_m.map(|t| format!("{t:.1} s")).unwrap_or_else(|| "–".into()),
         failures.len()
@@ -296,7 +295,7 @@ pub fn eval_cmd(
     if json_out {
         println!(
             "{}",
-            json!({"episodes": episodes, "success_rate": rate, "median_time_s": median_time, "median_time_per_m": median_per_m, "failures": failures})
+            json!({"episodes": episodes, "success_rate": rate, "median_time_s": median_time, "median_time_per_m": median_per_m, "failures": failures, "runs_over_walls": over_walls})
         );
     }
     Ok(())

@@ -212,3 +212,25 @@ fn train_writes_metrics_policy_and_curve_then_resumes() {
     assert_eq!(steps, vec![4, 8, 12, 16]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn compare_smoke_run_writes_both_agents_curves() {
+    let dir = temp("compare");
+    let (ok, stdout, stderr) =
+        slither(&["compare", "--budget-minutes", "0.02", "--evaluations", "2", "--eval-episodes", "2", "--out", dir.to_str().unwrap()]);
+    assert!(ok, "{stdout}\n{stderr}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("compare.json")).unwrap()).unwrap();
+    let agents = json["agents"].as_array().unwrap();
+    assert_eq!(agents.len(), 2);
+    for a in agents {
+        assert!(a["env_steps"].as_u64().unwrap() > 0, "{a}");
+        for key in ["time_to_50", "time_to_90"] {
+            assert!(a[key].is_number() || a[key] == "not reached", "{key}: {a}");
+        }
+    }
+    let csv = std::fs::read_to_string(dir.join("compare.csv")).unwrap();
+    assert_eq!(csv.lines().filter(|l| l.starts_with("rl-cpg")).count(), 2);
+    assert_eq!(csv.lines().filter(|l| l.starts_with("joint-space")).count(), 2);
+    assert!(dir.join("compare.png").metadata().unwrap().len() > 1000);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -161,8 +161,12 @@ impl<E: Env + Send> OffPolicy<E> {
             })
             .collect();
         let n_envs = actions.len() as u64;
-        self.update_credit += self.cfg.updates_per_step * n_envs as f32;
-        let n_updates = if self.replay.len() >= agent.cfg.batch_size && !warm { self.update_credit.floor() as u64 } else { 0 };
+        // Updates start with the actor: no backlog of credit from the warm-up.
+        let ready = self.replay.len() >= agent.cfg.batch_size && !warm;
+        if ready {
+            self.update_credit += self.cfg.updates_per_step * n_envs as f32;
+        }
+        let n_updates = self.update_credit.floor() as u64;
         self.update_credit -= n_updates as f32;
         let replay = &self.replay;
         let envs = &mut self.envs;

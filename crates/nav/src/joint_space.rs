@@ -5,7 +5,7 @@
 use slither_gait::Pid;
 use slither_learn::{Env, Step};
 
-use crate::local::{LocalNavConfig, LocalNavEnv, OBS_DIM};
+use crate::local::{LocalNavConfig, LocalNavEnv, LocalTask, OBS_DIM};
 
 /// Joint-space local navigation.
 #[derive(Clone, Debug)]
@@ -73,5 +73,11 @@ impl Env for JointSpaceEnv {
         let scale = self.control_s / self.task.config().decision_s;
         let steps = self.episode_steps();
         self.task.conclude(&action, reached, diverged, scale, steps)
+    }
+}
+
+impl LocalTask for JointSpaceEnv {
+    fn task_mut(&mut self) -> &mut LocalNavEnv {
+        &mut self.task
     }
 }

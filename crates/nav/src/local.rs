@@ -302,23 +302,52 @@ impl LocalNavEnv {
     /// the frame origin for at most `seconds`; returns the time it took to
     /// reach within `reach_m`, or None.
     pub fn evaluate(&mut self, seed: u64, dx: f64, dy: f64, seconds: f64, policy: &(impl Fn(&[f32]) -> Vec<f32> + ?Sized)) -> Option<f64> {
-        self.reset(seed);
-        self.respawn = false;
-        let o = self.robot.frame(self.cfg.frame).origin;
-        self.set_goal(o.x + dx, o.y + dy, None);
-        let t0 = self.robot.sim.state.time_s;
-        let mut obs = self.observe();
-        while self.robot.sim.state.time_s - t0 < seconds - 1e-9 {
-            let step = self.step(&policy(&obs));
-            if step.successes > 0 {
-                return Some(self.robot.sim.state.time_s - t0);
-            }
-            if step.terminated {
-                return None;
-            }
-            obs = step.obs;
+        evaluate(self, seed, dx, dy, seconds, policy)
+    }
+}
+
+/// An env whose task is [`LocalNavEnv`]'s (the CPG env itself, or the
+/// joint-space baseline), so one evaluation serves both.
+pub trait LocalTask: Env + Clone + Send + Sync {
+    /// The task state (robot, goal, bookkeeping).
+    fn task_mut(&mut self) -> &mut LocalNavEnv;
+}
+
+impl LocalTask for LocalNavEnv {
+    fn task_mut(&mut self) -> &mut LocalNavEnv {
+        self
+    }
+}
+
+/// Runs `policy` in `env` from a fresh episode toward one goal at (dx, dy)
+/// from the frame origin for at most `seconds`; the time to reach it, or None.
+pub fn evaluate<E: LocalTask>(
+    env: &mut E,
+    seed: u64,
+    dx: f64,
+    dy: f64,
+    seconds: f64,
+    policy: &(impl Fn(&[f32]) -> Vec<f32> + ?Sized),
+) -> Option<f64> {
+    env.reset(seed);
+    let task = env.task_mut();
+    task.respawn = false;
+    let o = task.robot.frame(task.cfg.frame).origin;
+    task.set_goal(o.x + dx, o.y + dy, None);
+    let t0 = task.robot.sim.state.time_s;
+    let mut obs = task.observe();
+    loop {
+        if env.task_mut().robot.sim.state.time_s - t0 >= seconds - 1e-9 {
+            return None;
         }
-        None
+        let step = env.step(&policy(&obs));
+        if step.successes > 0 {
+            return Some(env.task_mut().robot.sim.state.time_s - t0);
+        }
+        if step.terminated {
+            return None;
+        }
+        obs = step.obs;
     }
 }
 
@@ -489,21 +518,31 @@ pub fn local_eval(
     seed: u64,
     seconds: f64,
 ) -> anyhow::Result<LocalEval> {
-    let template = LocalNavEnv::new(cfg.clone())?;
+    Ok(local_eval_in(&LocalNavEnv::new(cfg.clone())?, policy, episodes, seed, seconds))
+}
+
+/// [`local_eval`] in copies of `template` (any env with the local task).
+pub fn local_eval_in<E: LocalTask>(
+    template: &E,
+    policy: &(dyn Fn(&[f32]) -> Vec<f32> + Sync),
+    episodes: usize,
+    seed: u64,
+    seconds: f64,
+) -> LocalEval {
     let times: Vec<Option<f64>> = (0..episodes)
         .into_par_iter()
         .map(|k| {
             let mut rng = StdRng::seed_from_u64(seed.wrapping_add(k as u64));
             let (r, phi) = (rng.random_range(1.0..=4.0), rng.random_range(-std::f64::consts::PI..std::f64::consts::PI));
             let mut env = template.clone();
-            env.evaluate(seed.wrapping_add(k as u64), r * phi.cos(), r * phi.sin(), seconds, policy)
+            evaluate(&mut env, seed.wrapping_add(k as u64), r * phi.cos(), r * phi.sin(), seconds, policy)
         })
         .collect();
     let mut reached: Vec<f64> = times.iter().flatten().copied().collect();
     reached.sort_by(f64::total_cmp);
-    Ok(LocalEval {
+    LocalEval {
         episodes,
         success_rate: reached.len() as f64 / episodes.max(1) as f64,
         median_time_s: (!reached.is_empty()).then(|| reached[reached.len() / 2]),
-    })
+    }
 }

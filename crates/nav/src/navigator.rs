@@ -128,10 +128,10 @@ pub struct NavOutcome {
     pub waypoints: usize,
     /// Replans done.
     pub replans: u32,
-    /// Trajectory samples with the CoM over an obstacle cell of the map: the
-    /// body climbed onto or over a wall (the gait lifts links well above
-    /// the 0.3 m maze walls).
-    pub samples_over_obstacles: u32,
+    /// Trajectory samples with a link's end inside an obstacle cell of the
+    /// map: contact keeps the body out of a wall, so that link is on top of
+    /// it (the gait lifts links well above SPEC's 0.3 m maze walls).
+    pub samples_over_walls: u32,
     /// Waypoints in the order they were passed (indices into the plan in force).
     #[serde(skip)]
     pub visited: Vec<(f64, f64)>,
@@ -202,7 +202,7 @@ pub fn navigate(
         travelled_m: 0.0,
         waypoints: 0,
         replans: 0,
-        samples_over_obstacles: 0,
+        samples_over_walls: 0,
         visited: vec![],
         start,
         goal,
@@ -364,11 +364,9 @@ pub fn navigate(
         }
     }
     outcome.trajectory.push(sample(&robot.sim, wp));
-    outcome.samples_over_obstacles = outcome
-        .trajectory
-        .iter()
-        .filter(|s| grid.world_to_cell(s.com[0], s.com[1]).is_none_or(|(i, j)| grid.get(i, j) != slither_plan::Cell::Free))
-        .count() as u32;
+    let in_wall =
+        |p: &[f32; 3]| grid.world_to_cell(p[0] as f64, p[1] as f64).is_some_and(|(i, j)| grid.get(i, j) == slither_plan::Cell::Occupied);
+    outcome.samples_over_walls = outcome.trajectory.iter().filter(|s| s.links.iter().any(in_wall)).count() as u32;
     outcome.sim_time_s = robot.sim.state.time_s - t0;
     outcome.wall_time_s = wall_clock.elapsed().as_secs_f64();
     Ok(outcome)

@@ -1,0 +1,156 @@
+//! `slither compare` (paper Fig. 22): RL over CPG parameters against RL in
+//! joint space, the same algorithm (TD3, same hyper-parameters, discount per
+//! unit of simulated time) and the same wall-clock budget each.
+
+use std::time::Instant;
+
+use serde::Serialize;
+use slither_learn::checkpoint::Policy;
+use slither_learn::{Agent, AgentConfig, Algo, LoopConfig, OffPolicy};
+
+use crate::joint_space::JointSpaceEnv;
+use crate::local::{LocalNavConfig, LocalNavEnv, LocalTask, OBS_DIM, local_eval_in};
+
+/// Settings of a comparison.
+#[derive(Clone, Debug)]
+pub struct CompareConfig {
+    /// Training wall time per agent, minutes (evaluations not counted).
+    pub budget_minutes: f64,
+    /// Seed of both agents.
+    pub seed: u64,
+    /// Evaluations per agent over the budget.
+    pub evaluations: usize,
+    /// Goals per evaluation (SPEC §4 local evaluation).
+    pub eval_episodes: usize,
+    /// The task.
+    pub env: LocalNavConfig,
+    /// The learner both agents use.
+    pub agent: AgentConfig,
+    /// Data collection both agents use.
+    pub rollout: LoopConfig,
+}
+
+impl Default for CompareConfig {
+    fn default() -> Self {
+        CompareConfig {
+            budget_minutes: 30.0,
+            seed: 1,
+            evaluations: 20,
+            eval_episodes: 50,
+            env: LocalNavConfig::default(),
+            agent: AgentConfig { algo: Algo::Td3, ..AgentConfig::default() },
+            rollout: LoopConfig::default(),
+        }
+    }
+}
+
+/// One evaluation of one agent.
+#[derive(Clone, Debug, Serialize)]
+pub struct CompareRow {
+    /// "rl-cpg" or "joint-space".
+    pub agent: &'static str,
+    /// Env steps so far (2 s decisions for rl-cpg, 20 ms steps for joint-space).
+    pub env_steps: u64,
+    /// Learner updates so far.
+    pub updates: u64,
+    /// Training wall time so far, s.
+    pub wall_s: f64,
+    /// Local-evaluation success rate.
+    pub success_rate: f64,
+}
+
+/// Summary of one agent's run.
+#[derive(Clone, Debug, Serialize)]
+pub struct AgentSummary {
+    /// Which agent.
+    pub agent: &'static str,
+    /// Env steps taken.
+    pub env_steps: u64,
+    /// Updates done.
+    pub updates: u64,
+    /// Training wall time, s.
+    pub wall_time_s: f64,
+    /// Wall time to the first evaluation at ≥ 50 % success, s, or "not reached".
+    pub time_to_50: serde_json::Value,
+    /// Wall time to the first evaluation at ≥ 90 % success, s, or "not reached".
+    pub time_to_90: serde_json::Value,
+    /// Last evaluation's success rate.
+    pub final_success: f64,
+}
+
+fn summarise(agent: &'static str, rows: &[CompareRow]) -> AgentSummary {
+    let first = |level: f64| {
+        rows.iter()
+            .find(|r| r.success_rate >= level)
+            .map(|r| serde_json::json!(r.wall_s))
+            .unwrap_or_else(|| serde_json::json!("not reached"))
+    };
+    let last = rows.last();
+    AgentSummary {
+        agent,
+        env_steps: last.map(|r| r.env_steps).unwrap_or(0),
+        updates: last.map(|r| r.updates).unwrap_or(0),
+        wall_time_s: last.map(|r| r.wall_s).unwrap_or(0.0),
+        time_to_50: first(0.5),
+        time_to_90: first(0.9),
+        final_success: last.map(|r| r.success_rate).unwrap_or(0.0),
+    }
+}
+
+/// Trains one agent on copies of `template` for the budget.
+fn run_agent<E: LocalTask + 'static>(
+    name: &'static str,
+    template: E,
+    gamma: f32,
+    cfg: &CompareConfig,
+    on_row: &mut dyn FnMut(&CompareRow),
+) -> Vec<CompareRow> {
+    let agent_cfg = AgentConfig { gamma, ..cfg.agent.clone() };
+    let mut agent = Agent::new(OBS_DIM, template.act_dim(), agent_cfg, cfg.seed);
+    let envs = vec![template.clone(); cfg.rollout.n_envs];
+    let mut lp = OffPolicy::new(envs, cfg.rollout.clone(), gamma, cfg.seed, None);
+    let budget_s = cfg.budget_minutes * 60.0;
+    let every_s = budget_s / cfg.evaluations.max(1) as f64;
+    let (mut trained_s, mut next_eval, mut updates) = (0.0, every_s, 0u64);
+    let mut rows = Vec::new();
+    loop {
+        let t = Instant::now();
+        updates += lp.iterate(&mut agent).updates;
+        trained_s += t.elapsed().as_secs_f64();
+        if trained_s >= next_eval || trained_s >= budget_s {
+            next_eval += every_s;
+            let policy = Policy::new(&agent.actor, &agent.normalizer, serde_json::Value::Null);
+            let act = |obs: &[f32]| policy.act(obs);
+            let eval = local_eval_in(&template, &act, cfg.eval_episodes, 424_242, 60.0);
+            let row = CompareRow { agent: name, env_steps: lp.env_steps, updates, wall_s: trained_s, success_rate: eval.success_rate };
+            on_row(&row);
+            rows.push(row);
+            if trained_s >= budget_s {
+                break;
+            }
+        }
+    }
+    rows
+}
+
+/// Runs both agents; returns every evaluation and a summary of each.
+pub fn compare(cfg: &CompareConfig, mut on_row: impl FnMut(&CompareRow)) -> anyhow::Result<(Vec<CompareRow>, Vec<AgentSummary>)> {
+    cfg.env.validate().map_err(anyhow::Error::msg)?;
+    cfg.agent.validate().map_err(anyhow::Error::msg)?;
+    cfg.rollout.validate().map_err(anyhow::Error::msg)?;
+    if !(cfg.budget_minutes.is_finite() && cfg.budget_minutes > 0.0) {
+        anyhow::bail!("--budget-minutes must be a finite number > 0, got {}", cfg.budget_minutes);
+    }
+    let cpg = LocalNavEnv::new(cfg.env.clone())?;
+    let joint = JointSpaceEnv::new(cfg.env.clone())?;
+    // The same discount per second of simulated time for both.
+    let per_step = (joint.control_s / cfg.env.decision_s) as f32;
+    let joint_gamma = cfg.agent.gamma.powf(per_step);
+    let mut rows = run_agent("rl-cpg", cpg, cfg.agent.gamma, cfg, &mut on_row);
+    rows.extend(run_agent("joint-space", joint, joint_gamma, cfg, &mut on_row));
+    let summaries = vec![
+        summarise("rl-cpg", &rows.iter().filter(|r| r.agent == "rl-cpg").cloned().collect::<Vec<_>>()),
+        summarise("joint-space", &rows.iter().filter(|r| r.agent == "joint-space").cloned().collect::<Vec<_>>()),
+    ];
+    Ok((rows, summaries))
+}
