@@ -341,7 +341,7 @@ impl Agent {
             }
             s.grad.clear();
             s.grad.resize(critic.params.len(), 0.0);
-            critic.backward(&mut s.critic_cache, &s.out_grad, Some(&mut s.grad));
+            critic.backward_with(&mut s.critic_cache, &s.out_grad, Some(&mut s.grad), false);
             opt.step(&mut critic.params, &s.grad);
         }
 
@@ -372,7 +372,7 @@ impl Agent {
             stats.bc_loss = action.iter().zip(&s.batch.label).map(|(a, l)| (a - l) * (a - l)).sum::<f32>() / n as f32;
             s.grad.clear();
             s.grad.resize(self.actor.params.len(), 0.0);
-            self.actor.backward(&mut s.actor_cache, &s.out_grad, Some(&mut s.grad));
+            self.actor.backward_with(&mut s.actor_cache, &s.out_grad, Some(&mut s.grad), false);
             self.actor_opt.step(&mut self.actor.params, &s.grad);
 
             // 4. Targets trail the learners.
@@ -396,7 +396,7 @@ impl Agent {
         let loss = action.iter().zip(&s.batch.label).map(|(a, l)| (a - l) * (a - l)).sum::<f32>() / n as f32;
         s.grad.clear();
         s.grad.resize(self.actor.params.len(), 0.0);
-        self.actor.backward(&mut s.actor_cache, &s.out_grad, Some(&mut s.grad));
+        self.actor.backward_with(&mut s.actor_cache, &s.out_grad, Some(&mut s.grad), false);
         self.actor_opt.step(&mut self.actor.params, &s.grad);
         self.actor_target.params.copy_from_slice(&self.actor.params);
         loss

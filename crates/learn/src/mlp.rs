@@ -135,7 +135,13 @@ impl Mlp {
     /// `cache`: given dLoss/dOutput, accumulates dLoss/dParams into
     /// `param_grad` (when given) and leaves dLoss/dInput in the cache
     /// ([`Cache::input_grad`]).
-    pub fn backward(&self, cache: &mut Cache, output_grad: &[f32], mut param_grad: Option<&mut [f32]>) {
+    pub fn backward(&self, cache: &mut Cache, output_grad: &[f32], param_grad: Option<&mut [f32]>) {
+        self.backward_with(cache, output_grad, param_grad, true)
+    }
+
+    /// [`Mlp::backward`], skipping dLoss/dInput (one matrix product) when
+    /// `input_grad` is false: a parameter update does not need it.
+    pub fn backward_with(&self, cache: &mut Cache, output_grad: &[f32], mut param_grad: Option<&mut [f32]>, input_grad: bool) {
         let layers = self.sizes.len() - 1;
         let batch = cache.batch;
         assert_eq!(output_grad.len(), batch * self.output_dim(), "output gradient must be batch × {}", self.output_dim());
@@ -175,7 +181,9 @@ impl Mlp {
             let mut down = std::mem::take(&mut cache.grad[l]);
             down.clear();
             down.resize(batch * n_in, 0.0);
-            gemm(batch, n_out, n_in, &upstream, n_out as isize, 1, &self.params[wo..bo], 1, n_out as isize, &mut down, 0.0);
+            if l > 0 || input_grad {
+                gemm(batch, n_out, n_in, &upstream, n_out as isize, 1, &self.params[wo..bo], 1, n_out as isize, &mut down, 0.0);
+            }
             cache.grad[l + 1] = upstream;
             upstream = down;
         }
