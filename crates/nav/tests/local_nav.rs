@@ -173,3 +173,16 @@ fn map_obstacles_become_few_boxes_covering_exactly_the_occupied_cells() {
         }
     }
 }
+
+#[test]
+fn a_diverged_simulation_ends_the_episode_is_counted_and_the_env_recovers() {
+    let mut e = env();
+    e.robot.sim.state.joint_vel[3] = f64::NAN;
+    let s = e.step(&[0.0; 7]);
+    assert!(s.terminated && !s.truncated, "a divergence is a terminal state");
+    assert_eq!(e.divergences, 1);
+    assert!(s.obs.iter().all(|v| v.is_finite()), "the observation after it is the reset robot's");
+    e.reset(5);
+    let s = e.step(&[0.3; 7]);
+    assert!(!s.terminated && s.reward.is_finite());
+}
