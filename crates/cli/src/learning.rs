@@ -64,6 +64,10 @@ pub fn train(
         cfg.schedule.max_minutes = m;
     }
     cfg.validate()?;
+    let state = out.join("state.safetensors");
+    if resume && !state.exists() {
+        anyhow::bail!("--resume: no checkpoint at {}; train without --resume first", state.display());
+    }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create output directory {}", out.display()))?;
     let effective = toml::to_string(&cfg).context("serialising the config")?;
     write_atomic(&out.join("config.toml"), effective.as_bytes()).with_context(|| format!("cannot write into {}", out.display()))?;

@@ -111,7 +111,7 @@ enum Command {
         #[arg(long)]
         json: bool,
         /// Height of the simulated walls, m (SPEC §5: 0.3; the gait can lift the body over that).
-        #[arg(long, default_value_t = 0.3, value_parser = parse_height)]
+        #[arg(long, default_value_t = 0.3, value_parser = parse_height, allow_hyphen_values = true)]
         wall_height: f64,
         /// Also write run.gif (an animation of the run).
         #[arg(long)]
@@ -139,7 +139,7 @@ enum Command {
         #[arg(long)]
         json: bool,
         /// Height of the simulated walls, m (SPEC §5: 0.3).
-        #[arg(long, default_value_t = 0.3, value_parser = parse_height)]
+        #[arg(long, default_value_t = 0.3, value_parser = parse_height, allow_hyphen_values = true)]
         wall_height: f64,
     },
     /// RL over CPG parameters vs RL in joint space, same algorithm and budget (paper Fig. 22).

@@ -81,3 +81,67 @@ fn bad_input_ends_with_one_line_error_and_nonzero_exit() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn bad_configs_policies_and_outputs_are_refused_with_one_line_each() {
+    use slither_learn::checkpoint::Policy;
+    let dir = temp("bad2");
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_string_lossy().into_owned()
+    };
+    let negative = write("neg.toml", "[schedule]\nmax_minutes = -1.0\n");
+    let unknown = write("unknown.toml", "method = \"dagger\"\nlearning_rate = 3\n");
+    let gamma = write("gamma.toml", "[agent]\ngamma = 1.5\n");
+    let nan = write("nan.toml", "[env.reward]\nprogress = nan\n");
+    let algo = write("algo.toml", "method = \"ppo\"\n");
+    // Policies: truncated, foreign, wrong shape, future format version.
+    let shipped = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../policies/local-nav.safetensors")).unwrap();
+    let truncated = dir.join("truncated.safetensors");
+    std::fs::write(&truncated, &shipped[..shipped.len() / 3]).unwrap();
+    let foreign = dir.join("foreign.safetensors");
+    std::fs::write(&foreign, b"P5\n2 2\n255\n\x00\x00\x00\x00").unwrap();
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(1);
+    let small = slither_learn::Mlp::new(&[5, 8, 3], slither_learn::Output::Tanh, 0.1, &mut rng);
+    let wrong_shape = dir.join("shape.safetensors");
+    Policy::new(&small, &slither_learn::Normalizer::new(5, false), serde_json::Value::Null).save(&wrong_shape).unwrap();
+    let mut future = Policy::from_bytes(&shipped, "shipped").unwrap();
+    future.header.format_version = 99;
+    let future_path = dir.join("future.safetensors");
+    future.save(&future_path).unwrap();
+    let blocked = dir.join("blocked");
+    std::fs::write(&blocked, "a file where a directory should be").unwrap();
+    let p = |x: &std::path::Path| x.to_string_lossy().into_owned();
+    let out = p(&dir.join("out"));
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["train".into(), "--config".into(), negative, "--out".into(), out.clone()], "max_minutes must be a finite number > 0"),
+        (vec!["train".into(), "--config".into(), unknown, "--out".into(), out.clone()], "unknown field"),
+        (vec!["train".into(), "--config".into(), gamma, "--out".into(), out.clone()], "gamma must be in [0, 1)"),
+        (vec!["train".into(), "--config".into(), nan, "--out".into(), out.clone()], "progress must be a finite number"),
+        (vec!["train".into(), "--config".into(), algo, "--out".into(), out.clone()], "unknown variant"),
+        (vec!["train".into(), "--algo".into(), "ppo".into(), "--out".into(), out.clone()], "unknown method 'ppo'"),
+        (vec!["train".into(), "--resume".into(), "--out".into(), p(&dir.join("empty"))], "train without --resume first"),
+        (vec!["eval".into(), "--local".into(), "--policy".into(), p(&truncated)], "not a readable safetensors file"),
+        (vec!["eval".into(), "--local".into(), "--policy".into(), p(&foreign)], "not a readable safetensors file"),
+        (vec!["eval".into(), "--local".into(), "--policy".into(), p(&wrong_shape)], "maps 5 observations to 3 actions"),
+        (vec!["eval".into(), "--local".into(), "--policy".into(), p(&future_path)], "format version 99"),
+        (vec!["eval".into(), "--local".into(), "--policy".into(), p(&dir.join("missing.safetensors"))], "No such file"),
+        (vec!["eval".into(), "--sizes".into(), "9-3".into()], "--sizes expects A-B"),
+        (vec!["navigate".into(), "--maze".into(), "3x3".into(), "--wall-height".into(), "-1".into()], "expected a height"),
+        (vec!["navigate".into(), "--maze".into(), "3x3".into(), "--out".into(), p(&blocked.join("x"))], "cannot create output directory"),
+        (
+            vec!["navigate".into(), "--maze".into(), "3x3".into(), "--goal".into(), "0.0,1.5".into(), "--out".into(), out.clone()],
+            "inside an obstacle",
+        ),
+    ];
+    for (args, expect) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (ok, _, stderr) = slither(&args);
+        assert!(!ok, "{args:?} should fail");
+        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: one line, got {stderr}");
+        assert!(stderr.contains(expect), "{args:?}: '{stderr}' should mention '{expect}'");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

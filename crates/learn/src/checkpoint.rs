@@ -178,8 +178,13 @@ impl Policy {
                 header.format_version
             )));
         }
-        if header.sizes.len() < 2 || header.sizes.iter().any(|&s| s == 0 || s > 65536) {
+        if header.sizes.len() < 2 || header.sizes.len() > 64 || header.sizes.iter().any(|&s| s == 0 || s > 65536) {
             return Err(content(format!("implausible layer sizes {:?}", header.sizes)));
+        }
+        // Every parameter must be in the file: no allocation beyond its size.
+        let params: u64 = header.sizes.windows(2).map(|w| w[0] as u64 * w[1] as u64 + w[1] as u64).sum();
+        if params > bytes.len() as u64 / 4 {
+            return Err(content(format!("the header's layer sizes {:?} need {params} parameters, more than the file holds", header.sizes)));
         }
         let get = |key: &str, shape: &[usize]| -> Result<Vec<f32>, CheckpointError> {
             let (s, v) = tensors.get(key).ok_or_else(|| content(format!("tensor {key} is missing")))?;

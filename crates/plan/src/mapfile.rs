@@ -168,7 +168,8 @@ fn read_pgm(path: &Path, bytes: &[u8]) -> Result<Image, PlanError> {
             data[..n].iter().map(|&v| scale(v as usize)).collect()
         }
         "P2" => {
-            let mut out = Vec::with_capacity(n);
+            // Each pixel takes at least two bytes of text: no larger reservation.
+            let mut out = Vec::with_capacity(n.min(bytes.len() / 2 + 1));
             for k in 0..n {
                 let t = token(bytes).map_err(|_| bad(path, format!("PGM data is truncated: {k} of {n} pixels")))?;
                 out.push(scale(number(t, "pixel")?.min(maxval)));
@@ -184,6 +185,10 @@ fn read_png(path: &Path, bytes: &[u8]) -> Result<Image, PlanError> {
     let mut decoder = png::Decoder::new(bytes);
     decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
     let mut reader = decoder.read_info().map_err(|e| bad(path, format!("bad PNG: {e}")))?;
+    let (w, h) = (reader.info().width, reader.info().height);
+    if w > 20_000 || h > 20_000 {
+        return Err(bad(path, format!("PNG size {w}×{h} is out of range (1 … 20000)")));
+    }
     let mut buf = vec![0; reader.output_buffer_size()];
     let info = reader.next_frame(&mut buf).map_err(|e| bad(path, format!("bad PNG data: {e}")))?;
     let (width, height) = (info.width as usize, info.height as usize);
@@ -209,9 +214,20 @@ pub fn load_map(yaml_path: &Path) -> Result<OccupancyGrid, PlanError> {
     let meta = parse_yaml(yaml_path, &text)?;
     let bytes = std::fs::read(&meta.image)
         .map_err(|e| bad(&meta.image, format!("cannot read the map image named in {}: {e}", yaml_path.display())))?;
+    grid_from_bytes(&meta, &bytes)
+}
+
+/// A map from its YAML text and image bytes already in memory (`path` only
+/// names them in errors; the image path in the YAML is not opened).
+pub fn map_from_bytes(path: &Path, yaml: &str, image: &[u8]) -> Result<OccupancyGrid, PlanError> {
+    let meta = parse_yaml(path, yaml)?;
+    grid_from_bytes(&meta, image)
+}
+
+fn grid_from_bytes(meta: &MapMeta, bytes: &[u8]) -> Result<OccupancyGrid, PlanError> {
     let is_png = bytes.starts_with(b"\x89PNG");
-    let img = if is_png { read_png(&meta.image, &bytes)? } else { read_pgm(&meta.image, &bytes)? };
-    Ok(grid_from_image(&meta, &img))
+    let img = if is_png { read_png(&meta.image, bytes)? } else { read_pgm(&meta.image, bytes)? };
+    Ok(grid_from_image(meta, &img))
 }
 
 fn grid_from_image(meta: &MapMeta, img: &Image) -> OccupancyGrid {
