@@ -4,7 +4,7 @@ mod commands;
 mod learning;
 mod navigation;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 /// Hierarchical RL navigation of a simulated COBRA snake robot.
@@ -50,21 +50,8 @@ enum Command {
     },
     /// The global plan alone: plan.png and plan.json.
     Plan {
-        /// A random Kruskal maze of W×H cells (e.g. 8x8).
-        #[arg(long, conflicts_with = "map", required_unless_present = "map")]
-        maze: Option<String>,
-        /// A ROS map_server YAML file.
-        #[arg(long)]
-        map: Option<PathBuf>,
-        /// Start x,y in metres (default: first cell's centre, or a random free point on a map).
-        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-        start: Option<(f64, f64)>,
-        /// Goal x,y in metres (default: last cell's centre, or a random free point on a map).
-        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-        goal: Option<(f64, f64)>,
-        /// Random seed (maze layout, random start/goal).
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
+        #[command(flatten)]
+        target: Target,
         /// Output directory.
         #[arg(long, default_value = "slither-out/plan")]
         out: PathBuf,
@@ -93,16 +80,8 @@ enum Command {
     },
     /// Navigate a maze or a map with the hierarchical navigator (SPEC §6).
     Navigate {
-        #[arg(long, conflicts_with = "map", required_unless_present = "map")]
-        maze: Option<String>,
-        #[arg(long)]
-        map: Option<PathBuf>,
-        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-        start: Option<(f64, f64)>,
-        #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-        goal: Option<(f64, f64)>,
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
+        #[command(flatten)]
+        target: Target,
         /// Policy file (default: the shipped policy).
         #[arg(long)]
         policy: Option<PathBuf>,
@@ -178,6 +157,26 @@ enum Command {
     },
 }
 
+/// Where to plan or navigate: a maze or a map, start, goal, seed.
+#[derive(Args)]
+struct Target {
+    /// A random Kruskal maze of W×H cells (e.g. 8x8).
+    #[arg(long, conflicts_with = "map", required_unless_present = "map")]
+    maze: Option<String>,
+    /// A ROS map_server YAML file.
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Start x,y in metres (default: first cell's centre, or a random free point on a map).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    start: Option<(f64, f64)>,
+    /// Goal x,y in metres (default: last cell's centre, or a random free point on a map).
+    #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
+    goal: Option<(f64, f64)>,
+    /// Random seed (maze layout, random start/goal).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum BenchWhat {
     /// Physics step time.
@@ -206,8 +205,11 @@ fn main() {
         Err(e) if matches!(e.kind(), clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion) => e.exit(),
         Err(e) => {
             // One line, as for every other bad input; `--help` has the rest.
+            // The message is the text before clap's blank line and usage block.
             let text = e.render().to_string();
-            eprintln!("{} (see 'slither --help')", text.lines().next().unwrap_or("bad arguments"));
+            let message: Vec<&str> = text.lines().take_while(|l| !l.trim().is_empty()).map(str::trim).collect();
+            let message = if message.is_empty() { "bad arguments".to_string() } else { message.join(" ") };
+            eprintln!("{message} (see 'slither --help')");
             std::process::exit(2);
         }
     };
@@ -215,15 +217,22 @@ fn main() {
         Command::Demo { seed, out } => navigation::demo(seed, &out),
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
         Command::Gait { preset, params, seconds, out, json, .. } => commands::gait(&preset, params, seconds, &out, json),
-        Command::Plan { maze, map, start, goal, seed, out, json } => {
-            commands::plan(maze.as_deref(), map.as_deref(), start, goal, seed, &out, json)
-        }
+        Command::Plan { target: t, out, json } => commands::plan(t.maze.as_deref(), t.map.as_deref(), t.start, t.goal, t.seed, &out, json),
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Navigate { maze, map, start, goal, seed, policy, out, json, wall_height, gif } => {
-            navigation::navigate_cmd(maze.as_deref(), map.as_deref(), start, goal, seed, policy.as_deref(), &out, json, wall_height, gif)
-        }
+        Command::Navigate { target: t, policy, out, json, wall_height, gif } => navigation::navigate_cmd(
+            t.maze.as_deref(),
+            t.map.as_deref(),
+            t.start,
+            t.goal,
+            t.seed,
+            policy.as_deref(),
+            &out,
+            json,
+            wall_height,
+            gif,
+        ),
         Command::Eval { local: true, episodes, seed, policy, json, .. } => {
             navigation::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))
         }

@@ -14,6 +14,18 @@ fn temp(name: &str) -> std::path::PathBuf {
     d
 }
 
+/// Each command line fails with a one-line error containing its phrase, no panic.
+fn assert_all_refused(cases: Vec<(Vec<String>, &str)>) {
+    for (args, expect) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (ok, _, stderr) = slither(&args);
+        assert!(!ok, "{args:?} should fail");
+        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: one line, got {stderr}");
+        assert!(stderr.contains(expect), "{args:?}: '{stderr}' should mention '{expect}'");
+    }
+}
+
 #[test]
 fn gait_writes_its_files_and_json() {
     let dir = temp("gait");
@@ -67,18 +79,17 @@ fn bad_input_ends_with_one_line_error_and_nonzero_exit() {
             "cannot create output directory",
         ),
     ];
-    for (mut args, expect) in cases {
-        // Should a case ever succeed, its outputs land in the temporary folder.
-        if !args.contains(&"--out".to_string()) {
-            args.extend(["--out".to_string(), dir.join("out").to_string_lossy().into_owned()]);
-        }
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let (ok, _, stderr) = slither(&args);
-        assert!(!ok, "{args:?} should fail");
-        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
-        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: one line, got {stderr}");
-        assert!(stderr.contains(expect), "{args:?}: '{stderr}' should mention '{expect}'");
-    }
+    let cases = cases
+        .into_iter()
+        .map(|(mut args, expect)| {
+            // Should a case ever succeed, its outputs land in the temporary folder.
+            if !args.contains(&"--out".to_string()) {
+                args.extend(["--out".to_string(), dir.join("out").to_string_lossy().into_owned()]);
+            }
+            (args, expect)
+        })
+        .collect();
+    assert_all_refused(cases);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -135,13 +146,6 @@ fn bad_configs_policies_and_outputs_are_refused_with_one_line_each() {
             "inside an obstacle",
         ),
     ];
-    for (args, expect) in cases {
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let (ok, _, stderr) = slither(&args);
-        assert!(!ok, "{args:?} should fail");
-        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
-        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: one line, got {stderr}");
-        assert!(stderr.contains(expect), "{args:?}: '{stderr}' should mention '{expect}'");
-    }
+    assert_all_refused(cases);
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -3,9 +3,10 @@
 use std::collections::BinaryHeap;
 use std::path::PathBuf;
 
+use proptest::prelude::*;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use slither_plan::planner::astar_cells;
+use slither_plan::planner::{CostMap, astar_cells};
 use slither_plan::{Cell, Maze, MazeConfig, OccupancyGrid, PlanConfig, PlanError, inflate, load_map, plan, save_map};
 
 fn random_grid(seed: u64, n: usize, density: f64) -> OccupancyGrid {
@@ -214,4 +215,49 @@ fn malformed_map_files_give_errors_naming_the_problem() {
     std::fs::write(dir.join("ok.yaml"), base).unwrap();
     assert!(load_map(&dir.join("ok.yaml")).is_ok());
     std::fs::remove_dir_all(&dir).ok();
+}
+
+// Property test (proptest): for random grids, A* either returns a valid
+// path no longer than the shortest one or proves there is none.
+
+fn grid() -> impl Strategy<Value = (usize, usize, Vec<bool>, usize, usize)> {
+    (2usize..24, 2usize..24)
+        .prop_flat_map(|(w, h)| (Just(w), Just(h), proptest::collection::vec(proptest::bool::weighted(0.7), w * h), 0..w * h, 0..w * h))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    #[test]
+    fn astar_finds_a_valid_shortest_path_or_proves_none((w, h, mut free, start, goal) in grid()) {
+        free[start] = true;
+        free[goal] = true;
+        let costs = CostMap { width: w, height: h, cost: free.iter().map(|&f| if f { 0 } else { 255 }).collect() };
+        let mut g = OccupancyGrid::new(w, h, 0.1, [0.0, 0.0]);
+        g.cells = free.iter().map(|&f| if f { Cell::Free } else { Cell::Occupied }).collect();
+        let reference = dijkstra(&g, start, goal);
+        match astar_cells(&costs, start, goal, 0.0) {
+            None => prop_assert_eq!(reference, None, "A* found nothing but a path exists"),
+            Some((cells, cost)) => {
+                prop_assert_eq!(cells[0], start);
+                prop_assert_eq!(*cells.last().unwrap(), goal);
+                let mut length = 0u64;
+                for pair in cells.windows(2) {
+                    let (a, b) = (pair[0], pair[1]);
+                    prop_assert!(free[b], "path enters an obstacle at {}", b);
+                    let (ai, aj, bi, bj) = ((a % w) as i64, (a / w) as i64, (b % w) as i64, (b / w) as i64);
+                    let (di, dj) = (bi - ai, bj - aj);
+                    prop_assert!(di.abs() <= 1 && dj.abs() <= 1 && (di, dj) != (0, 0), "not 8-connected");
+                    if di != 0 && dj != 0 {
+                        prop_assert!(free[aj as usize * w + bi as usize] && free[bj as usize * w + ai as usize], "cuts a corner");
+                        length += 1414;
+                    } else {
+                        length += 1000;
+                    }
+                }
+                prop_assert_eq!(length, cost);
+                prop_assert!(reference.is_some_and(|r| cost <= r), "A* {} vs shortest {:?}", cost, reference);
+            }
+        }
+    }
 }
