@@ -1,9 +1,15 @@
 //! # slither-nav — where the layers meet
 //!
 //! Wires the simulator, the gait layer, the planner and the learner together:
-//! open-loop gait runs (this issue), and later the local-navigation
-//! environment, the hierarchical navigator and the training and evaluation
-//! loops.
+//! - [`robot`]: simulator + gait controller stepped as one, ego-centric frames;
+//! - [`open_loop`]: fixed-parameter gait runs and the speed sweep;
+//! - [`local`]: the SPEC §4 local-navigation env, the look-ahead teacher and
+//!   the local evaluation; [`joint_space`]: the joint-space baseline env;
+//! - [`train`]: `slither train` (DDPG, TD3, BC, DAgger, DAgger + TD3+BC);
+//!   [`compare`]: RL-CPG vs joint-space RL;
+//! - [`navigator`]: the hierarchical navigator (plan → waypoints → policy →
+//!   CPG → PID → physics) with replanning and failure reasons;
+//! - [`world`]: planner geometry as simulator walls.
 
 pub mod compare;
 pub mod joint_space;
@@ -12,9 +18,9 @@ pub mod navigator;
 pub mod open_loop;
 pub mod robot;
 pub mod train;
+pub mod world;
 
 pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, time_gait_layer};
-pub mod world;
 
 pub use compare::{AgentSummary, CompareConfig, CompareRow, compare};
 pub use joint_space::JointSpaceEnv;

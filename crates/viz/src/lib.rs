@@ -1,6 +1,8 @@
 //! # slither-viz — plots, replays and GIFs
 //!
-//! Turns plain data (time series, paths, maze walls) into PNG/SVG figures.
+//! Turns plain data (time series, paths, maze walls) into PNG/SVG figures
+//! ([`plot`], [`map`]), the self-contained HTML replay ([`replay`]) and
+//! animated GIFs ([`anim`]).
 //! Text uses the DejaVu Sans font committed under `assets/`, so no system
 //! fonts are needed. Every file is written to a temporary name first and
 //! renamed, so an interrupted run never leaves a half-written figure.

@@ -152,7 +152,7 @@ impl LinePlot {
             let color = palette(s.color.unwrap_or(i));
             let style = if s.thin { color.mix(0.45).stroke_width(4) } else { color.stroke_width(1) };
             chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), style))
+                .draw_series(LineSeries::new(s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()), style))
                 .map_err(err)?
                 .label(&s.name)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
