@@ -213,8 +213,12 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>> {
 }
 
 /// `slither curves`: success against wall time and env steps for several
-/// training runs on one figure (each run named by its directory).
+/// training runs on one figure (each run named by its directory); for one
+/// run, its four-panel learning curve as `slither train` draws it.
 pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()> {
+    if let [run] = runs {
+        return learning_curve(&read_metrics(&run.join("metrics.csv"))?, title, out);
+    }
     let mut by_time = LinePlot::new(format!("{title}: local success vs wall time"), "wall time, min", "success rate (SPEC §4 eval)");
     let mut by_steps = LinePlot::new(format!("{title}: local success vs env decisions"), "env decisions", "success rate (SPEC §4 eval)");
     for (i, dir) in runs.iter().enumerate() {

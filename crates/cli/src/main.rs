@@ -137,7 +137,7 @@ enum Command {
         #[arg(long, default_value_t = 50)]
         eval_episodes: usize,
     },
-    /// Overlay the learning curves of several `slither train` runs.
+    /// Overlay the learning curves of several `slither train` runs (one run: redraw its learning curve).
     Curves {
         /// Training output directories (each with a metrics.csv).
         #[arg(required = true)]
