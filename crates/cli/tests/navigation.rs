@@ -40,6 +40,11 @@ fn room_map(dir: &Path, wall_top: usize) -> PathBuf {
     dir.join("room.yaml")
 }
 
+/// `slither navigate --json` in a room map from (1.2, 1.2) to `goal`.
+fn navigate_room(map: &Path, goal: &str, out: &Path) -> (bool, String, String) {
+    slither(&["navigate", "--map", map.to_str().unwrap(), "--start", "1.2,1.2", "--goal", goal, "--out", out.to_str().unwrap(), "--json"])
+}
+
 #[test]
 fn shipped_policy_crosses_a_3x3_maze_corner_to_corner_visiting_waypoints_in_order() {
     let dir = temp("maze");
@@ -71,18 +76,7 @@ fn shipped_policy_navigates_a_map_file_around_a_wall() {
     let dir = temp("map");
     let map = room_map(&dir, 28);
     let out = dir.join("out");
-    let (ok, stdout, stderr) = slither(&[
-        "navigate",
-        "--map",
-        map.to_str().unwrap(),
-        "--start",
-        "1.2,1.2",
-        "--goal",
-        "4.8,1.2",
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
+    let (ok, stdout, stderr) = navigate_room(&map, "4.8,1.2", &out);
     assert!(ok, "{stdout}\n{stderr}");
     let s = last_json(&stdout);
     assert_eq!(s["reached"], true, "{s}");
@@ -95,34 +89,12 @@ fn unreachable_goal_and_goal_in_a_wall_fail_with_their_reason() {
     let dir = temp("fail");
     let map = room_map(&dir, 50);
     let out = dir.join("out");
-    let (ok, stdout, stderr) = slither(&[
-        "navigate",
-        "--map",
-        map.to_str().unwrap(),
-        "--start",
-        "1.2,1.2",
-        "--goal",
-        "4.8,1.2",
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
+    let (ok, stdout, stderr) = navigate_room(&map, "4.8,1.2", &out);
     assert!(!ok, "an unreachable goal must not exit 0");
     assert_eq!(last_json(&stdout)["reason"], "unreachable", "{stdout}");
     assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
     assert!(stderr.contains("unreachable"), "{stderr}");
-    let (ok, stdout, stderr) = slither(&[
-        "navigate",
-        "--map",
-        map.to_str().unwrap(),
-        "--start",
-        "1.2,1.2",
-        "--goal",
-        "3.0,1.2",
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
+    let (ok, stdout, stderr) = navigate_room(&map, "3.0,1.2", &out);
     assert!(!ok);
     assert_eq!(last_json(&stdout)["reason"], "invalid_endpoint", "{stdout}");
     assert!(stderr.contains("inside an obstacle"), "{stderr}");

@@ -25,48 +25,41 @@ def _seed_from(np_random):
     return int(np_random.integers(0, 2**63 - 1))
 
 
-class LocalNavEnv(gym.Env):
+class _CoreEnv(gym.Env):
+    """A Gymnasium face on one of the core's envs (actions in [-1, 1])."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, core, action_dim):
+        self._env = core
+        self.observation_space = _OBS_SPACE
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(action_dim,), dtype=np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        obs = self._env.reset(_seed_from(self.np_random))
+        return np.asarray(obs, dtype=np.float32), {}
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float32).reshape(-1)
+        obs, reward, terminated, truncated, reached = self._env.step(a.tolist())
+        return np.asarray(obs, dtype=np.float32), float(reward), bool(terminated), bool(truncated), {"goals_reached": reached}
+
+
+class LocalNavEnv(_CoreEnv):
     """SPEC §4: 21 observations, 7 CPG parameters in [-1, 1] held for 2 s,
     80 decisions per episode (the limit is `truncated`)."""
 
-    metadata = {"render_modes": []}
-
     def __init__(self):
-        self._env = _core.LocalNav()
-        self.observation_space = _OBS_SPACE
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(7,), dtype=np.float32)
-
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
-        obs = self._env.reset(_seed_from(self.np_random))
-        return np.asarray(obs, dtype=np.float32), {}
-
-    def step(self, action):
-        a = np.asarray(action, dtype=np.float32).reshape(-1)
-        obs, reward, terminated, truncated, reached = self._env.step(a.tolist())
-        return np.asarray(obs, dtype=np.float32), float(reward), bool(terminated), bool(truncated), {"goals_reached": reached}
+        super().__init__(_core.LocalNav(), 7)
 
 
-class JointSpaceEnv(gym.Env):
+class JointSpaceEnv(_CoreEnv):
     """The joint-space baseline: 11 joint targets in [-1, 1] (× π/2) at 50 Hz,
     8,000 steps per episode."""
 
-    metadata = {"render_modes": []}
-
     def __init__(self):
-        self._env = _core.JointSpace()
-        self.observation_space = _OBS_SPACE
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(11,), dtype=np.float32)
-
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
-        obs = self._env.reset(_seed_from(self.np_random))
-        return np.asarray(obs, dtype=np.float32), {}
-
-    def step(self, action):
-        a = np.asarray(action, dtype=np.float32).reshape(-1)
-        obs, reward, terminated, truncated, reached = self._env.step(a.tolist())
-        return np.asarray(obs, dtype=np.float32), float(reward), bool(terminated), bool(truncated), {"goals_reached": reached}
+        super().__init__(_core.JointSpace(), 11)
 
 
 class VectorLocalNavEnv:
