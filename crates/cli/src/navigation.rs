@@ -211,7 +211,7 @@ pub fn demo(seed: u64, out: &Path) -> Result<()> {
     let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
     write_outputs(out, &world, &o, true)?;
     report(&o, out, false)?;
-    println!("  open {}/replay.html in a browser to watch the run", out.display());
+    println!("  and {}/run.gif; open replay.html in a browser to watch the run", out.display());
     Ok(())
 }
 
