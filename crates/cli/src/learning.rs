@@ -68,7 +68,7 @@ pub fn train(
     if resume && !state.exists() {
         anyhow::bail!("--resume: no checkpoint at {}; train without --resume first", state.display());
     }
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create output directory {}", out.display()))?;
+    crate::commands::create_dir(out)?;
     let effective = toml::to_string(&cfg).context("serialising the config")?;
     write_atomic(&out.join("config.toml"), effective.as_bytes()).with_context(|| format!("cannot write into {}", out.display()))?;
     let tty = std::io::stderr().is_terminal();
@@ -239,7 +239,7 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
         anyhow::bail!("--evaluations and --eval-episodes must be ≥ 1");
     }
     let cfg = CompareConfig { budget_minutes, seed, evaluations, eval_episodes, ..CompareConfig::default() };
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create output directory {}", out.display()))?;
+    crate::commands::create_dir(out)?;
     let total = 2 * cfg.evaluations as u64;
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(total));
     eprintln!("training both agents with TD3, {budget_minutes} min of training each (evaluations not counted)");

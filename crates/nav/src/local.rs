@@ -279,13 +279,9 @@ impl LocalNavEnv {
         }
     }
 
-    /// Where the robot would be after holding `action` for one decision, as
-    /// distance to the goal (0 if it gets there); the env is not changed.
-    pub fn lookahead(&self, action: &[f32]) -> f64 {
-        self.lookahead_for(action, 1)
-    }
-
-    /// [`LocalNavEnv::lookahead`] holding `action` for `decisions` decisions.
+    /// Where the robot would be after holding `action` for `decisions`
+    /// decisions, as distance to the goal (0 if it gets there, infinite if
+    /// the simulation diverges); the env is not changed.
     pub fn lookahead_for(&self, action: &[f32], decisions: u32) -> f64 {
         let mut probe = self.clone();
         for _ in 0..decisions.max(1) {
@@ -296,13 +292,6 @@ impl LocalNavEnv {
             }
         }
         probe.distance()
-    }
-
-    /// Runs `policy` from a fresh episode toward one goal at (dx, dy) from
-    /// the frame origin for at most `seconds`; returns the time it took to
-    /// reach within `reach_m`, or None.
-    pub fn evaluate(&mut self, seed: u64, dx: f64, dy: f64, seconds: f64, policy: &(impl Fn(&[f32]) -> Vec<f32> + ?Sized)) -> Option<f64> {
-        evaluate(self, seed, dx, dy, seconds, policy)
     }
 }
 
