@@ -1,6 +1,13 @@
-"""Env steps per second from Python: slither's envs vs MuJoCo's Swimmer-v5,
-measured in the same run. `python crates/py/bench.py` (after maturin develop)."""
+"""Env steps per second from Python: slither's envs, single and vector, against
+MuJoCo's Swimmer-v5 (single, and Gymnasium's SyncVectorEnv of n), measured in
+the same run, interleaved over several rounds (the median is reported).
 
+    pip install "gymnasium[mujoco]"      # for Swimmer-v5
+    python crates/py/bench.py [--seconds 2] [--rounds 3] [--n 4] [--json]
+"""
+
+import argparse
+import json
 import time
 
 import gymnasium as gym
@@ -9,7 +16,8 @@ import numpy as np
 import slither
 
 
-def rate(env, seconds, batch=1):
+def single_rate(make, seconds):
+    env = make()
     env.reset(seed=0)
     rng = np.random.default_rng(0)
     shape = env.action_space.shape
@@ -22,23 +30,48 @@ def rate(env, seconds, batch=1):
     return steps / (time.perf_counter() - start)
 
 
-def vec_rate(n, seconds):
-    env = slither.VectorLocalNavEnv(n)
+def vector_rate(make, seconds):
+    """Env steps (summed over the n envs) per second; the envs reset themselves."""
+    env = make()
     env.reset(seed=0)
     rng = np.random.default_rng(0)
+    shape = env.action_space.shape
     steps, start = 0, time.perf_counter()
     while time.perf_counter() - start < seconds:
-        env.step(rng.uniform(-1, 1, (n, 7)).astype(np.float32))
-        steps += n
+        env.step(rng.uniform(-1, 1, shape).astype(np.float32))
+        steps += env.num_envs
     return steps / (time.perf_counter() - start)
 
 
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=2.0, help="per measurement")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--n", type=int, default=4, help="envs in the vector envs")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    n = args.n
+    cases = {
+        "swimmer_v5": (single_rate, lambda: gym.make("Swimmer-v5")),
+        "joint_space": (single_rate, lambda: gym.make("slither/JointSpace-v0")),
+        "local_nav": (single_rate, lambda: gym.make("slither/LocalNav-v0")),
+        f"swimmer_v5_sync_vector_{n}": (vector_rate, lambda: gym.make_vec("Swimmer-v5", num_envs=n, vectorization_mode="sync")),
+        f"joint_space_vector_{n}": (vector_rate, lambda: slither.VectorJointSpaceEnv(n)),
+        f"local_nav_vector_{n}": (vector_rate, lambda: slither.VectorLocalNavEnv(n)),
+    }
+    samples = {name: [] for name in cases}
+    for _ in range(args.rounds):
+        for name, (measure, make) in cases.items():
+            samples[name].append(measure(make, args.seconds))
+    steps_per_s = {name: float(np.median(v)) for name, v in samples.items()}
+    swimmer, swimmer_vec = steps_per_s["swimmer_v5"], steps_per_s[f"swimmer_v5_sync_vector_{n}"]
+    for name, v in steps_per_s.items():
+        base = swimmer_vec if "vector" in name else swimmer
+        print(f"{name:32s} {v:10.1f} env steps/s   ({v / base:.2f}× Swimmer-v5{' vector' if 'vector' in name else ''})")
+    print("(a joint-space step is 20 ms of simulation, a local-nav step 2 s: 100 CPG ticks)")
+    if args.json:
+        print(json.dumps({"steps_per_s": steps_per_s, "rounds": args.rounds, "seconds": args.seconds, "n": n}))
+
+
 if __name__ == "__main__":
-    swimmer = rate(gym.make("Swimmer-v5"), 3.0)
-    joint = rate(gym.make("slither/JointSpace-v0"), 3.0)
-    local = rate(gym.make("slither/LocalNav-v0"), 3.0)
-    vec = vec_rate(4, 3.0)
-    print(f"Swimmer-v5 (MuJoCo): {swimmer:.0f} steps/s")
-    print(f"slither/JointSpace-v0 (20 ms of simulation per step): {joint:.0f} steps/s ({joint / swimmer:.2f}× Swimmer)")
-    print(f"slither/LocalNav-v0 (2 s of simulation per step): {local:.1f} steps/s")
-    print(f"VectorLocalNavEnv(4): {vec:.1f} steps/s")
+    main()

@@ -233,17 +233,26 @@ pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()
 }
 
 /// `slither compare`: RL over CPG parameters vs RL in joint space (paper Fig. 22).
-pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, eval_episodes: usize) -> Result<()> {
+pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, eval_episodes: usize, n_step: usize) -> Result<()> {
     use slither_nav::{CompareConfig, CompareRow};
-    if evaluations == 0 || eval_episodes == 0 {
-        anyhow::bail!("--evaluations and --eval-episodes must be ≥ 1");
+    if evaluations == 0 || eval_episodes == 0 || n_step == 0 {
+        anyhow::bail!("--evaluations, --eval-episodes and --n-step must be ≥ 1");
     }
-    let cfg = CompareConfig { budget_minutes, seed, evaluations, eval_episodes, ..CompareConfig::default() };
+    let mut cfg = CompareConfig { budget_minutes, seed, evaluations, eval_episodes, ..CompareConfig::default() };
+    cfg.rollout.n_step = n_step;
     crate::commands::create_dir(out)?;
     let total = 2 * cfg.evaluations as u64;
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(total));
-    eprintln!("training both agents with TD3, {budget_minutes} min of training each (evaluations not counted)");
+    eprintln!("training both agents with TD3 ({n_step}-step returns), {budget_minutes} min of training each (evaluations not counted)");
+    let csv_header = "agent,env_steps,updates,wall_s,success_rate\n";
+    let csv_row = |r: &CompareRow| format!("{},{},{},{:.2},{:.4}\n", r.agent, r.env_steps, r.updates, r.wall_s, r.success_rate);
+    // Rewritten after every evaluation so a long run leaves its partial curve behind.
+    let mut partial = String::from(csv_header);
     let (rows, summaries) = slither_nav::compare(&cfg, |r: &CompareRow| {
+        partial.push_str(&csv_row(r));
+        if let Err(e) = write_atomic(&out.join("compare.csv"), partial.as_bytes()) {
+            eprintln!("warning: could not write the partial compare.csv: {e}");
+        }
         let line = format!("{}: {:.1} min, {} steps, local success {:.2}", r.agent, r.wall_s / 60.0, r.env_steps, r.success_rate);
         match &bar {
             Some(b) => {
@@ -256,18 +265,25 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let mut csv = String::from("agent,env_steps,updates,wall_s,success_rate\n");
-    for r in &rows {
-        csv.push_str(&format!("{},{},{},{:.2},{:.4}\n", r.agent, r.env_steps, r.updates, r.wall_s, r.success_rate));
-    }
+    let csv: String = std::iter::once(csv_header.to_string()).chain(rows.iter().map(csv_row)).collect();
     write_atomic(&out.join("compare.csv"), csv.as_bytes())?;
     write_atomic(
         &out.join("compare.json"),
-        serde_json::to_string_pretty(&json!({"budget_minutes": budget_minutes, "seed": seed, "agents": summaries}))?.as_bytes(),
+        serde_json::to_string_pretty(
+            &json!({"budget_minutes": budget_minutes, "seed": seed, "algorithm": "td3", "n_step": n_step, "agents": summaries}),
+        )?
+        .as_bytes(),
     )?;
-    let mut by_time =
-        LinePlot::new("RL-CPG vs joint-space RL (TD3): local success vs wall time", "training wall time, min", "success rate");
-    let mut by_steps = LinePlot::new("RL-CPG vs joint-space RL (TD3): local success vs env steps", "env steps (log10)", "success rate");
+    let mut by_time = LinePlot::new(
+        format!("RL-CPG vs joint-space RL (TD3, {n_step}-step): local success vs wall time"),
+        "training wall time, min",
+        "success rate",
+    );
+    let mut by_steps = LinePlot::new(
+        format!("RL-CPG vs joint-space RL (TD3, {n_step}-step): local success vs env steps"),
+        "env steps (log10)",
+        "success rate",
+    );
     for (i, name) in ["rl-cpg", "joint-space"].into_iter().enumerate() {
         let mine: Vec<&CompareRow> = rows.iter().filter(|r| r.agent == name).collect();
         by_time.series.push(Series::new(name, mine.iter().map(|r| (r.wall_s / 60.0, r.success_rate)).collect()).colored(i));

@@ -136,6 +136,9 @@ enum Command {
         /// Goals per evaluation.
         #[arg(long, default_value_t = 50)]
         eval_episodes: usize,
+        /// n of the n-step returns both agents learn from (1 = plain TD3).
+        #[arg(long, default_value_t = 3)]
+        n_step: usize,
     },
     /// Overlay the learning curves of several `slither train` runs (one run: redraw its learning curve).
     Curves {
@@ -239,8 +242,8 @@ fn main() {
         Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, .. } => {
             navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json, wall_height)
         }
-        Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes } => {
-            learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes)
+        Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step } => {
+            learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step)
         }
         Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),

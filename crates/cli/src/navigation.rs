@@ -4,94 +4,33 @@ use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde_json::json;
-use slither_learn::checkpoint::Policy;
-use slither_nav::{NavConfig, NavOutcome, OBS_DIM, grid_walls, maze_walls, navigate};
-use slither_plan::planner::random_free_point;
-use slither_plan::{Maze, MazeConfig, OccupancyGrid, inflate, load_map};
-use slither_sim::WallBox;
+use slither_nav::{NavConfig, NavOutcome, World, navigate};
+use slither_plan::MazeConfig;
 use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
 
 use crate::commands::{create_dir, parse_size};
 
-/// The shipped local-navigation policy, compiled in so a fresh clone needs
-/// no other file (made by `slither train --config policies/local-nav.toml`).
-const SHIPPED_POLICY: &[u8] = include_bytes!("../../../policies/local-nav.safetensors");
-
-/// A policy file, or the shipped one; checked against the task's sizes.
-pub fn load_policy(path: Option<&Path>) -> Result<Policy> {
-    let policy = match path {
-        Some(p) => Policy::load(p)?,
-        None => Policy::from_bytes(SHIPPED_POLICY, "the shipped policy")?,
-    };
-    policy
-        .check_shape(OBS_DIM, slither_gait::ACTION_DIM)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.map(|p| p.display().to_string()).unwrap_or_default()))?;
-    Ok(policy)
-}
-
-/// A map to navigate: its grid, the simulator's walls, and for a maze the maze.
-struct World {
-    grid: OccupancyGrid,
-    walls: Vec<WallBox>,
-    maze: Option<Maze>,
-    label: String,
-}
+pub use slither_nav::load_policy;
 
 fn world(maze: Option<&str>, map: Option<&Path>, seed: u64, wall_height_m: f64) -> Result<World> {
     match (maze, map) {
         (Some(size), _) => {
             let (w, h) = parse_size(size)?;
-            Ok(maze_world(w, h, seed, wall_height_m))
+            Ok(World::maze(w, h, seed, wall_height_m))
         }
-        (None, Some(path)) => {
-            let grid = load_map(path)?;
-            let walls = grid_walls(&grid, wall_height_m);
-            Ok(World { grid, walls, maze: None, label: path.display().to_string() })
-        }
+        (None, Some(path)) => World::map(path, wall_height_m),
         (None, None) => bail!("give --maze WxH or --map FILE.yaml"),
-    }
-}
-
-fn maze_world(w: usize, h: usize, seed: u64, wall_height_m: f64) -> World {
-    let maze = Maze::kruskal(w, h, seed, MazeConfig { wall_height_m, ..MazeConfig::default() });
-    World {
-        grid: OccupancyGrid::from_maze(&maze, 0.1),
-        walls: maze_walls(&maze),
-        label: format!("{w}×{h} maze, seed {seed}"),
-        maze: Some(maze),
-    }
-}
-
-/// Random distinct start and goal: maze cell centres, or free points of a map.
-fn random_endpoints(world: &World, seed: u64) -> Result<((f64, f64), (f64, f64))> {
-    let mut rng = StdRng::seed_from_u64(seed ^ 0x57A2_7600);
-    match &world.maze {
-        Some(m) => {
-            let n = m.width * m.height;
-            let s = rng.random_range(0..n);
-            let mut g = rng.random_range(0..n - 1);
-            if g >= s {
-                g += 1;
-            }
-            Ok((m.cell_centre(s % m.width, s / m.width), m.cell_centre(g % m.width, g / m.width)))
-        }
-        None => {
-            let costs = inflate(&world.grid, &NavConfig::default().plan);
-            let a = random_free_point(&world.grid, &costs, rng.random()).context("the map has no free space to navigate in")?;
-            let b = random_free_point(&world.grid, &costs, rng.random()).context("the map has no free space to navigate in")?;
-            Ok((a, b))
-        }
     }
 }
 
 fn write_outputs(out: &Path, world: &World, o: &NavOutcome, gif: bool) -> Result<()> {
     create_dir(out)?;
-    write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&summary_json(o))?.as_bytes())?;
+    write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&o.summary_json())?.as_bytes())?;
     let mut csv = String::from("t_s,com_x,com_y,com_z,head_x,head_y,head_z,head_yaw,head_pitch,head_roll");
     let joints = o.trajectory.first().map(|s| s.joints.len()).unwrap_or(0);
     for j in 1..=joints {
@@ -141,14 +80,6 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome, gif: bool) -> Result
     Ok(())
 }
 
-fn summary_json(o: &NavOutcome) -> serde_json::Value {
-    json!({
-        "reached": o.reached, "reason": o.reason.name(), "sim_time_s": o.sim_time_s, "wall_time_s": o.wall_time_s,
-        "path_length_m": o.path_length_m, "travelled_m": o.travelled_m, "waypoints": o.waypoints, "replans": o.replans,
-        "start": o.start, "goal": o.goal, "detail": o.detail, "samples_over_walls": o.samples_over_walls,
-    })
-}
-
 fn report(o: &NavOutcome, out: &Path, json_out: bool) -> Result<()> {
     println!(
         "{}: {} — {:.1} s simulated ({:.1} s wall), plan {:.1} m, travelled {:.1} m, {} waypoints, {} replans",
@@ -163,7 +94,7 @@ fn report(o: &NavOutcome, out: &Path, json_out: bool) -> Result<()> {
     );
     println!("  wrote {}/{{summary.json, trajectory.csv, maze.png, replay.html}}", out.display());
     if json_out {
-        println!("{}", summary_json(o));
+        println!("{}", o.summary_json());
     }
     if !o.reached {
         bail!("navigation failed: {} ({})", o.reason.name(), o.detail);
@@ -187,11 +118,9 @@ pub fn navigate_cmd(
 ) -> Result<()> {
     let policy = load_policy(policy)?;
     let world = world(maze, map, seed, wall_height_m)?;
-    let (rs, rg) = random_endpoints(&world, seed)?;
     // A maze's default route is corner to corner, a map's random.
-    let corners = world.maze.as_ref().map(|m| (m.cell_centre(0, 0), m.cell_centre(m.width - 1, m.height - 1)));
-    let start = start.or(corners.map(|c| c.0)).unwrap_or(rs);
-    let goal = goal.or(corners.map(|c| c.1)).unwrap_or(rg);
+    let (ds, dg) = world.default_endpoints(seed, &NavConfig::default().plan)?;
+    let (start, goal) = (start.unwrap_or(ds), goal.unwrap_or(dg));
     let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
     write_outputs(out, &world, &o, gif)?;
     report(&o, out, json_out)
@@ -202,8 +131,8 @@ pub fn demo(seed: u64, out: &Path) -> Result<()> {
     let policy = load_policy(None)?;
     let mut rng = StdRng::seed_from_u64(seed);
     let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
-    let world = maze_world(w, h, seed, MazeConfig::default().wall_height_m);
-    let (start, goal) = random_endpoints(&world, seed)?;
+    let world = World::maze(w, h, seed, MazeConfig::default().wall_height_m);
+    let (start, goal) = world.random_endpoints(seed, &NavConfig::default().plan)?;
     println!(
         "slither demo: {} from ({:.1}, {:.1}) to ({:.1}, {:.1}) with the shipped policy",
         world.label, start.0, start.1, goal.0, goal.1
@@ -253,13 +182,13 @@ pub fn eval_cmd(
         .map(|k| {
             let ep_seed = seed.wrapping_add(k);
             let world = match &map_world {
-                Some(w) => World { grid: w.grid.clone(), walls: w.walls.clone(), maze: None, label: w.label.clone() },
+                Some(w) => w.clone(),
                 None => {
                     let mut rng = StdRng::seed_from_u64(ep_seed ^ 0x51CE);
-                    maze_world(rng.random_range(lo.0..=hi.0), rng.random_range(lo.1..=hi.1), ep_seed, wall_height_m)
+                    World::maze(rng.random_range(lo.0..=hi.0), rng.random_range(lo.1..=hi.1), ep_seed, wall_height_m)
                 }
             };
-            let (start, goal) = random_endpoints(&world, ep_seed)?;
+            let (start, goal) = world.random_endpoints(ep_seed, &NavConfig::default().plan)?;
             let o = navigate(&NavConfig::default(), &world.grid, world.walls, start, goal, &policy)?;
             if let Some(b) = &bar {
                 b.inc(1);

@@ -39,7 +39,10 @@ impl Default for CompareConfig {
             eval_episodes: 50,
             env: LocalNavConfig::default(),
             agent: AgentConfig { algo: Algo::Td3, ..AgentConfig::default() },
-            rollout: LoopConfig::default(),
+            // 3-step returns: plain 1-step TD3 stays near random on the CPG task
+            // within 30 min (docs/BENCHMARKS.md, method table), which would leave
+            // nothing to compare; both agents get the same n.
+            rollout: LoopConfig { n_step: 3, ..LoopConfig::default() },
         }
     }
 }

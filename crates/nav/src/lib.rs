@@ -9,7 +9,8 @@
 //!   [`compare`]: RL-CPG vs joint-space RL;
 //! - [`navigator`]: the hierarchical navigator (plan → waypoints → policy →
 //!   CPG → PID → physics) with replanning and failure reasons;
-//! - [`world`]: planner geometry as simulator walls.
+//! - [`world`]: mazes and map files as worlds (planner grid + simulator
+//!   walls), random start/goal pairs; [`shipped`]: the shipped policy.
 
 pub mod compare;
 pub mod joint_space;
@@ -17,6 +18,7 @@ pub mod local;
 pub mod navigator;
 pub mod open_loop;
 pub mod robot;
+pub mod shipped;
 pub mod train;
 pub mod world;
 
@@ -27,5 +29,6 @@ pub use joint_space::JointSpaceEnv;
 pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval, local_eval_in};
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
 pub use robot::{Frame, FrameKind, Robot};
+pub use shipped::{SHIPPED_POLICY, load_policy};
 pub use train::{Method, MetricsRow, ScheduleConfig, TrainConfig, TrainOutcome, train};
-pub use world::{grid_walls, maze_walls};
+pub use world::{World, grid_walls, maze_walls};

@@ -150,6 +150,20 @@ pub struct NavOutcome {
     pub trajectory: Vec<Sample>,
 }
 
+impl NavOutcome {
+    /// The run's summary: what `slither navigate` writes to summary.json and
+    /// prints with `--json` (SPEC §7's fields, then start, goal, detail and
+    /// `samples_over_walls`).
+    pub fn summary_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "reached": self.reached, "reason": self.reason.name(), "sim_time_s": self.sim_time_s,
+            "wall_time_s": self.wall_time_s, "path_length_m": self.path_length_m, "travelled_m": self.travelled_m,
+            "waypoints": self.waypoints, "replans": self.replans, "start": self.start, "goal": self.goal,
+            "detail": self.detail, "samples_over_walls": self.samples_over_walls,
+        })
+    }
+}
+
 /// Something that maps an observation to an action.
 pub trait LocalPolicy: Sync {
     /// The action for one observation.

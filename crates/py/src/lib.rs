@@ -1,12 +1,30 @@
-//! `slither._core`: the Rust envs behind the Python `slither` package.
-//! Plain lists cross the boundary; `python/slither/__init__.py` turns them
-//! into NumPy arrays and Gymnasium envs.
+//! `slither._core`: the Rust core behind the Python `slither` package.
+//! Plain lists, tuples and JSON text cross the boundary;
+//! `python/slither/__init__.py` turns them into NumPy arrays, dicts and
+//! Gymnasium envs. Everything slow runs with the GIL released.
+
+use std::path::PathBuf;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 use slither_learn::Env;
-use slither_nav::{JointSpaceEnv, LocalNavConfig, LocalNavEnv};
+use slither_nav::{JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, World, load_policy, navigate as nav_navigate};
+use slither_plan::{Cell, Maze, MazeConfig, OccupancyGrid, plan};
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// One of the core's envs, chosen by name.
+fn make_env(kind: &str) -> PyResult<Box<dyn Env + Send + Sync>> {
+    let cfg = LocalNavConfig::default();
+    match kind {
+        "local-nav" => Ok(Box::new(LocalNavEnv::new(cfg).map_err(value_error)?)),
+        "joint-space" => Ok(Box::new(JointSpaceEnv::new(cfg).map_err(value_error)?)),
+        other => Err(PyValueError::new_err(format!("unknown env '{other}': use 'local-nav' or 'joint-space'"))),
+    }
+}
 
 fn check_action(action: &[f32], dim: usize) -> PyResult<()> {
     if action.len() != dim {
@@ -18,53 +36,30 @@ fn check_action(action: &[f32], dim: usize) -> PyResult<()> {
     Ok(())
 }
 
+/// obs, reward, terminated, truncated, goals reached this step.
 type StepOut = (Vec<f32>, f32, bool, bool, u32);
 
 fn step_out(s: slither_learn::Step) -> StepOut {
     (s.obs, s.reward, s.terminated, s.truncated, s.successes)
 }
 
-/// SPEC §4's local-navigation env (CPG parameters every 2 s).
+/// One env ("local-nav": SPEC §4, CPG parameters every 2 s; "joint-space":
+/// 11 joint targets at 50 Hz).
 #[pyclass(module = "slither._core")]
-struct LocalNav {
-    env: LocalNavEnv,
+struct CoreEnv {
+    env: Box<dyn Env + Send + Sync>,
 }
 
 #[pymethods]
-impl LocalNav {
+impl CoreEnv {
     #[new]
-    fn new() -> PyResult<Self> {
-        let env = LocalNavEnv::new(LocalNavConfig::default()).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(LocalNav { env })
+    fn new(kind: &str) -> PyResult<Self> {
+        Ok(CoreEnv { env: make_env(kind)? })
     }
 
-    fn reset(&mut self, seed: u64) -> Vec<f32> {
-        self.env.reset(seed)
-    }
-
-    fn step(&mut self, action: Vec<f32>) -> PyResult<StepOut> {
-        check_action(&action, self.env.act_dim())?;
-        Ok(step_out(self.env.step(&action)))
-    }
-
-    /// Distance from the robot frame's origin to the goal, m.
-    fn distance(&self) -> f64 {
-        self.env.distance()
-    }
-}
-
-/// The joint-space baseline env (11 joint targets at 50 Hz).
-#[pyclass(module = "slither._core")]
-struct JointSpace {
-    env: JointSpaceEnv,
-}
-
-#[pymethods]
-impl JointSpace {
-    #[new]
-    fn new() -> PyResult<Self> {
-        let env = JointSpaceEnv::new(LocalNavConfig::default()).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(JointSpace { env })
+    #[getter]
+    fn act_dim(&self) -> usize {
+        self.env.act_dim()
     }
 
     fn reset(&mut self, seed: u64) -> Vec<f32> {
@@ -77,40 +72,95 @@ impl JointSpace {
     }
 }
 
-/// `n` local-navigation envs stepped together in Rust threads, the GIL released.
-#[pyclass(module = "slither._core")]
-struct VecLocalNav {
-    envs: Vec<LocalNavEnv>,
+/// The reference the Python envs are tested against: `actions` applied in
+/// one Rust loop, no Python between steps; an episode that ends is reset
+/// with the next of `seeds`. Returns every observation (the reset ones
+/// included) and every reward.
+#[pyfunction]
+fn reference_trace(py: Python<'_>, kind: &str, seeds: Vec<u64>, actions: Vec<Vec<f32>>) -> PyResult<(Vec<Vec<f32>>, Vec<f32>)> {
+    let mut env = make_env(kind)?;
+    for a in &actions {
+        check_action(a, env.act_dim())?;
+    }
+    let mut seeds = seeds.into_iter();
+    let first = seeds.next().ok_or_else(|| PyValueError::new_err("give at least one seed"))?;
+    py.allow_threads(move || {
+        let mut obs = vec![env.reset(first)];
+        let mut rewards = Vec::with_capacity(actions.len());
+        for a in &actions {
+            let s = env.step(a);
+            rewards.push(s.reward);
+            obs.push(s.obs);
+            if s.terminated || s.truncated {
+                let seed = seeds.next().ok_or_else(|| PyValueError::new_err("more episodes than seeds"))?;
+                obs.push(env.reset(seed));
+            }
+        }
+        Ok((obs, rewards))
+    })
 }
 
+/// `n` envs stepped together in Rust threads with the GIL released. An
+/// env whose episode ends is reset in the same step (Gymnasium's
+/// same-step autoreset): after `reset(seed)`, env k starts with seed
+/// `seed + k` and its e-th automatic reset uses `seed + k + e·n`.
+#[pyclass(module = "slither._core")]
+struct CoreVecEnv {
+    envs: Vec<Box<dyn Env + Send + Sync>>,
+    seed: u64,
+    episodes: Vec<u64>,
+}
+
+/// obs (after any reset), reward, terminated, truncated, goals reached,
+/// the last observation of the episode that ended (None if none did).
+type VecStepOut = (Vec<f32>, f32, bool, bool, u32, Option<Vec<f32>>);
+
 #[pymethods]
-impl VecLocalNav {
+impl CoreVecEnv {
     #[new]
-    fn new(n: usize) -> PyResult<Self> {
+    fn new(kind: &str, n: usize) -> PyResult<Self> {
         if n == 0 || n > 4096 {
             return Err(PyValueError::new_err(format!("n must be in 1..=4096, got {n}")));
         }
-        let env = LocalNavEnv::new(LocalNavConfig::default()).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(VecLocalNav { envs: vec![env; n] })
+        let envs = (0..n).map(|_| make_env(kind)).collect::<PyResult<Vec<_>>>()?;
+        Ok(CoreVecEnv { envs, seed: 0, episodes: vec![0; n] })
     }
 
-    fn reset(&mut self, py: Python<'_>, seeds: Vec<u64>) -> PyResult<Vec<Vec<f32>>> {
-        if seeds.len() != self.envs.len() {
-            return Err(PyValueError::new_err(format!("one seed per env: {} envs, {} seeds", self.envs.len(), seeds.len())));
-        }
+    fn reset(&mut self, py: Python<'_>, seed: u64) -> Vec<Vec<f32>> {
+        self.seed = seed;
+        self.episodes.iter_mut().for_each(|e| *e = 0);
         let envs = &mut self.envs;
-        Ok(py.allow_threads(|| envs.par_iter_mut().zip(seeds).map(|(e, s)| e.reset(s)).collect()))
+        py.allow_threads(|| envs.par_iter_mut().enumerate().map(|(k, e)| e.reset(seed.wrapping_add(k as u64))).collect())
     }
 
-    fn step(&mut self, py: Python<'_>, actions: Vec<Vec<f32>>) -> PyResult<Vec<StepOut>> {
-        if actions.len() != self.envs.len() {
-            return Err(PyValueError::new_err(format!("one action per env: {} envs, {} actions", self.envs.len(), actions.len())));
+    fn step(&mut self, py: Python<'_>, actions: Vec<Vec<f32>>) -> PyResult<Vec<VecStepOut>> {
+        let n = self.envs.len();
+        if actions.len() != n {
+            return Err(PyValueError::new_err(format!("one action per env: {n} envs, {} actions", actions.len())));
         }
         for a in &actions {
-            check_action(a, slither_gait::ACTION_DIM)?;
+            check_action(a, self.envs[0].act_dim())?;
         }
-        let envs = &mut self.envs;
-        Ok(py.allow_threads(|| envs.par_iter_mut().zip(actions).map(|(e, a)| step_out(e.step(&a))).collect()))
+        let seed = self.seed;
+        let (envs, episodes) = (&mut self.envs, &mut self.episodes);
+        Ok(py.allow_threads(|| {
+            envs.par_iter_mut()
+                .zip(episodes.par_iter_mut())
+                .zip(actions)
+                .enumerate()
+                .map(|(k, ((env, episode), a))| {
+                    let s = env.step(&a);
+                    if s.terminated || s.truncated {
+                        *episode += 1;
+                        let next = seed.wrapping_add(k as u64).wrapping_add(episode.wrapping_mul(n as u64));
+                        let first = env.reset(next);
+                        (first, s.reward, s.terminated, s.truncated, s.successes, Some(s.obs))
+                    } else {
+                        (s.obs, s.reward, false, false, s.successes, None)
+                    }
+                })
+                .collect()
+        }))
     }
 
     fn __len__(&self) -> usize {
@@ -118,11 +168,263 @@ impl VecLocalNav {
     }
 }
 
+/// A perfect maze (SPEC §5): Kruskal over random edge weights.
+#[pyclass(module = "slither._core", name = "Maze")]
+#[derive(Clone)]
+struct PyMaze {
+    maze: Maze,
+    seed: u64,
+}
+
+#[pymethods]
+impl PyMaze {
+    #[new]
+    #[pyo3(signature = (width, height, seed = 0, cell_m = 3.0, wall_thickness_m = 0.1, wall_height_m = 0.3))]
+    fn new(width: usize, height: usize, seed: u64, cell_m: f64, wall_thickness_m: f64, wall_height_m: f64) -> PyResult<Self> {
+        if !(1..=200).contains(&width) || !(1..=200).contains(&height) {
+            return Err(PyValueError::new_err(format!("maze size must be 1..=200 cells each way, got {width}×{height}")));
+        }
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !(positive(cell_m) && positive(wall_thickness_m) && positive(wall_height_m) && wall_thickness_m < cell_m) {
+            return Err(PyValueError::new_err(
+                "cell_m, wall_thickness_m and wall_height_m must be finite and > 0, walls thinner than cells",
+            ));
+        }
+        let maze = Maze::kruskal(width, height, seed, MazeConfig { cell_m, wall_thickness_m, wall_height_m });
+        Ok(PyMaze { maze, seed })
+    }
+
+    #[getter]
+    fn width(&self) -> usize {
+        self.maze.width
+    }
+    #[getter]
+    fn height(&self) -> usize {
+        self.maze.height
+    }
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+    #[getter]
+    fn cell_m(&self) -> f64 {
+        self.maze.config.cell_m
+    }
+    #[getter]
+    fn wall_height_m(&self) -> f64 {
+        self.maze.config.wall_height_m
+    }
+
+    /// Size of the maze, m.
+    fn extent_m(&self) -> (f64, f64) {
+        self.maze.extent_m()
+    }
+
+    /// Centre of cell (x, y), m.
+    fn cell_centre(&self, x: usize, y: usize) -> PyResult<(f64, f64)> {
+        self.check_cell(x, y)?;
+        Ok(self.maze.cell_centre(x, y))
+    }
+
+    /// Cells reachable from (x, y) in one move.
+    fn neighbours(&self, x: usize, y: usize) -> PyResult<Vec<(usize, usize)>> {
+        self.check_cell(x, y)?;
+        Ok(self.maze.neighbours(x, y))
+    }
+
+    /// Wall rectangles as (x_min, y_min, x_max, y_max), m.
+    fn wall_rects(&self) -> Vec<(f64, f64, f64, f64)> {
+        self.maze.wall_rects().into_iter().map(|r| (r.min[0], r.min[1], r.max[0], r.max[1])).collect()
+    }
+
+    /// The maze rasterised into an occupancy grid.
+    #[pyo3(signature = (resolution_m = 0.1))]
+    fn grid(&self, resolution_m: f64) -> PyResult<PyGrid> {
+        if !(resolution_m.is_finite() && resolution_m >= 0.01) {
+            return Err(PyValueError::new_err(format!("resolution_m must be ≥ 0.01 m, got {resolution_m}")));
+        }
+        Ok(PyGrid { grid: OccupancyGrid::from_maze(&self.maze, resolution_m), label: self.label() })
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Maze({}, {}, seed={})", self.maze.width, self.maze.height, self.seed)
+    }
+}
+
+impl PyMaze {
+    fn check_cell(&self, x: usize, y: usize) -> PyResult<()> {
+        if x >= self.maze.width || y >= self.maze.height {
+            return Err(PyValueError::new_err(format!("cell ({x}, {y}) is outside the {}×{} maze", self.maze.width, self.maze.height)));
+        }
+        Ok(())
+    }
+
+    fn label(&self) -> String {
+        format!("{}×{} maze, seed {}", self.maze.width, self.maze.height, self.seed)
+    }
+}
+
+/// An occupancy grid (a map file or a rasterised maze).
+#[pyclass(module = "slither._core", name = "OccupancyGrid")]
+#[derive(Clone)]
+struct PyGrid {
+    grid: OccupancyGrid,
+    label: String,
+}
+
+#[pymethods]
+impl PyGrid {
+    #[getter]
+    fn width(&self) -> usize {
+        self.grid.width
+    }
+    #[getter]
+    fn height(&self) -> usize {
+        self.grid.height
+    }
+    #[getter]
+    fn resolution_m(&self) -> f64 {
+        self.grid.resolution_m
+    }
+    #[getter]
+    fn origin(&self) -> (f64, f64) {
+        (self.grid.origin[0], self.grid.origin[1])
+    }
+
+    /// Row-major cells as bytes (row 0 at the lowest y): 0 free, 1 occupied, 2 unknown.
+    fn cell_codes(&self) -> Vec<u8> {
+        self.grid
+            .cells
+            .iter()
+            .map(|c| match c {
+                Cell::Free => 0,
+                Cell::Occupied => 1,
+                Cell::Unknown => 2,
+            })
+            .collect()
+    }
+
+    /// The cell containing (x, y), or None outside the map.
+    fn world_to_cell(&self, x: f64, y: f64) -> Option<(usize, usize)> {
+        self.grid.world_to_cell(x, y)
+    }
+
+    /// Centre of cell (i, j), m.
+    fn cell_centre(&self, i: usize, j: usize) -> (f64, f64) {
+        self.grid.cell_centre(i, j)
+    }
+
+    /// A* from start to goal with the navigator's planner settings:
+    /// (path, waypoints as (x, y, heading_rad), length_m).
+    #[allow(clippy::type_complexity)]
+    fn plan(&self, py: Python<'_>, start: (f64, f64), goal: (f64, f64)) -> PyResult<(Vec<(f64, f64)>, Vec<(f64, f64, f64)>, f64)> {
+        let grid = &self.grid;
+        let p = py.allow_threads(|| plan(grid, start, goal, &NavConfig::default().plan)).map_err(value_error)?;
+        Ok((p.path, p.waypoints.iter().map(|w| (w.x, w.y, w.heading_rad)).collect(), p.length_m))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("OccupancyGrid({}×{} cells of {} m: {})", self.grid.width, self.grid.height, self.grid.resolution_m, self.label)
+    }
+}
+
+/// A ROS map file (YAML + PGM/PNG image).
+#[pyfunction]
+fn load_map(path: PathBuf) -> PyResult<PyGrid> {
+    let grid = slither_plan::load_map(&path).map_err(value_error)?;
+    Ok(PyGrid { grid, label: path.display().to_string() })
+}
+
+/// Runs the hierarchical navigator in `world` (a Maze, an OccupancyGrid or
+/// a map file path). Returns the CLI's summary as JSON text and, when
+/// asked, the trajectory rows of trajectory.csv.
+#[pyfunction]
+#[pyo3(signature = (world, start = None, goal = None, seed = 0, policy = None, wall_height_m = None, trajectory = false))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn navigate(
+    py: Python<'_>,
+    world: &Bound<'_, PyAny>,
+    start: Option<(f64, f64)>,
+    goal: Option<(f64, f64)>,
+    seed: u64,
+    policy: Option<PathBuf>,
+    wall_height_m: Option<f64>,
+    trajectory: bool,
+) -> PyResult<(String, Option<Vec<Vec<f64>>>)> {
+    if let Some(h) = wall_height_m
+        && !(h.is_finite() && h > 0.0)
+    {
+        return Err(PyValueError::new_err(format!("wall_height_m must be finite and > 0, got {h}")));
+    }
+    let world = if let Ok(m) = world.extract::<PyMaze>() {
+        let mut maze = m.maze.clone();
+        if let Some(h) = wall_height_m {
+            maze.config.wall_height_m = h;
+        }
+        World::from_maze(maze, m.label())
+    } else if let Ok(g) = world.extract::<PyGrid>() {
+        World::from_grid(g.grid, wall_height_m.unwrap_or(MazeConfig::default().wall_height_m), g.label)
+    } else if let Ok(path) = world.extract::<PathBuf>() {
+        World::map(&path, wall_height_m.unwrap_or(MazeConfig::default().wall_height_m)).map_err(value_error)?
+    } else {
+        return Err(PyValueError::new_err("world must be a slither.Maze, a slither.OccupancyGrid or a map file path"));
+    };
+    let policy = load_policy(policy.as_deref()).map_err(value_error)?;
+    let cfg = NavConfig::default();
+    let (ds, dg) = world.default_endpoints(seed, &cfg.plan).map_err(value_error)?;
+    let (start, goal) = (start.unwrap_or(ds), goal.unwrap_or(dg));
+    let outcome = py.allow_threads(|| nav_navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)).map_err(value_error)?;
+    let rows = trajectory.then(|| {
+        outcome
+            .trajectory
+            .iter()
+            .map(|s| {
+                let mut row = vec![s.t];
+                row.extend(s.com.iter().chain(&s.head).chain(&s.head_ypr).chain(&s.joints));
+                row.push(s.waypoint as f64);
+                row
+            })
+            .collect()
+    });
+    Ok((outcome.summary_json().to_string(), rows))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<LocalNav>()?;
-    m.add_class::<JointSpace>()?;
-    m.add_class::<VecLocalNav>()?;
+    m.add_class::<CoreEnv>()?;
+    m.add_class::<CoreVecEnv>()?;
+    m.add_class::<PyMaze>()?;
+    m.add_class::<PyGrid>()?;
+    m.add_function(wrap_pyfunction!(reference_trace, m)?)?;
+    m.add_function(wrap_pyfunction!(load_map, m)?)?;
+    m.add_function(wrap_pyfunction!(navigate, m)?)?;
     m.add("OBS_DIM", slither_nav::OBS_DIM)?;
+    m.add("TRAJECTORY_COLUMNS", TRAJECTORY_COLUMNS.to_vec())?;
     Ok(())
 }
+
+/// Columns of `navigate(..., trajectory=True)`'s rows (trajectory.csv's).
+const TRAJECTORY_COLUMNS: [&str; 22] = [
+    "t_s",
+    "com_x",
+    "com_y",
+    "com_z",
+    "head_x",
+    "head_y",
+    "head_z",
+    "head_yaw",
+    "head_pitch",
+    "head_roll",
+    "q1",
+    "q2",
+    "q3",
+    "q4",
+    "q5",
+    "q6",
+    "q7",
+    "q8",
+    "q9",
+    "q10",
+    "q11",
+    "waypoint",
+];

@@ -1,61 +1,167 @@
-"""The Python envs: Gymnasium's checker, seeding, the vector env, bad input."""
+"""The Python envs: Gymnasium's checkers, parity with the Rust env, seeding,
+the vector envs, bad input."""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
 import gymnasium as gym
 from gymnasium.utils.env_checker import check_env
+from gymnasium.utils.env_match import check_environments_match
 
 import slither
 
+ENVS = [("slither/LocalNav-v0", "local-nav", 7), ("slither/JointSpace-v0", "joint-space", 11)]
 
-@pytest.mark.parametrize("env_id", ["slither/LocalNav-v0", "slither/JointSpace-v0"])
+
+@pytest.mark.parametrize("env_id", [e[0] for e in ENVS])
 def test_check_env_passes(env_id):
     env = gym.make(env_id).unwrapped
     check_env(env, skip_render_check=True)
 
 
-def test_seeding_reproduces():
+@pytest.mark.parametrize("env_id,kind,act_dim", ENVS)
+def test_python_env_matches_the_rust_env_for_1000_steps(env_id, kind, act_dim):
+    # Random actions in [-1, 1]; the reference runs them in one Rust loop.
+    rng = np.random.default_rng(7)
+    actions = rng.uniform(-1, 1, (1000, act_dim)).astype(np.float32)
+    seeds = [5 + e for e in range(1000)]
+    ref_obs, ref_rewards = slither._core.reference_trace(kind, seeds, actions.tolist())
+
+    env = gym.make(env_id)
+    obs, _ = env.reset(seed=seeds[0])
+    got_obs, got_rewards, episodes = [obs], [], 1
+    for a in actions:
+        obs, reward, terminated, truncated, _ = env.step(a)
+        got_obs.append(obs)
+        got_rewards.append(reward)
+        if terminated or truncated:
+            obs, _ = env.reset(seed=seeds[episodes])
+            episodes += 1
+            got_obs.append(obs)
+
+    assert len(got_rewards) == 1000
+    if kind == "local-nav":
+        assert episodes > 10  # 80 decisions per episode: the resets are exercised too
+    np.testing.assert_array_equal(np.asarray(got_obs), np.asarray(ref_obs, dtype=np.float32))
+    np.testing.assert_array_equal(np.asarray(got_rewards, dtype=np.float32), np.asarray(ref_rewards, dtype=np.float32))
+    # The run does something: the robot moves and the rewards vary.
+    assert np.ptp(np.asarray(got_rewards)) > 0
+
+
+@pytest.mark.parametrize("env_id", [e[0] for e in ENVS])
+def test_seeding_reproduces(env_id):
+    check_environments_match(gym.make(env_id), gym.make(env_id), num_steps=20, seed=3, skip_render=True)
+
     def run(seed):
-        env = slither.LocalNavEnv()
+        env = gym.make(env_id)
         obs, _ = env.reset(seed=seed)
         trace = [obs]
         rng = np.random.default_rng(0)
         for _ in range(5):
-            obs, reward, *_ = env.step(rng.uniform(-1, 1, 7).astype(np.float32))
-            trace.append(obs)
-            trace.append(np.array([reward], dtype=np.float32))
+            obs, reward, *_ = env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32))
+            trace.extend([obs, np.array([reward], dtype=np.float32)])
         return np.concatenate(trace)
 
     assert np.array_equal(run(3), run(3))
     assert not np.array_equal(run(3), run(4))
 
 
-def test_vector_env_matches_single_envs():
-    n = 3
-    vec = slither.VectorLocalNavEnv(n)
-    obs = vec.reset(seed=10)
-    singles = [slither._core.LocalNav() for _ in range(n)]
-    single_obs = np.asarray([e.reset(10 + k) for k, e in enumerate(singles)], dtype=np.float32)
-    assert np.array_equal(obs, single_obs)
+@pytest.mark.parametrize("vector_cls,env_id", [(slither.VectorLocalNavEnv, "slither/LocalNav-v0"), (slither.VectorJointSpaceEnv, "slither/JointSpace-v0")])
+def test_vector_env_matches_n_single_envs_across_autoresets(vector_cls, env_id):
+    n, base = 3, 10
+    vec = vector_cls(n)
+    assert vec.observation_space.shape == (n, slither.OBS_DIM)
+    singles = [gym.make(env_id) for _ in range(n)]
+    episode = [0] * n
+    obs, _ = vec.reset(seed=base)
+    single_obs = np.stack([e.reset(seed=base + k)[0] for k, e in enumerate(singles)])
+    np.testing.assert_array_equal(obs, single_obs)
     rng = np.random.default_rng(1)
-    for _ in range(3):
-        actions = rng.uniform(-1, 1, (n, 7)).astype(np.float32)
-        vobs, vrew, _, _ = vec.step(actions)
+    # LocalNav episodes are 80 decisions: 170 steps cross two autoresets.
+    steps = 170 if env_id == "slither/LocalNav-v0" else 40
+    ended = 0
+    for _ in range(steps):
+        actions = rng.uniform(-1, 1, vec.action_space.shape).astype(np.float32)
+        vobs, vrew, vterm, vtrunc, info = vec.step(actions)
         for k, e in enumerate(singles):
-            o, r, *_ = e.step(actions[k].tolist())
-            assert np.array_equal(vobs[k], np.asarray(o, dtype=np.float32))
-            assert vrew[k] == np.float32(r)
+            o, r, term, trunc, _ = e.step(actions[k])
+            assert (vterm[k], vtrunc[k]) == (term, trunc)
+            assert np.float32(vrew[k]) == np.float32(r)
+            if term or trunc:
+                ended += 1
+                np.testing.assert_array_equal(info["final_obs"][k], o)
+                assert info["_final_obs"][k]
+                episode[k] += 1
+                o, _ = e.reset(seed=base + k + episode[k] * n)
+            np.testing.assert_array_equal(vobs[k], o)
+    if env_id == "slither/LocalNav-v0":
+        assert ended == 2 * n
+
+
+def test_maze_map_and_planning():
+    maze = slither.Maze(4, 3, seed=2)
+    assert (maze.width, maze.height, maze.cell_m) == (4, 3, 3.0)
+    assert maze.extent_m() == (12.0, 9.0)
+    # A perfect maze: a spanning tree has W·H − 1 passages.
+    passages = sum(len(maze.neighbours(x, y)) for x in range(4) for y in range(3)) // 2
+    assert passages == 4 * 3 - 1
+    grid = maze.grid()
+    cells = slither.grid_cells(grid)
+    assert cells.shape == (grid.height, grid.width)
+    assert set(np.unique(cells)) <= {0, 1} and (cells == 1).any() and (cells == 0).any()
+    path, waypoints, length = grid.plan(maze.cell_centre(0, 0), maze.cell_centre(3, 2))
+    assert length >= np.hypot(9, 6) and waypoints[-1][:2] == pytest.approx(path[-1])
+    office = slither.load_map(Path(__file__).parents[3] / "maps" / "office.yaml")
+    assert office.resolution_m > 0 and (slither.grid_cells(office) == 2).any()
+
+
+def test_navigate_returns_the_cli_summary():
+    summary, traj = slither.navigate(slither.Maze(2, 2, seed=1), trajectory=True)
+    for key in ["reached", "reason", "sim_time_s", "wall_time_s", "path_length_m", "travelled_m", "waypoints", "replans"]:
+        assert key in summary
+    assert summary["reached"] and summary["reason"] == "reached"
+    assert traj.shape[1] == len(slither.TRAJECTORY_COLUMNS) and len(traj) > 10
+    # The body's centre comes within the goal tolerance (0.4 m; samples are
+    # 0.1 s apart) of the far corner.
+    goal = np.asarray(summary["goal"])
+    assert np.hypot(*(traj[:, 1:3] - goal).T).min() < 0.5
+    # Same seed, same run.
+    again = slither.navigate(slither.Maze(2, 2, seed=1))
+    assert again["sim_time_s"] == summary["sim_time_s"]
+    # A goal in a wall is a failed run with its reason, not an exception.
+    failed = slither.navigate(slither.Maze(2, 2, seed=1), start=(1.5, 1.5), goal=(3.0, -0.02))
+    assert not failed["reached"] and failed["reason"] == "invalid_endpoint"
 
 
 def test_bad_arguments_raise_python_exceptions():
-    env = slither._core.LocalNav()
-    env.reset(0)
+    env = gym.make("slither/LocalNav-v0").unwrapped
+    env.reset(seed=0)
     with pytest.raises(ValueError, match="7 entries"):
-        env.step([0.0] * 3)
+        env.step(np.zeros(3, dtype=np.float32))
     with pytest.raises(ValueError, match="finite"):
-        env.step([float("nan")] * 7)
+        env.step(np.full(7, np.nan, dtype=np.float32))
+    with pytest.raises(ValueError, match="seed"):
+        env.reset(seed=-1)
     with pytest.raises(ValueError, match="n must be"):
-        slither._core.VecLocalNav(0)
-    vec = slither._core.VecLocalNav(2)
-    with pytest.raises(ValueError, match="one seed per env"):
-        vec.reset([1])
+        slither.VectorLocalNavEnv(0)
+    with pytest.raises(ValueError, match="num_envs"):
+        slither.VectorLocalNavEnv("four")
+    vec = slither.VectorLocalNavEnv(2)
+    vec.reset(seed=0)
+    with pytest.raises(ValueError, match="one action per env"):
+        vec._env.step([[0.0] * 7])
+    with pytest.raises(ValueError, match="unknown env"):
+        slither._core.CoreEnv("swimmer")
+    with pytest.raises(ValueError, match="maze size"):
+        slither.Maze(0, 3)
+    with pytest.raises(ValueError, match="outside"):
+        slither.Maze(2, 2).cell_centre(5, 0)
+    with pytest.raises(ValueError, match="No such file|not found|cannot read|could not"):
+        slither.load_map("/nonexistent/map.yaml")
+    with pytest.raises(ValueError, match="world must be"):
+        slither._core.navigate(3.5, None, None, 0, None, None, False)
+    with pytest.raises(ValueError):
+        slither.navigate(slither.Maze(2, 2), policy="/nonexistent/policy.safetensors")
+    with pytest.raises(ValueError, match="wall_height_m"):
+        slither.navigate(slither.Maze(2, 2), wall_height_m=-1)

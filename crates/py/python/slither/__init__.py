@@ -1,28 +1,60 @@
-"""slither: the snake-robot local-navigation task as Gymnasium environments.
+"""slither: the snake-robot local-navigation task as Gymnasium environments,
+mazes, map files and the hierarchical navigator, over the Rust core.
 
     import gymnasium as gym, slither
     env = gym.make("slither/LocalNav-v0")
     obs, info = env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
+    maze = slither.Maze(6, 4, seed=3)
+    summary = slither.navigate(maze)          # the shipped policy, like `slither navigate`
+
 The physics, gaits and rewards are the Rust core's (`slither._core`), the
-same code `slither train` uses, so observations and rewards match it for a
-given seed.
+same code `slither train` uses: `reset(seed=s)` is the Rust env's
+`reset(s)`, so observations and rewards match it step for step.
 """
+
+import json
 
 import numpy as np
 import gymnasium as gym
 from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
 
 from . import _core
 
+__all__ = [
+    "LocalNavEnv",
+    "JointSpaceEnv",
+    "VectorLocalNavEnv",
+    "VectorJointSpaceEnv",
+    "Maze",
+    "OccupancyGrid",
+    "load_map",
+    "navigate",
+    "grid_cells",
+    "OBS_DIM",
+    "TRAJECTORY_COLUMNS",
+]
+
 OBS_DIM = _core.OBS_DIM
+Maze = _core.Maze
+OccupancyGrid = _core.OccupancyGrid
+TRAJECTORY_COLUMNS = tuple(_core.TRAJECTORY_COLUMNS)
 
 _OBS_SPACE = spaces.Box(-np.inf, np.inf, shape=(OBS_DIM,), dtype=np.float32)
+_ACT_DIM = {"local-nav": 7, "joint-space": 11}
 
 
-def _seed_from(np_random):
+def _fresh_seed(np_random):
     return int(np_random.integers(0, 2**63 - 1))
+
+
+def _check_seed(seed):
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or not 0 <= seed < 2**64:
+        raise ValueError(f"seed must be an integer in [0, 2**64), got {seed!r}")
+    return int(seed)
 
 
 class _CoreEnv(gym.Env):
@@ -30,14 +62,18 @@ class _CoreEnv(gym.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, core, action_dim):
-        self._env = core
+    def __init__(self, kind):
+        self._env = _core.CoreEnv(kind)
         self.observation_space = _OBS_SPACE
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(action_dim,), dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(_ACT_DIM[kind],), dtype=np.float32)
 
     def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
-        obs = self._env.reset(_seed_from(self.np_random))
+        # A given seed is the core's seed; without one, the next seed comes
+        # from the generator seeded at the first reset (Gymnasium's rule).
+        given = None if seed is None else _check_seed(seed)
+        super().reset(seed=given)
+        core_seed = given if given is not None else _fresh_seed(self.np_random)
+        obs = self._env.reset(core_seed)
         return np.asarray(obs, dtype=np.float32), {}
 
     def step(self, action):
@@ -51,7 +87,7 @@ class LocalNavEnv(_CoreEnv):
     80 decisions per episode (the limit is `truncated`)."""
 
     def __init__(self):
-        super().__init__(_core.LocalNav(), 7)
+        super().__init__("local-nav")
 
 
 class JointSpaceEnv(_CoreEnv):
@@ -59,28 +95,113 @@ class JointSpaceEnv(_CoreEnv):
     8,000 steps per episode."""
 
     def __init__(self):
-        super().__init__(_core.JointSpace(), 11)
+        super().__init__("joint-space")
 
 
-class VectorLocalNavEnv:
-    """n LocalNav envs stepped together in Rust threads with the GIL released."""
+class _CoreVectorEnv(VectorEnv):
+    """n envs stepped together in Rust threads with the GIL released.
 
-    def __init__(self, n):
-        self._env = _core.VecLocalNav(int(n))
-        self.num_envs = int(n)
+    Same-step autoreset (`gymnasium.vector.AutoresetMode.SAME_STEP`): when an
+    episode ends, `step` returns the new episode's first observation and puts
+    the last one in `info["final_obs"]` (mask `info["_final_obs"]`). After
+    `reset(seed=s)` env k starts with seed s + k and its e-th automatic reset
+    uses seed s + k + e·n, so env k reproduces a single env reset with those seeds.
+    """
 
-    def reset(self, seed=0):
-        obs = self._env.reset([int(seed) + k for k in range(self.num_envs)])
-        return np.asarray(obs, dtype=np.float32)
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.SAME_STEP}
+
+    def __init__(self, kind, num_envs):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
+            raise ValueError(f"num_envs must be an integer, got {num_envs!r}")
+        self._env = _core.CoreVecEnv(kind, int(num_envs))
+        self.num_envs = int(num_envs)
+        self.single_observation_space = _OBS_SPACE
+        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(_ACT_DIM[kind],), dtype=np.float32)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._np_random = None
+
+    def reset(self, *, seed=None, options=None):
+        if isinstance(seed, (list, tuple)):
+            raise ValueError("give one integer seed: env k uses seed + k")
+        if seed is not None:
+            self._np_random_seed = _check_seed(seed)
+            self._np_random = np.random.default_rng(seed)
+        elif self._np_random is None:
+            self._np_random = np.random.default_rng()
+        base = _check_seed(seed) if seed is not None else _fresh_seed(self._np_random)
+        obs = np.asarray(self._env.reset(base), dtype=np.float32)
+        return obs, {}
 
     def step(self, actions):
         a = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, -1)
         out = self._env.step(a.tolist())
         obs = np.asarray([o[0] for o in out], dtype=np.float32)
-        rew = np.asarray([o[1] for o in out], dtype=np.float32)
-        term = np.asarray([o[2] for o in out], dtype=bool)
-        trunc = np.asarray([o[3] for o in out], dtype=bool)
-        return obs, rew, term, trunc
+        rewards = np.asarray([o[1] for o in out], dtype=np.float64)
+        terminated = np.asarray([o[2] for o in out], dtype=bool)
+        truncated = np.asarray([o[3] for o in out], dtype=bool)
+        info = {"goals_reached": np.asarray([o[4] for o in out], dtype=np.int64)}
+        ended = terminated | truncated
+        if ended.any():
+            final = np.empty(self.num_envs, dtype=object)
+            for k, o in enumerate(out):
+                if o[5] is not None:
+                    final[k] = np.asarray(o[5], dtype=np.float32)
+            info["final_obs"], info["_final_obs"] = final, ended
+        return obs, rewards, terminated, truncated, info
+
+
+class VectorLocalNavEnv(_CoreVectorEnv):
+    """`num_envs` LocalNav envs stepped together in Rust threads."""
+
+    def __init__(self, num_envs):
+        super().__init__("local-nav", num_envs)
+
+
+class VectorJointSpaceEnv(_CoreVectorEnv):
+    """`num_envs` joint-space envs stepped together in Rust threads."""
+
+    def __init__(self, num_envs):
+        super().__init__("joint-space", num_envs)
+
+
+def load_map(path):
+    """A ROS map file (YAML + PGM/PNG) as an `OccupancyGrid`."""
+    return _core.load_map(str(path))
+
+
+def grid_cells(grid):
+    """An `OccupancyGrid`'s cells as a (height, width) uint8 array, row 0 at the
+    lowest y: 0 free, 1 occupied, 2 unknown."""
+    return np.frombuffer(grid.cell_codes(), dtype=np.uint8).reshape(grid.height, grid.width)
+
+
+def navigate(world, start=None, goal=None, *, seed=0, policy=None, wall_height_m=None, trajectory=False):
+    """Runs the hierarchical navigator (A* → waypoints → policy → CPG → PID →
+    physics) in `world`: a `Maze`, an `OccupancyGrid` or a map file path.
+
+    Without `start`/`goal`, a maze is crossed corner to corner and a map gets a
+    random pair drawn from `seed`. `policy` is a .safetensors file from
+    `slither train` (default: the shipped policy). Returns the summary that
+    `slither navigate --json` prints (reached, reason, sim_time_s, …); with
+    `trajectory=True` also a (samples, 22) array with `TRAJECTORY_COLUMNS`.
+    A run that fails is a result (`reached` False with its `reason`), not an error.
+    """
+    if not isinstance(world, (Maze, OccupancyGrid)):
+        world = str(world)
+    summary_text, rows = _core.navigate(
+        world,
+        None if start is None else tuple(map(float, start)),
+        None if goal is None else tuple(map(float, goal)),
+        _check_seed(seed),
+        None if policy is None else str(policy),
+        None if wall_height_m is None else float(wall_height_m),
+        bool(trajectory),
+    )
+    summary = json.loads(summary_text)
+    if trajectory:
+        return summary, np.asarray(rows, dtype=np.float64).reshape(-1, len(TRAJECTORY_COLUMNS))
+    return summary
 
 
 gym.register(id="slither/LocalNav-v0", entry_point=LocalNavEnv)

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The Python package's tests on a clean machine: a fresh virtualenv, maturin
+# and the test dependencies from PyPI, the module built in release mode,
+# then pytest. Run by .ci/run; run it yourself the same way:
+#   crates/py/ci.sh
+set -euo pipefail
+cd "$(dirname "$0")"
+root="$(cd ../.. && pwd)"
+venv="$root/target/py-venv"
+rm -rf "$venv"
+python3 -m venv "$venv"
+"$venv/bin/pip" install -q --disable-pip-version-check "maturin>=1.5,<2" numpy "gymnasium>=1.1" pytest
+VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" CARGO_TARGET_DIR="$root/target/py" maturin develop --release -q
+"$venv/bin/python" -m pytest -q tests
