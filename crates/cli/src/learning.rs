@@ -294,15 +294,16 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
     by_time.size = (800, 500);
     by_steps.size = (800, 500);
     save_grid(&out.join("compare.png"), &[by_time, by_steps], 2)?;
+    let minutes = |v: &serde_json::Value| v.as_f64().map(|s| format!("{:.1} min", s / 60.0)).unwrap_or_else(|| "not reached".into());
     for s in &summaries {
         println!(
-            "{}: {} env steps, {} updates, {:.1} min; 50 %: {}, 90 %: {}; final success {:.2}",
+            "{}: {} env steps, {} updates, {:.1} min; 50 % at {}, 90 % at {}; final success {:.2}",
             s.agent,
             s.env_steps,
             s.updates,
             s.wall_time_s / 60.0,
-            s.time_to_50,
-            s.time_to_90,
+            minutes(&s.time_to_50),
+            minutes(&s.time_to_90),
             s.final_success
         );
     }

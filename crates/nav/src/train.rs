@@ -124,7 +124,9 @@ impl Default for TrainConfig {
             seed: 1,
             env: LocalNavConfig::default(),
             agent: AgentConfig::default(),
-            rollout: LoopConfig { updates_per_step: 8.0, ..LoopConfig::default() },
+            // 2 learner updates per decision: measured fastest for DAgger
+            // (docs/BENCHMARKS.md, DAgger knobs); 8 collect labels 2× slower.
+            rollout: LoopConfig { updates_per_step: 2.0, ..LoopConfig::default() },
             schedule: ScheduleConfig::default(),
             teacher_tie_m: 0.2,
             teacher_accepts_student: false,
