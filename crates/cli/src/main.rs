@@ -136,8 +136,9 @@ enum Command {
         /// Goals per evaluation.
         #[arg(long, default_value_t = 50)]
         eval_episodes: usize,
-        /// n of the n-step returns both agents learn from (1 = plain TD3).
-        #[arg(long, default_value_t = 3)]
+        /// n of the n-step returns both agents learn from (1 = plain TD3;
+        /// docs/compare was made with 3).
+        #[arg(long, default_value_t = 1)]
         n_step: usize,
     },
     /// Overlay the learning curves of several `slither train` runs (one run: redraw its learning curve).

@@ -39,10 +39,9 @@ impl Default for CompareConfig {
             eval_episodes: 50,
             env: LocalNavConfig::default(),
             agent: AgentConfig { algo: Algo::Td3, ..AgentConfig::default() },
-            // 3-step returns: plain 1-step TD3 stays near random on the CPG task
-            // within 30 min (docs/BENCHMARKS.md, method table), which would leave
-            // nothing to compare; both agents get the same n.
-            rollout: LoopConfig { n_step: 3, ..LoopConfig::default() },
+            // Plain TD3 at one update per env step: the fastest TD3 setting
+            // measured on the CPG task (docs/BENCHMARKS.md, method table).
+            rollout: LoopConfig::default(),
         }
     }
 }
