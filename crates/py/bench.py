@@ -16,30 +16,20 @@ import numpy as np
 import slither
 
 
-def single_rate(make, seconds):
+def rate(make, seconds):
+    """Env steps per second (summed over the envs of a vector env, which
+    resets its own envs; a single env is reset here when its episode ends)."""
     env = make()
     env.reset(seed=0)
     rng = np.random.default_rng(0)
     shape = env.action_space.shape
+    n = getattr(env, "num_envs", None)
     steps, start = 0, time.perf_counter()
     while time.perf_counter() - start < seconds:
         _, _, term, trunc, _ = env.step(rng.uniform(-1, 1, shape).astype(np.float32))
-        steps += 1
-        if term or trunc:
+        steps += n or 1
+        if n is None and (term or trunc):
             env.reset()
-    return steps / (time.perf_counter() - start)
-
-
-def vector_rate(make, seconds):
-    """Env steps (summed over the n envs) per second; the envs reset themselves."""
-    env = make()
-    env.reset(seed=0)
-    rng = np.random.default_rng(0)
-    shape = env.action_space.shape
-    steps, start = 0, time.perf_counter()
-    while time.perf_counter() - start < seconds:
-        env.step(rng.uniform(-1, 1, shape).astype(np.float32))
-        steps += env.num_envs
     return steps / (time.perf_counter() - start)
 
 
@@ -52,17 +42,17 @@ def main():
     args = ap.parse_args()
     n = args.n
     cases = {
-        "swimmer_v5": (single_rate, lambda: gym.make("Swimmer-v5")),
-        "joint_space": (single_rate, lambda: gym.make("slither/JointSpace-v0")),
-        "local_nav": (single_rate, lambda: gym.make("slither/LocalNav-v0")),
-        f"swimmer_v5_sync_vector_{n}": (vector_rate, lambda: gym.make_vec("Swimmer-v5", num_envs=n, vectorization_mode="sync")),
-        f"joint_space_vector_{n}": (vector_rate, lambda: slither.VectorJointSpaceEnv(n)),
-        f"local_nav_vector_{n}": (vector_rate, lambda: slither.VectorLocalNavEnv(n)),
+        "swimmer_v5": lambda: gym.make("Swimmer-v5"),
+        "joint_space": lambda: gym.make("slither/JointSpace-v0"),
+        "local_nav": lambda: gym.make("slither/LocalNav-v0"),
+        f"swimmer_v5_sync_vector_{n}": lambda: gym.make_vec("Swimmer-v5", num_envs=n, vectorization_mode="sync"),
+        f"joint_space_vector_{n}": lambda: slither.VectorJointSpaceEnv(n),
+        f"local_nav_vector_{n}": lambda: slither.VectorLocalNavEnv(n),
     }
     samples = {name: [] for name in cases}
     for _ in range(args.rounds):
-        for name, (measure, make) in cases.items():
-            samples[name].append(measure(make, args.seconds))
+        for name, make in cases.items():
+            samples[name].append(rate(make, args.seconds))
     steps_per_s = {name: float(np.median(v)) for name, v in samples.items()}
     swimmer, swimmer_vec = steps_per_s["swimmer_v5"], steps_per_s[f"swimmer_v5_sync_vector_{n}"]
     for name, v in steps_per_s.items():

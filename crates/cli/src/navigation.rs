@@ -9,7 +9,7 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde_json::json;
-use slither_nav::{NavConfig, NavOutcome, World, navigate};
+use slither_nav::{NavConfig, NavOutcome, Sample, World, navigate};
 use slither_plan::MazeConfig;
 use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
 
@@ -31,15 +31,13 @@ fn world(maze: Option<&str>, map: Option<&Path>, seed: u64, wall_height_m: f64) 
 fn write_outputs(out: &Path, world: &World, o: &NavOutcome, gif: bool) -> Result<()> {
     create_dir(out)?;
     write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&o.summary_json())?.as_bytes())?;
-    let mut csv = String::from("t_s,com_x,com_y,com_z,head_x,head_y,head_z,head_yaw,head_pitch,head_roll");
     let joints = o.trajectory.first().map(|s| s.joints.len()).unwrap_or(0);
-    for j in 1..=joints {
-        write!(csv, ",q{j}")?;
-    }
-    csv.push_str(",waypoint\n");
+    let mut csv = Sample::columns(joints).join(",") + "\n";
     for s in &o.trajectory {
-        write!(csv, "{:.3}", s.t)?;
-        for v in s.com.iter().chain(&s.head).chain(&s.head_ypr).chain(&s.joints) {
+        // Time to the millisecond, the pose and joints to 10 µm / 10 µrad, the waypoint index whole.
+        let row = s.row();
+        write!(csv, "{:.3}", row[0])?;
+        for v in &row[1..row.len() - 1] {
             write!(csv, ",{v:.5}")?;
         }
         writeln!(csv, ",{}", s.waypoint)?;

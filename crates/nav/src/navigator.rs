@@ -107,6 +107,24 @@ pub struct Sample {
     pub links: Vec<[f32; 3]>,
 }
 
+impl Sample {
+    /// Names of [`Sample::row`]'s values (trajectory.csv's header) for a
+    /// body with `joints` joints.
+    pub fn columns(joints: usize) -> Vec<String> {
+        let pose = ["t_s", "com_x", "com_y", "com_z", "head_x", "head_y", "head_z", "head_yaw", "head_pitch", "head_roll"];
+        let q = (1..=joints).map(|j| format!("q{j}"));
+        pose.iter().map(|c| c.to_string()).chain(q).chain(["waypoint".to_string()]).collect()
+    }
+
+    /// The sample as one row of numbers, in [`Sample::columns`] order.
+    pub fn row(&self) -> Vec<f64> {
+        let mut row = vec![self.t];
+        row.extend(self.com.iter().chain(&self.head).chain(&self.head_ypr).chain(&self.joints));
+        row.push(self.waypoint as f64);
+        row
+    }
+}
+
 /// The result of one navigation run (`slither navigate --json` fields and more).
 #[derive(Clone, Debug, Serialize)]
 pub struct NavOutcome {

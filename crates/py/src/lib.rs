@@ -9,7 +9,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 use slither_learn::Env;
-use slither_nav::{JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, World, load_policy, navigate as nav_navigate};
+use slither_nav::{JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, Sample, World, load_policy, navigate as nav_navigate};
 use slither_plan::{Cell, Maze, MazeConfig, OccupancyGrid, plan};
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
@@ -374,18 +374,7 @@ fn navigate(
     let (ds, dg) = world.default_endpoints(seed, &cfg.plan).map_err(value_error)?;
     let (start, goal) = (start.unwrap_or(ds), goal.unwrap_or(dg));
     let outcome = py.allow_threads(|| nav_navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)).map_err(value_error)?;
-    let rows = trajectory.then(|| {
-        outcome
-            .trajectory
-            .iter()
-            .map(|s| {
-                let mut row = vec![s.t];
-                row.extend(s.com.iter().chain(&s.head).chain(&s.head_ypr).chain(&s.joints));
-                row.push(s.waypoint as f64);
-                row
-            })
-            .collect()
-    });
+    let rows = trajectory.then(|| outcome.trajectory.iter().map(Sample::row).collect());
     Ok((outcome.summary_json().to_string(), rows))
 }
 
@@ -399,32 +388,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_map, m)?)?;
     m.add_function(wrap_pyfunction!(navigate, m)?)?;
     m.add("OBS_DIM", slither_nav::OBS_DIM)?;
-    m.add("TRAJECTORY_COLUMNS", TRAJECTORY_COLUMNS.to_vec())?;
+    // Columns of `navigate(..., trajectory=True)`'s rows (trajectory.csv's).
+    m.add("TRAJECTORY_COLUMNS", Sample::columns(LocalNavConfig::default().sim.robot.n_links - 1))?;
     Ok(())
 }
-
-/// Columns of `navigate(..., trajectory=True)`'s rows (trajectory.csv's).
-const TRAJECTORY_COLUMNS: [&str; 22] = [
-    "t_s",
-    "com_x",
-    "com_y",
-    "com_z",
-    "head_x",
-    "head_y",
-    "head_z",
-    "head_yaw",
-    "head_pitch",
-    "head_roll",
-    "q1",
-    "q2",
-    "q3",
-    "q4",
-    "q5",
-    "q6",
-    "q7",
-    "q8",
-    "q9",
-    "q10",
-    "q11",
-    "waypoint",
-];
