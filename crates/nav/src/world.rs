@@ -28,7 +28,12 @@ impl World {
     /// A `width` × `height` Kruskal maze (SPEC §5) with walls `wall_height_m` tall.
     pub fn maze(width: usize, height: usize, seed: u64, wall_height_m: f64) -> World {
         let maze = Maze::kruskal(width, height, seed, MazeConfig { wall_height_m, ..MazeConfig::default() });
-        World::from_maze(maze, format!("{width}×{height} maze, seed {seed}"))
+        World::from_maze(maze, World::maze_label(width, height, seed))
+    }
+
+    /// How a maze world is named for people ("5×4 maze, seed 3").
+    pub fn maze_label(width: usize, height: usize, seed: u64) -> String {
+        format!("{width}×{height} maze, seed {seed}")
     }
 
     /// A world made of an existing maze.

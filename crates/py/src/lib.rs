@@ -260,7 +260,7 @@ impl PyMaze {
     }
 
     fn label(&self) -> String {
-        format!("{}×{} maze, seed {}", self.maze.width, self.maze.height, self.seed)
+        World::maze_label(self.maze.width, self.maze.height, self.seed)
     }
 }
 

@@ -20,6 +20,7 @@ import numpy as np
 import gymnasium as gym
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.utils import seeding
 from gymnasium.vector.utils import batch_space
 
 from . import _core
@@ -119,17 +120,16 @@ class _CoreVectorEnv(VectorEnv):
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(_ACT_DIM[kind],), dtype=np.float32)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self._np_random = None
 
     def reset(self, *, seed=None, options=None):
         if isinstance(seed, (list, tuple)):
             raise ValueError("give one integer seed: env k uses seed + k")
-        if seed is not None:
-            self._np_random_seed = _check_seed(seed)
-            self._np_random = np.random.default_rng(seed)
-        elif self._np_random is None:
-            self._np_random = np.random.default_rng()
-        base = _check_seed(seed) if seed is not None else _fresh_seed(self._np_random)
+        # As for the single envs: a given seed is the core's, otherwise one is
+        # drawn from `np_random` (which gymnasium's VectorEnv creates lazily).
+        given = None if seed is None else _check_seed(seed)
+        if given is not None:
+            self._np_random, self._np_random_seed = seeding.np_random(given)
+        base = given if given is not None else _fresh_seed(self.np_random)
         obs = np.asarray(self._env.reset(base), dtype=np.float32)
         return obs, {}
 
