@@ -6,9 +6,8 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use serde_json::json;
 use slither_gait::{CpgParams, GaitConfig};
-use slither_nav::{GaitRun, maze_walls, run_open_loop, sweep, time_gait_layer};
-use slither_plan::planner::random_free_point;
-use slither_plan::{Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, load_map, plan_on};
+use slither_nav::{GaitRun, World, maze_walls, run_open_loop, sweep, time_gait_layer};
+use slither_plan::{Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, plan_on};
 use slither_sim::SimConfig;
 use slither_viz::{LinePlot, MapFigure, Series, save_map, write_atomic};
 
@@ -187,28 +186,19 @@ pub fn plan(
     json_out: bool,
 ) -> Result<()> {
     let cfg = PlanConfig::default();
-    // A maze's default route is corner to corner; a map's is two random free points.
-    let (grid, maze_corners) = match (maze, map) {
+    let world = match (maze, map) {
         (Some(size), _) => {
             let (w, h) = parse_size(size)?;
-            let maze = Maze::kruskal(w, h, seed, MazeConfig::default());
-            (OccupancyGrid::from_maze(&maze, 0.1), Some((maze.cell_centre(0, 0), maze.cell_centre(w - 1, h - 1))))
+            World::maze(w, h, seed, MazeConfig::default().wall_height_m)
         }
-        (None, Some(path)) => (load_map(path)?, None),
+        (None, Some(path)) => World::map(path, MazeConfig::default().wall_height_m)?,
         (None, None) => bail!("give --maze WxH or --map FILE.yaml"),
     };
+    // The rule navigate uses too: a maze corner to corner, a map's random pair.
+    let ends = world.endpoints(seed, &cfg, start, goal, true)?;
+    let (start, goal) = (ends.start, ends.goal);
+    let grid = world.grid;
     let costs = inflate(&grid, &cfg);
-    let random_point = |k: u64| random_free_point(&grid, &costs, seed.wrapping_add(k)).context("the map has no free space to plan in");
-    let start = match (start, maze_corners) {
-        (Some(p), _) => p,
-        (None, Some((corner, _))) => corner,
-        (None, None) => random_point(0)?,
-    };
-    let goal = match (goal, maze_corners) {
-        (Some(p), _) => p,
-        (None, Some((_, corner))) => corner,
-        (None, None) => random_point(1)?,
-    };
     let started = std::time::Instant::now();
     let p = plan_on(&grid, &costs, start, goal, &cfg)?;
     let plan_ms = started.elapsed().as_secs_f64() * 1e3;

@@ -213,19 +213,57 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>> {
 }
 
 /// `slither curves`: success against wall time and env steps for several
-/// training runs on one figure (each run named by its directory); for one
-/// run, its four-panel learning curve as `slither train` draws it.
+/// training runs on one figure (each run named by its directory; an argument
+/// `NAME=DIR1,DIR2,…` draws several seeds of one method as their median with
+/// the range shaded); for one run, its four-panel learning curve as
+/// `slither train` draws it.
 pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()> {
-    if let [run] = runs {
+    if let [run] = runs
+        && !run.to_string_lossy().contains('=')
+    {
         return learning_curve(&read_metrics(&run.join("metrics.csv"))?, title, out);
     }
     let mut by_time = LinePlot::new(format!("{title}: local success vs wall time"), "wall time, min", "success rate (SPEC §4 eval)");
     let mut by_steps = LinePlot::new(format!("{title}: local success vs env decisions"), "env decisions", "success rate (SPEC §4 eval)");
-    for (i, dir) in runs.iter().enumerate() {
-        let rows = read_metrics(&dir.join("metrics.csv"))?;
-        let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| format!("run {i}"));
-        by_time.series.push(Series::new(name.clone(), rows.iter().map(|r| (r.wall_s / 60.0, r.success_rate)).collect()).colored(i));
-        by_steps.series.push(Series::new(name, rows.iter().map(|r| (r.env_steps as f64, r.success_rate)).collect()).colored(i));
+    for (i, arg) in runs.iter().enumerate() {
+        let arg = arg.to_string_lossy();
+        let (name, dirs): (String, Vec<&str>) = match arg.split_once('=') {
+            Some((name, dirs)) => (name.to_string(), dirs.split(',').collect()),
+            None => {
+                let name =
+                    Path::new(arg.as_ref()).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| format!("run {i}"));
+                (name, vec![arg.as_ref()])
+            }
+        };
+        let seeds: Vec<Vec<MetricsRow>> = dirs.iter().map(|d| read_metrics(&Path::new(d).join("metrics.csv"))).collect::<Result<_>>()?;
+        if let [rows] = seeds.as_slice() {
+            by_time.series.push(Series::new(name.clone(), rows.iter().map(|r| (r.wall_s / 60.0, r.success_rate)).collect()).colored(i));
+            by_steps.series.push(Series::new(name, rows.iter().map(|r| (r.env_steps as f64, r.success_rate)).collect()).colored(i));
+            continue;
+        }
+        // Seeds evaluate at the same decisions; their k-th rows line up (the
+        // shortest run sets the length). x is the median over seeds.
+        let n = seeds.iter().map(|s| s.len()).min().unwrap_or(0);
+        let median = |mut v: Vec<f64>| -> f64 {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        type Curve = (Vec<(f64, f64)>, Vec<(f64, f64, f64)>);
+        let stats = |x: &dyn Fn(&MetricsRow) -> f64| -> Curve {
+            (0..n)
+                .map(|k| {
+                    let ys: Vec<f64> = seeds.iter().map(|s| s[k].success_rate).collect();
+                    let xm = median(seeds.iter().map(|s| x(&s[k])).collect());
+                    let (lo, hi) = ys.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
+                    ((xm, median(ys)), (xm, lo, hi))
+                })
+                .unzip()
+        };
+        let label = format!("{name} (median of {} seeds, range shaded)", seeds.len());
+        let (line, band) = stats(&|r| r.wall_s / 60.0);
+        by_time.series.push(Series::new(label.clone(), line).colored(i).with_band(band));
+        let (line, band) = stats(&|r| r.env_steps as f64);
+        by_steps.series.push(Series::new(label, line).colored(i).with_band(band));
     }
     by_time.size = (800, 500);
     by_steps.size = (800, 500);

@@ -64,7 +64,7 @@ enum Command {
         /// TOML config (defaults otherwise; the effective one is written to OUT/config.toml).
         #[arg(long)]
         config: Option<PathBuf>,
-        /// Method: ddpg, td3, bc, dagger, dagger-td3bc.
+        /// Method: rlpd (default: TD3 with the teacher's prior data), td3, ddpg, dagger, bc, dagger-td3bc.
         #[arg(long)]
         algo: Option<slither_nav::Method>,
         #[arg(long)]
@@ -89,8 +89,8 @@ enum Command {
         out: PathBuf,
         #[arg(long)]
         json: bool,
-        /// Height of the simulated walls, m (SPEC §5: 0.3; the gait can lift the body over that).
-        #[arg(long, default_value_t = 0.3, value_parser = parse_height, allow_hyphen_values = true)]
+        /// Height of the simulated walls, m (SPEC §5: 1.0; a body that gets on top of a wall fails `over_wall`).
+        #[arg(long, default_value_t = 1.0, value_parser = parse_height, allow_hyphen_values = true)]
         wall_height: f64,
         /// Also write run.gif (an animation of the run).
         #[arg(long)]
@@ -117,8 +117,8 @@ enum Command {
         policy: Option<PathBuf>,
         #[arg(long)]
         json: bool,
-        /// Height of the simulated walls, m (SPEC §5: 0.3).
-        #[arg(long, default_value_t = 0.3, value_parser = parse_height, allow_hyphen_values = true)]
+        /// Height of the simulated walls, m (SPEC §5: 1.0).
+        #[arg(long, default_value_t = 1.0, value_parser = parse_height, allow_hyphen_values = true)]
         wall_height: f64,
     },
     /// RL over CPG parameters vs RL in joint space, same algorithm and budget (paper Fig. 22).

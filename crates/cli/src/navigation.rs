@@ -7,9 +7,7 @@ use std::path::Path;
 use anyhow::{Result, bail};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use rayon::prelude::*;
-use serde_json::json;
-use slither_nav::{NavConfig, NavOutcome, Sample, World, navigate};
+use slither_nav::{EvalWorlds, NavConfig, NavOutcome, Sample, World, evaluate, navigate};
 use slither_plan::MazeConfig;
 use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
 
@@ -116,9 +114,9 @@ pub fn navigate_cmd(
 ) -> Result<()> {
     let policy = load_policy(policy)?;
     let world = world(maze, map, seed, wall_height_m)?;
-    // A maze's default route is corner to corner, a map's random.
-    let (ds, dg) = world.default_endpoints(seed, &NavConfig::default().plan)?;
-    let (start, goal) = (start.unwrap_or(ds), goal.unwrap_or(dg));
+    // A maze's default route is corner to corner, a map's random (World::endpoints).
+    let ends = world.endpoints(seed, &NavConfig::default().plan, start, goal, true)?;
+    let (start, goal) = (ends.start, ends.goal);
     let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
     write_outputs(out, &world, &o, gif)?;
     report(&o, out, json_out)
@@ -130,7 +128,8 @@ pub fn demo(seed: u64, out: &Path) -> Result<()> {
     let mut rng = StdRng::seed_from_u64(seed);
     let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
     let world = World::maze(w, h, seed, MazeConfig::default().wall_height_m);
-    let (start, goal) = world.random_endpoints(seed, &NavConfig::default().plan)?;
+    let ends = world.random_endpoints(seed, &NavConfig::default().plan)?;
+    let (start, goal) = (ends.start, ends.goal);
     println!(
         "slither demo: {} from ({:.1}, {:.1}) to ({:.1}, {:.1}) with the shipped policy",
         world.label, start.0, start.1, goal.0, goal.1
@@ -158,72 +157,79 @@ pub fn eval_cmd(
     if episodes == 0 {
         bail!("--episodes must be ≥ 1");
     }
-    let (lo, hi) = match (size, sizes) {
+    let (min, max) = match (size, sizes) {
         (Some(s), _) => {
             let (w, h) = parse_size(s)?;
-            ((w, h), (w, h))
+            if w != h {
+                bail!("--size takes a square maze (eval draws N×N mazes), got {w}×{h}");
+            }
+            (w, w)
         }
         (None, Some(r)) => {
             let (a, b) = r.split_once('-').ok_or_else(|| anyhow::anyhow!("--sizes expects A-B (e.g. 4-8), got '{r}'"))?;
-            let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|&n| (1..=200).contains(&n));
+            let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|&n| (2..=200).contains(&n));
             match (parse(a), parse(b)) {
-                (Some(a), Some(b)) if a <= b => ((a, a), (b, b)),
-                _ => bail!("--sizes expects A-B with 1 ≤ A ≤ B ≤ 200, got '{r}'"),
+                (Some(a), Some(b)) if a <= b => (a, b),
+                _ => bail!("--sizes expects A-B with 2 ≤ A ≤ B ≤ 200, got '{r}'"),
             }
         }
-        (None, None) => ((4, 4), (8, 8)),
+        (None, None) => (4, 8),
     };
-    let map_world = map.map(|p| world(None, Some(p), seed, wall_height_m)).transpose()?;
+    let worlds = match map {
+        Some(p) => EvalWorlds::Map(world(None, Some(p), seed, wall_height_m)?),
+        None => EvalWorlds::Mazes { min, max, wall_height_m },
+    };
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(episodes as u64));
-    let results: Vec<Result<(u64, NavOutcome)>> = (0..episodes as u64)
-        .into_par_iter()
-        .map(|k| {
-            let ep_seed = seed.wrapping_add(k);
-            let world = match &map_world {
-                Some(w) => w.clone(),
-                None => {
-                    let mut rng = StdRng::seed_from_u64(ep_seed ^ 0x51CE);
-                    World::maze(rng.random_range(lo.0..=hi.0), rng.random_range(lo.1..=hi.1), ep_seed, wall_height_m)
-                }
-            };
-            let (start, goal) = world.random_endpoints(ep_seed, &NavConfig::default().plan)?;
-            let o = navigate(&NavConfig::default(), &world.grid, world.walls, start, goal, &policy)?;
-            if let Some(b) = &bar {
-                b.inc(1);
-            }
-            Ok((ep_seed, o))
-        })
-        .collect();
+    let tick = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    let r = evaluate(&NavConfig::default(), &worlds, episodes, seed, &policy, &tick)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let results: Vec<(u64, NavOutcome)> = results.into_iter().collect::<Result<_>>()?;
-    let reached: Vec<&NavOutcome> = results.iter().map(|(_, o)| o).filter(|o| o.reached).collect();
-    let median = |mut v: Vec<f64>| -> Option<f64> {
-        v.sort_by(f64::total_cmp);
-        (!v.is_empty()).then(|| v[v.len() / 2])
+    let what = match &worlds {
+        EvalWorlds::Map(w) => format!("random start/goal pairs on {}", w.label),
+        EvalWorlds::Mazes { .. } => format!("random mazes {min}×{min} to {max}×{max}"),
     };
-    let median_time = median(reached.iter().map(|o| o.sim_time_s).collect());
-    let median_per_m = median(reached.iter().map(|o| o.sim_time_s / o.path_length_m.max(1e-6)).collect());
-    let over_walls = results.iter().filter(|(_, o)| o.samples_over_walls > 0).count();
-    let failures: Vec<serde_json::Value> =
-        results.iter().filter(|(_, o)| !o.reached).map(|(s, o)| json!({"seed": s, "reason": o.reason.name()})).collect();
-    let rate = reached.len() as f64 / episodes as f64;
-    let what = match &map_world {
-        Some(w) => format!("random start/goal pairs on {}", w.label),
-        None => format!("random mazes {}×{} to {}×{}", lo.0, lo.1, hi.0, hi.1),
-    };
-    println!(
-        "eval: {episodes} episodes on {what}: success rate {rate:.2}, median time {} ({} per metre of plan), {} failures; {over_walls} runs had the body on top of a wall",
-        median_time.map(|t| format!("{t:.0} s")).unwrap_or_else(|| "–".into()),
-        median_per_m.map(|t| format!("{t:.1} s")).unwrap_or_else(|| "–".into()),
-        failures.len()
+    let secs = |t: Option<f64>, unit: &str| t.map(|t| format!("{t:.1} {unit}")).unwrap_or_else(|| "–".into());
+    let mut text = format!(
+        "eval: {episodes} episodes on {what}, walls {:.2} m: success rate {:.2}, median time {} ({} per metre of plan), {} failures ({} over a wall); deepest wall penetration {:.1} mm; {} endpoint draws rejected\n",
+        r.wall_height_m,
+        r.success_rate,
+        secs(r.median_time_s, "s"),
+        secs(r.median_time_per_m, "s"),
+        r.failures.len(),
+        r.runs_over_walls,
+        r.max_wall_penetration_m * 1e3,
+        r.rejected_draws,
     );
+    if !r.by_size.is_empty() {
+        text += "  size      episodes  success  median s/m\n";
+        for row in &r.by_size {
+            let _ = writeln!(
+                text,
+                "  {:<9} {:>8}  {:>7.2}  {:>10}",
+                format!("{0}×{0}", row.size),
+                row.episodes,
+                row.success_rate,
+                row.median_time_per_m.map(|t| format!("{t:.2}")).unwrap_or_else(|| "–".into())
+            );
+        }
+    }
+    let mut reasons: Vec<&str> = r.failures.iter().map(|f| f.reason.name()).collect();
+    reasons.sort_unstable();
+    reasons.dedup();
+    for reason in reasons {
+        let seeds: Vec<String> = r.failures.iter().filter(|f| f.reason.name() == reason).map(|f| f.seed.to_string()).collect();
+        let _ = writeln!(text, "  {reason}: seeds {}", seeds.join(", "));
+    }
     if json_out {
-        println!(
-            "{}",
-            json!({"episodes": episodes, "success_rate": rate, "median_time_s": median_time, "median_time_per_m": median_per_m, "failures": failures, "runs_over_walls": over_walls})
-        );
+        eprint!("{text}");
+        println!("{}", serde_json::to_string(&r)?);
+    } else {
+        print!("{text}");
     }
     Ok(())
 }

@@ -145,6 +145,34 @@ fn replay_page_loads_in_headless_chromium_with_frames_and_a_drawn_canvas() {
 }
 
 #[test]
+fn maze_eval_reports_per_size_rows_and_counts_over_wall_as_failure() {
+    let (ok, stdout, stderr) = slither(&["eval", "--episodes", "4", "--sizes", "2-3", "--seed", "11", "--json"]);
+    assert!(ok, "{stdout}\n{stderr}");
+    let r: serde_json::Value = serde_json::from_str(stdout.trim()).expect("stdout is exactly one JSON object");
+    assert_eq!(r["episodes"], 4);
+    assert_eq!(r["wall_height_m"], 1.0, "SPEC §5's default walls");
+    let rows = r["by_size"].as_array().expect("by_size");
+    assert!(!rows.is_empty() && rows.len() <= 2, "{r}");
+    let total: u64 = rows.iter().map(|row| row["episodes"].as_u64().unwrap()).sum();
+    assert_eq!(total, 4, "every episode in one size row");
+    for row in rows {
+        assert!((2..=3).contains(&row["size"].as_u64().unwrap()), "{row}");
+    }
+    assert_eq!(r["rejected_draws"], 0, "maze cells are all connected");
+    let failures = r["failures"].as_array().unwrap().len() as f64;
+    assert!((r["success_rate"].as_f64().unwrap() - (1.0 - failures / 4.0)).abs() < 1e-12);
+    // The table goes to stderr with --json.
+    assert!(stderr.contains("size") && stderr.contains("success"), "{stderr}");
+    // Low walls: each run that got on top of one is a failure with its reason.
+    let (_, stdout, _) = slither(&["eval", "--episodes", "3", "--size", "3x3", "--seed", "2", "--wall-height", "0.05", "--json"]);
+    let r: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let over = r["runs_over_walls"].as_u64().unwrap();
+    let over_reasons = r["failures"].as_array().unwrap().iter().filter(|f| f["reason"] == "over_wall").count() as u64;
+    assert_eq!(over, over_reasons, "{r}");
+    assert!(over >= 1, "a 5 cm wall is crossed: {r}");
+}
+
+#[test]
 fn local_eval_reports_a_success_rate() {
     let (ok, stdout, stderr) = slither(&["eval", "--local", "--episodes", "6", "--seed", "3", "--json"]);
     assert!(ok, "{stderr}");

@@ -38,6 +38,10 @@ pub struct AgentConfig {
     pub actor_hidden: Vec<usize>,
     /// Hidden layer widths of each critic (ReLU, linear output).
     pub critic_hidden: Vec<usize>,
+    /// Layer norm in the critics' hidden layers (RLPD): keeps Q from
+    /// extrapolating to actions the data does not cover, which lets a
+    /// learner take more updates per decision.
+    pub critic_layer_norm: bool,
     /// Adam step size of the actor.
     pub actor_lr: f32,
     /// Adam step size of the critics.
@@ -55,8 +59,13 @@ pub struct AgentConfig {
     /// TD3: critic updates per actor update (DDPG uses 1).
     pub policy_delay: usize,
     /// TD3+BC's α: weight of Q against the squared distance to the labelled
-    /// action in the actor loss, λ = α / mean|Q|. 0 = plain RL.
+    /// action in the actor loss, λ = α / mean|Q|. 0 = plain RL. With prior
+    /// data in the batch, only its rows (the teacher's) carry the BC term.
     pub bc_alpha: f32,
+    /// The Q-filter of Nair et al. 2018: the BC term acts on a row only where
+    /// the critic values the labelled action above the actor's, so the actor
+    /// is pulled toward the teacher only where the teacher is still better.
+    pub bc_q_filter: bool,
     /// Initial weights of the last layers are drawn in ±this (DDPG paper).
     pub last_layer_scale: f32,
     /// Normalise observations by running mean and std.
@@ -69,6 +78,7 @@ impl Default for AgentConfig {
             algo: Algo::Td3,
             actor_hidden: vec![128, 128],
             critic_hidden: vec![128, 128],
+            critic_layer_norm: false,
             actor_lr: 1e-3,
             critic_lr: 1e-3,
             gamma: 0.95,
@@ -78,6 +88,7 @@ impl Default for AgentConfig {
             target_noise_clip: 0.5,
             policy_delay: 2,
             bc_alpha: 0.0,
+            bc_q_filter: false,
             last_layer_scale: 3e-3,
             normalize_obs: false,
         }
@@ -186,7 +197,10 @@ impl Agent {
         let actor = Mlp::new(&sizes(obs_dim, &cfg.actor_hidden, act_dim), Output::Tanh, cfg.last_layer_scale, &mut rng);
         let n_critics = if cfg.algo == Algo::Td3 { 2 } else { 1 };
         let critics: Vec<Mlp> = (0..n_critics)
-            .map(|_| Mlp::new(&sizes(obs_dim + act_dim, &cfg.critic_hidden, 1), Output::Linear, cfg.last_layer_scale, &mut rng))
+            .map(|_| {
+                let critic = Mlp::new(&sizes(obs_dim + act_dim, &cfg.critic_hidden, 1), Output::Linear, cfg.last_layer_scale, &mut rng);
+                if cfg.critic_layer_norm { critic.with_layer_norm() } else { critic }
+            })
             .collect();
         Agent {
             actor_target: actor.clone(),
@@ -292,10 +306,24 @@ impl Agent {
         self.actor.predict(&x)
     }
 
-    /// Samples a minibatch and normalises its observations.
-    fn sample(&mut self, replay: &Replay) {
+    /// Samples a minibatch and normalises its observations. With `prior`,
+    /// RLPD's symmetric sampling (Ball et al. 2023): `prior_fraction` of the
+    /// rows come from the prior data, the rest from `replay` (all from the
+    /// prior while `replay` holds less than one batch).
+    fn sample(&mut self, replay: &Replay, prior: Option<(&Replay, f32)>) {
         let s = &mut self.scratch;
-        replay.sample(self.cfg.batch_size, &mut self.rng, &mut s.batch);
+        let n = self.cfg.batch_size;
+        match prior {
+            Some((prior, fraction)) if !prior.is_empty() => {
+                let from_prior = if replay.len() < n { n } else { ((n as f32 * fraction).round() as usize).min(n) };
+                prior.sample(from_prior, &mut self.rng, &mut s.batch);
+                s.batch.prior_rows = from_prior;
+                if from_prior < n {
+                    replay.sample_more(n - from_prior, &mut self.rng, &mut s.batch);
+                }
+            }
+            _ => replay.sample(n, &mut self.rng, &mut s.batch),
+        }
         let dim = self.actor.input_dim();
         for row in s.batch.obs.chunks_exact_mut(dim).chain(s.batch.next_obs.chunks_exact_mut(dim)) {
             self.normalizer.normalize(row);
@@ -304,7 +332,15 @@ impl Agent {
 
     /// One actor-critic update from a uniform minibatch of `replay`.
     pub fn update(&mut self, replay: &Replay) -> UpdateStats {
-        self.sample(replay);
+        self.update_from(replay, None, true)
+    }
+
+    /// One update from a minibatch of `replay` mixed with `prior` data
+    /// (`(buffer, fraction of each batch)`, RLPD-style). With `train_actor`
+    /// false only the critics (and their targets) learn: the value of the
+    /// current actor, e.g. a behaviour-cloned one, before it starts to move.
+    pub fn update_from(&mut self, replay: &Replay, prior: Option<(&Replay, f32)>, train_actor: bool) -> UpdateStats {
+        self.sample(replay, prior);
         let (obs_dim, act_dim, n) = (self.obs_dim(), self.act_dim(), self.cfg.batch_size);
         let td3 = self.cfg.algo == Algo::Td3;
         let mut stats = UpdateStats::default();
@@ -349,8 +385,23 @@ impl Agent {
         //    − ‖π(s) − label‖² when bc_alpha > 0, else Q alone.
         self.updates += 1;
         let delay = if td3 { self.cfg.policy_delay as u64 } else { 1 };
-        if self.updates.is_multiple_of(delay) {
+        if !train_actor {
+            for (t, c) in self.critic_targets.iter_mut().zip(&self.critics) {
+                t.soft_update(c, self.cfg.tau);
+            }
+        } else if self.updates.is_multiple_of(delay) {
             let action = self.actor.forward(&s.batch.obs, n, &mut s.actor_cache).to_vec();
+            // Rows that carry a teacher's label: the prior rows when the batch
+            // mixes in prior data, else every row.
+            let labelled = if s.batch.prior_rows > 0 { s.batch.prior_rows } else { n };
+            let mut bc_on: Vec<bool> = (0..n).map(|k| self.cfg.bc_alpha > 0.0 && k < labelled).collect();
+            if self.cfg.bc_alpha > 0.0 && self.cfg.bc_q_filter {
+                concat_rows(&s.batch.obs, obs_dim, &s.batch.label, act_dim, &mut s.critic_input);
+                let q_label = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache).to_vec();
+                concat_rows(&s.batch.obs, obs_dim, &action, act_dim, &mut s.critic_input);
+                let q_actor = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache);
+                bc_on.iter_mut().zip(q_label.iter().zip(q_actor)).for_each(|(on, (ql, qa))| *on &= ql > qa);
+            }
             concat_rows(&s.batch.obs, obs_dim, &action, act_dim, &mut s.critic_input);
             let q = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache);
             let mean_abs_q = q.iter().map(|q| q.abs()).sum::<f32>() / n as f32;
@@ -361,11 +412,13 @@ impl Agent {
             self.critics[0].backward(&mut s.critic_cache, &s.out_grad, None);
             let input_grad = s.critic_cache.input_grad();
             s.out_grad.clear();
-            for (row, (a, l)) in
-                input_grad.chunks_exact(obs_dim + act_dim).zip(action.chunks_exact(act_dim).zip(s.batch.label.chunks_exact(act_dim)))
+            for ((row, (a, l)), &bc_on) in input_grad
+                .chunks_exact(obs_dim + act_dim)
+                .zip(action.chunks_exact(act_dim).zip(s.batch.label.chunks_exact(act_dim)))
+                .zip(&bc_on)
             {
                 for k in 0..act_dim {
-                    let bc = if self.cfg.bc_alpha > 0.0 { 2.0 * (a[k] - l[k]) / n as f32 } else { 0.0 };
+                    let bc = if bc_on { 2.0 * (a[k] - l[k]) / n as f32 } else { 0.0 };
                     s.out_grad.push(row[obs_dim + k] + bc);
                 }
             }
@@ -387,7 +440,7 @@ impl Agent {
     /// One supervised step of the actor toward the labels of a minibatch
     /// (behaviour cloning: loss = mean ‖π(s) − label‖²). Returns the loss.
     pub fn bc_update(&mut self, replay: &Replay) -> f32 {
-        self.sample(replay);
+        self.sample(replay, None);
         let n = self.cfg.batch_size;
         let s = &mut self.scratch;
         let action = self.actor.forward(&s.batch.obs, n, &mut s.actor_cache);

@@ -53,6 +53,11 @@ pub struct PolicyHeader {
     /// Rows of `action_table` (0: the network's outputs are the action).
     #[serde(default)]
     pub action_table_rows: usize,
+    /// Which kind of policy: "continuous" (the network's outputs are the
+    /// action) or "discrete" (it scores the rows of an action table). Files
+    /// written before this field have it derived from `action_table_rows`.
+    #[serde(default)]
+    pub kind: String,
     /// Free-form provenance (training config, seed, algorithm…).
     #[serde(default)]
     pub extra: serde_json::Value,
@@ -97,6 +102,7 @@ impl Policy {
                 output: actor.output,
                 normalize_obs: normalizer.active(),
                 action_table_rows: 0,
+                kind: "continuous".into(),
                 extra,
             },
             action_table: None,
@@ -108,6 +114,7 @@ impl Policy {
     pub fn with_action_table(mut self, table: Vec<Vec<f32>>) -> Policy {
         assert_eq!(table.len(), self.actor.output_dim(), "one table row per network output");
         self.header.action_table_rows = table.len();
+        self.header.kind = "discrete".into();
         self.action_table = Some(table);
         self
     }
@@ -171,7 +178,13 @@ impl Policy {
         let (tensors, meta) = tensors_from_bytes(bytes, name)?;
         let content = |m: String| CheckpointError::Content(name.to_string(), m);
         let header_json = meta.get("slither").ok_or_else(|| content("no slither header: not a slither policy file".into()))?;
-        let header: PolicyHeader = serde_json::from_str(header_json).map_err(|e| content(format!("bad slither header: {e}")))?;
+        let mut header: PolicyHeader = serde_json::from_str(header_json).map_err(|e| content(format!("bad slither header: {e}")))?;
+        let derived = if header.action_table_rows > 0 { "discrete" } else { "continuous" };
+        if header.kind.is_empty() {
+            header.kind = derived.into();
+        } else if header.kind != derived {
+            return Err(content(format!("header says a {} policy but has {} action-table rows", header.kind, header.action_table_rows)));
+        }
         if header.format_version != FORMAT_VERSION {
             return Err(content(format!(
                 "policy format version {} but this build reads version {FORMAT_VERSION}; retrain or use a matching slither",
@@ -209,7 +222,7 @@ impl Policy {
         if obs_std.iter().any(|&s| s <= 0.0) {
             return Err(content("obs_std holds values ≤ 0".into()));
         }
-        let actor = Mlp { sizes: header.sizes.clone(), output: header.output, params };
+        let actor = Mlp { sizes: header.sizes.clone(), output: header.output, params, layer_norm: false };
         let action_table = match header.action_table_rows {
             0 => None,
             rows if rows == actor.output_dim() => {

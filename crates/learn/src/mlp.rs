@@ -4,6 +4,12 @@
 //! so the optimiser, target-network updates and checkpoints all work on one
 //! slice. Weights are stored `in × out` row-major, so a batch forward pass is
 //! one `sgemm` per layer: `Y = X · W + b` with `X` of shape `batch × in`.
+//!
+//! Optionally each hidden layer is layer-normalised before its ReLU (Ba et
+//! al. 2016), `y = relu(γ·(z − μ)/σ + β)` per row: RLPD (Ball et al. 2023)
+//! found this keeps a critic from extrapolating wildly to actions its data
+//! does not cover. The gains and shifts follow every linear parameter in
+//! `params`, so a network's linear layout is the same with or without them.
 
 use rand::RngExt;
 use rand::rngs::StdRng;
@@ -26,8 +32,11 @@ pub struct Mlp {
     pub sizes: Vec<usize>,
     /// Output activation.
     pub output: Output,
-    /// All parameters, layer by layer: `W` (in × out, row-major) then `b` (out).
+    /// All parameters, layer by layer: `W` (in × out, row-major) then `b`
+    /// (out); then, with `layer_norm`, γ and β of each hidden layer.
     pub params: Vec<f32>,
+    /// Layer-normalise hidden layers.
+    pub layer_norm: bool,
 }
 
 /// Per-layer activations of the last batch forward pass, kept for backprop.
@@ -38,8 +47,15 @@ pub struct Cache {
     acts: Vec<Vec<f32>>,
     /// Scratch gradients w.r.t. each layer's output.
     grad: Vec<Vec<f32>>,
+    /// Layer norm: the normalised pre-activations ẑ of each hidden layer …
+    normed: Vec<Vec<f32>>,
+    /// … and 1/σ of each row.
+    inv_std: Vec<Vec<f32>>,
     batch: usize,
 }
+
+/// Added to the variance before the square root.
+const LN_EPS: f32 = 1e-5;
 
 impl Cache {
     /// The network's output from the last forward pass (`batch × out`).
@@ -79,7 +95,26 @@ impl Mlp {
             params.extend((0..fan_in * fan_out).map(|_| rng.random_range(-w_bound..=w_bound)));
             params.extend((0..fan_out).map(|_| rng.random_range(-bound..=bound)));
         }
-        Mlp { sizes: sizes.to_vec(), output, params }
+        Mlp { sizes: sizes.to_vec(), output, params, layer_norm: false }
+    }
+
+    /// The network with layer norm on its hidden layers (γ = 1, β = 0).
+    pub fn with_layer_norm(mut self) -> Mlp {
+        if !self.layer_norm {
+            let hidden = self.sizes.len() - 2;
+            for l in 0..hidden {
+                let n = self.sizes[l + 1];
+                self.params.extend(std::iter::repeat_n(1.0, n).chain(std::iter::repeat_n(0.0, n)));
+            }
+            self.layer_norm = true;
+        }
+        self
+    }
+
+    /// Offset of γ of hidden layer `l` in `params` (β follows it).
+    fn ln_offset(&self, l: usize) -> usize {
+        // After every linear parameter and the γ, β of the hidden layers before `l`.
+        Self::param_count(&self.sizes) + 2 * self.sizes[1..=l].iter().sum::<usize>()
     }
 
     /// Number of parameters of a network with these layer widths.
@@ -122,7 +157,26 @@ impl Mlp {
                 y.extend_from_slice(b);
             }
             gemm(batch, n_in, n_out, x, n_in as isize, 1, w, n_out as isize, 1, y, 1.0);
-            if l + 1 < layers {
+            if l + 1 < layers && self.layer_norm {
+                let g = self.ln_offset(l);
+                let (gain, shift) = (&self.params[g..g + n_out], &self.params[g + n_out..g + 2 * n_out]);
+                cache.normed.resize_with(layers, Vec::new);
+                cache.inv_std.resize_with(layers, Vec::new);
+                let (normed, inv_std) = (&mut cache.normed[l], &mut cache.inv_std[l]);
+                normed.clear();
+                inv_std.clear();
+                for row in y.chunks_exact_mut(n_out) {
+                    let mean = row.iter().sum::<f32>() / n_out as f32;
+                    let var = row.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n_out as f32;
+                    let inv = 1.0 / (var + LN_EPS).sqrt();
+                    inv_std.push(inv);
+                    for (k, v) in row.iter_mut().enumerate() {
+                        let z = (*v - mean) * inv;
+                        normed.push(z);
+                        *v = (gain[k] * z + shift[k]).max(0.0);
+                    }
+                }
+            } else if l + 1 < layers {
                 y.iter_mut().for_each(|v| *v = v.max(0.0));
             } else if self.output == Output::Tanh {
                 y.iter_mut().for_each(|v| *v = v.tanh());
@@ -166,6 +220,28 @@ impl Mlp {
                         *g = 0.0
                     }
                 });
+                if self.layer_norm {
+                    // Through y = γẑ + β, then ẑ = (z − μ)/σ per row:
+                    // dz = (dẑ − mean(dẑ) − ẑ·mean(dẑ·ẑ)) / σ.
+                    let go = self.ln_offset(l);
+                    let (normed, inv_std) = (&cache.normed[l], &cache.inv_std[l]);
+                    for (r, (row, z)) in upstream.chunks_exact_mut(n_out).zip(normed.chunks_exact(n_out)).enumerate() {
+                        if let Some(g) = param_grad.as_deref_mut() {
+                            for k in 0..n_out {
+                                g[go + k] += row[k] * z[k];
+                                g[go + n_out + k] += row[k];
+                            }
+                        }
+                        for k in 0..n_out {
+                            row[k] *= self.params[go + k];
+                        }
+                        let mean_g = row.iter().sum::<f32>() / n_out as f32;
+                        let mean_gz = row.iter().zip(z).map(|(g, z)| g * z).sum::<f32>() / n_out as f32;
+                        for k in 0..n_out {
+                            row[k] = (row[k] - mean_g - z[k] * mean_gz) * inv_std[r];
+                        }
+                    }
+                }
             }
             let (wo, bo) = self.offsets(l);
             let x = &cache.acts[l];
@@ -198,7 +274,7 @@ impl Mlp {
 
     /// Polyak averaging toward `source`: θ ← (1 − τ)·θ + τ·θ_source.
     pub fn soft_update(&mut self, source: &Mlp, tau: f32) {
-        assert_eq!(self.sizes, source.sizes, "networks differ in shape");
+        assert_eq!(self.params.len(), source.params.len(), "networks differ in shape");
         self.params.iter_mut().zip(&source.params).for_each(|(t, &s)| *t += tau * (s - *t));
     }
 }

@@ -55,6 +55,8 @@ pub struct Batch {
     pub discount: Vec<f32>,
     /// Rows.
     pub size: usize,
+    /// The first this many rows come from prior data (see `Agent::update_from`).
+    pub prior_rows: usize,
 }
 
 impl Replay {
@@ -158,12 +160,20 @@ impl Replay {
 
     /// Draws `size` rows uniformly with replacement into `batch`.
     pub fn sample(&self, size: usize, rng: &mut StdRng, batch: &mut Batch) {
-        assert!(!self.is_empty(), "cannot sample an empty replay buffer");
-        let (o, a) = (self.obs_dim, self.act_dim);
-        batch.size = size;
+        batch.size = 0;
+        batch.prior_rows = 0;
         for v in [&mut batch.obs, &mut batch.action, &mut batch.label, &mut batch.reward, &mut batch.next_obs, &mut batch.discount] {
             v.clear();
         }
+        self.sample_more(size, rng, batch);
+    }
+
+    /// Appends `size` rows drawn uniformly with replacement to `batch` (how a
+    /// minibatch mixes two buffers, e.g. online and prior data).
+    pub fn sample_more(&self, size: usize, rng: &mut StdRng, batch: &mut Batch) {
+        assert!(!self.is_empty(), "cannot sample an empty replay buffer");
+        let (o, a) = (self.obs_dim, self.act_dim);
+        batch.size += size;
         for _ in 0..size {
             let k = rng.random_range(0..self.len);
             batch.obs.extend_from_slice(&self.obs[k * o..(k + 1) * o]);

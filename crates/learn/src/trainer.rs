@@ -117,6 +117,9 @@ pub struct OffPolicy<E> {
     pub cfg: LoopConfig,
     /// Decisions taken so far, all envs.
     pub env_steps: u64,
+    /// Prior data (e.g. a teacher's decisions) mixed into every minibatch,
+    /// with the fraction of each batch it fills (RLPD's symmetric sampling: 0.5).
+    pub prior: Option<(Replay, f32)>,
     nsteps: Vec<NStep>,
     noise: Vec<Noise>,
     rng: StdRng,
@@ -137,8 +140,15 @@ impl<E: Env + Send> OffPolicy<E> {
             rng: StdRng::seed_from_u64(seed ^ 0x5EED_0FF0),
             cfg,
             env_steps: 0,
+            prior: None,
             update_credit: 0.0,
         }
+    }
+
+    /// The loop with `prior` data filling `fraction` of every minibatch.
+    pub fn with_prior(mut self, prior: Replay, fraction: f32) -> OffPolicy<E> {
+        self.prior = Some((prior, fraction));
+        self
     }
 
     /// One decision in every env, with updates running alongside.
@@ -162,7 +172,9 @@ impl<E: Env + Send> OffPolicy<E> {
             .collect();
         let n_envs = actions.len() as u64;
         // Updates start with the actor: no backlog of credit from the warm-up.
-        let ready = self.replay.len() >= agent.cfg.batch_size && !warm;
+        let prior = self.prior.as_ref().map(|(r, f)| (r, *f));
+        let stored = self.replay.len() + prior.map(|(r, _)| r.len()).unwrap_or(0);
+        let ready = stored >= agent.cfg.batch_size && !warm;
         if ready {
             self.update_credit += self.cfg.updates_per_step * n_envs as f32;
         }
@@ -173,7 +185,7 @@ impl<E: Env + Send> OffPolicy<E> {
         let ((outs, episodes), loss) = rayon::join(
             || envs.step(&actions),
             || {
-                let total: f32 = (0..n_updates).map(|_| agent.update(replay).critic_loss).sum();
+                let total: f32 = (0..n_updates).map(|_| agent.update_from(replay, prior, true).critic_loss).sum();
                 total / n_updates as f32
             },
         );

@@ -11,6 +11,14 @@ use slither_learn::{
 
 /// Central finite differences of `loss(params)` against the analytic gradient.
 fn check_gradients(net: &Mlp, input: &[f32], batch: usize, upstream: &[f32]) {
+    check_gradients_with_step(net, input, batch, upstream, 2e-4)
+}
+
+/// [`check_gradients`] with finite-difference step `h`. The f32 forward pass
+/// limits a difference's precision to about ε·|loss|/h, so a network whose
+/// outputs are larger (layer norm keeps pre-activations at unit scale) needs
+/// a larger step.
+fn check_gradients_with_step(net: &Mlp, input: &[f32], batch: usize, upstream: &[f32], h: f32) {
     let loss = |n: &Mlp| -> f64 {
         let mut c = Cache::default();
         n.forward(input, batch, &mut c).iter().zip(upstream).map(|(&y, &g)| y as f64 * g as f64).sum()
@@ -20,7 +28,6 @@ fn check_gradients(net: &Mlp, input: &[f32], batch: usize, upstream: &[f32]) {
     let mut grad = vec![0.0f32; net.params.len()];
     net.backward(&mut cache, upstream, Some(&mut grad));
     // Small enough that no perturbation crosses a ReLU kink for these seeds.
-    let h = 2e-4f32;
     let mut worst: f64 = 0.0;
     for k in 0..net.params.len() {
         let (mut plus, mut minus) = (net.clone(), net.clone());
@@ -58,6 +65,34 @@ fn actor_and_critic_gradients_match_finite_differences() {
         let upstream: Vec<f32> = (0..batch * sizes[sizes.len() - 1]).map(|_| rng.random_range(-1.0..1.0)).collect();
         check_gradients(&net, &input, batch, &upstream);
     }
+}
+
+#[test]
+fn layer_normed_critic_gradients_match_finite_differences() {
+    let mut rng = StdRng::seed_from_u64(4);
+    let batch = 4;
+    for (sizes, output) in [(vec![9, 16, 12, 1], Output::Linear), (vec![6, 10, 3], Output::Tanh)] {
+        let mut net = Mlp::new(&sizes, output, 0.5, &mut rng).with_layer_norm();
+        let linear = Mlp::param_count(&sizes);
+        assert_eq!(net.params.len(), linear + 2 * sizes[1..sizes.len() - 1].iter().sum::<usize>());
+        // Gains and shifts away from 1 and 0, so their gradients are tested too.
+        for p in &mut net.params[linear..] {
+            *p += rng.random_range(-0.3..0.3);
+        }
+        let input: Vec<f32> = (0..batch * sizes[0]).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let upstream: Vec<f32> = (0..batch * sizes[sizes.len() - 1]).map(|_| rng.random_range(-1.0..1.0)).collect();
+        check_gradients_with_step(&net, &input, batch, &upstream, 5e-4);
+    }
+    // A layer-normed net's output does not change when an input row's first
+    // layer pre-activations are shifted and scaled together.
+    let net = Mlp::new(&[2, 8, 1], Output::Linear, 0.5, &mut rng).with_layer_norm();
+    let mut shifted = net.clone();
+    let (w, b) = (2 * 8, 8);
+    for p in &mut shifted.params[..w + b] {
+        *p *= 3.0;
+    }
+    let x = [0.3f32, -0.7];
+    assert!((net.predict(&x)[0] - shifted.predict(&x)[0]).abs() < 1e-4);
 }
 
 #[test]

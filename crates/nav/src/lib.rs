@@ -7,12 +7,15 @@
 //!   the local evaluation; [`joint_space`]: the joint-space baseline env;
 //! - [`train`]: `slither train` (DDPG, TD3, BC, DAgger, DAgger + TD3+BC);
 //!   [`compare`]: RL-CPG vs joint-space RL;
+//! - [`eval`]: zero-shot evaluation over random mazes or map endpoints,
+//!   overall and per maze size;
 //! - [`navigator`]: the hierarchical navigator (plan → waypoints → policy →
 //!   CPG → PID → physics) with replanning and failure reasons;
 //! - [`world`]: mazes and map files as worlds (planner grid + simulator
 //!   walls), random start/goal pairs; [`shipped`]: the shipped policy.
 
 pub mod compare;
+pub mod eval;
 pub mod joint_space;
 pub mod local;
 pub mod navigator;
@@ -25,10 +28,11 @@ pub mod world;
 pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, time_gait_layer};
 
 pub use compare::{AgentSummary, CompareConfig, CompareRow, compare};
+pub use eval::{EvalReport, EvalWorlds, evaluate};
 pub use joint_space::JointSpaceEnv;
 pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval, local_eval_in};
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
 pub use robot::{Frame, FrameKind, Robot};
 pub use shipped::{SHIPPED_POLICY, load_policy};
-pub use train::{Method, MetricsRow, ScheduleConfig, TrainConfig, TrainOutcome, train};
-pub use world::{World, grid_walls, maze_walls};
+pub use train::{Method, MetricsRow, PriorConfig, ScheduleConfig, TrainConfig, TrainOutcome, machine_description, train};
+pub use world::{Endpoints, World, grid_walls, maze_walls};

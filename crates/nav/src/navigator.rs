@@ -72,6 +72,9 @@ pub enum Reason {
     TimeLimit,
     /// The simulation became non-finite.
     Diverged,
+    /// Part of the body got on top of a wall (SPEC §5: a failure at any
+    /// wall height; the run stops there).
+    OverWall,
 }
 
 impl Reason {
@@ -84,6 +87,7 @@ impl Reason {
             Reason::Stuck => "stuck",
             Reason::TimeLimit => "time_limit",
             Reason::Diverged => "diverged",
+            Reason::OverWall => "over_wall",
         }
     }
 }
@@ -146,10 +150,13 @@ pub struct NavOutcome {
     pub waypoints: usize,
     /// Replans done.
     pub replans: u32,
-    /// Trajectory samples with a link's end inside an obstacle cell of the
-    /// map: contact keeps the body out of a wall, so that link is on top of
-    /// it (the gait lifts links well above SPEC's 0.3 m maze walls).
+    /// Trajectory samples with a contact sphere on top of a wall box (see
+    /// `slither_sim::Sim::wall_report`); any makes the run fail `over_wall`.
     pub samples_over_walls: u32,
+    /// Deepest penetration of a contact sphere into a wall over the run, m.
+    pub max_wall_penetration_m: f64,
+    /// Height of the walls, m (None without walls).
+    pub wall_height_m: Option<f64>,
     /// Waypoints in the order they were passed (indices into the plan in force).
     #[serde(skip)]
     pub visited: Vec<(f64, f64)>,
@@ -178,6 +185,7 @@ impl NavOutcome {
             "wall_time_s": self.wall_time_s, "path_length_m": self.path_length_m, "travelled_m": self.travelled_m,
             "waypoints": self.waypoints, "replans": self.replans, "start": self.start, "goal": self.goal,
             "detail": self.detail, "samples_over_walls": self.samples_over_walls,
+            "max_wall_penetration_m": self.max_wall_penetration_m, "wall_height_m": self.wall_height_m,
         })
     }
 }
@@ -235,6 +243,8 @@ pub fn navigate(
         waypoints: 0,
         replans: 0,
         samples_over_walls: 0,
+        max_wall_penetration_m: 0.0,
+        wall_height_m: walls.iter().map(|w| w.height_m).reduce(f64::max),
         visited: vec![],
         start,
         goal,
@@ -307,13 +317,21 @@ pub fn navigate(
         // one it reached first (then the ones between are skipped).
         let mut arrived: Option<usize> = None;
         let ahead = &waypoints[wp..];
+        let mut over_wall = false;
+        let max_penetration = &mut outcome.max_wall_penetration_m;
         let held = robot.hold(CpgParams::from_action(&action), cfg.local.decision_s, |sim| {
             ticks += 1;
             let c = sim.com();
             moved += dist(prev, (c.x, c.y));
             prev = (c.x, c.y);
-            if ticks.is_multiple_of(sample_every) {
+            let walls = sim.wall_report();
+            *max_penetration = max_penetration.max(walls.max_penetration_m);
+            if ticks.is_multiple_of(sample_every) || walls.over_wall {
                 trace.push(sample(sim, wp));
+            }
+            if walls.over_wall {
+                over_wall = true;
+                return true;
             }
             let o = if frame_kind == crate::robot::FrameKind::Head { sim.state.head_pos } else { c };
             let last = ahead.len() - 1;
@@ -326,6 +344,13 @@ pub fn navigate(
         outcome.trajectory.extend(trace);
         outcome.travelled_m += moved;
         last_pos = prev;
+        if over_wall {
+            outcome.samples_over_walls += 1;
+            outcome.reason = Reason::OverWall;
+            let h = outcome.wall_height_m.unwrap_or(0.0);
+            outcome.detail = format!("part of the body got on top of a {h:.2} m wall after {:.1} s", robot.sim.state.time_s - t0);
+            break;
+        }
         match held {
             Err(e) => {
                 outcome.reason = Reason::Diverged;
@@ -396,9 +421,6 @@ pub fn navigate(
         }
     }
     outcome.trajectory.push(sample(&robot.sim, wp));
-    let in_wall =
-        |p: &[f32; 3]| grid.world_to_cell(p[0] as f64, p[1] as f64).is_some_and(|(i, j)| grid.get(i, j) == slither_plan::Cell::Occupied);
-    outcome.samples_over_walls = outcome.trajectory.iter().filter(|s| s.links.iter().any(in_wall)).count() as u32;
     outcome.sim_time_s = robot.sim.state.time_s - t0;
     outcome.wall_time_s = wall_clock.elapsed().as_secs_f64();
     Ok(outcome)

@@ -25,16 +25,23 @@ pub enum Method {
     Dagger,
     /// DAgger for `dagger_decisions`, then TD3 with a BC term on the teacher's labels.
     DaggerTd3bc,
+    /// TD3 with prior data (RLPD-style, the shipped recipe): the teacher
+    /// drives `prior.decisions` decisions whose transitions become prior
+    /// data, the actor is behaviour-cloned on them meanwhile and the critics
+    /// learn its value; then TD3 maximises the reward with every minibatch
+    /// drawn half from the prior data and half from its own experience.
+    Rlpd,
 }
 
 impl Method {
     /// Every method with its command-line name.
-    pub const ALL: [(&'static str, Method); 5] = [
+    pub const ALL: [(&'static str, Method); 6] = [
         ("ddpg", Method::Ddpg),
         ("td3", Method::Td3),
         ("bc", Method::Bc),
         ("dagger", Method::Dagger),
         ("dagger-td3bc", Method::DaggerTd3bc),
+        ("rlpd", Method::Rlpd),
     ];
 }
 
@@ -85,6 +92,43 @@ impl Default for ScheduleConfig {
     }
 }
 
+/// The teacher's share in `rlpd`: prior data and the warm start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PriorConfig {
+    /// Decisions (all envs) of the prior phase; their transitions, each
+    /// with the teacher's label, are the prior data. Each costs one label.
+    pub decisions: u64,
+    /// Of those, the first this many are driven by the teacher; in the rest
+    /// the student acts (DAgger), so the prior data also covers the states
+    /// and actions of the cloned actor that RL starts from.
+    pub teacher_acts: u64,
+    /// Behaviour-cloning updates of the actor per prior decision (the warm start).
+    pub bc_updates_per_decision: f32,
+    /// Critic-only updates on the prior data before the actor starts to
+    /// follow the critic, so it follows a critic that already knows the
+    /// cloned gait's value instead of a random one.
+    pub critic_warmup_updates: u64,
+    /// Fraction of every RL minibatch drawn from the prior data (RLPD: 0.5).
+    pub fraction: f32,
+    /// TD3+BC's α on the prior rows of each minibatch (the teacher's labels);
+    /// 0 = pure RL on the mixed data.
+    pub bc_alpha: f32,
+}
+
+impl Default for PriorConfig {
+    fn default() -> Self {
+        PriorConfig {
+            decisions: 2000,
+            teacher_acts: 500,
+            bc_updates_per_decision: 8.0,
+            critic_warmup_updates: 2000,
+            fraction: 0.5,
+            bc_alpha: 2.5,
+        }
+    }
+}
+
 /// Everything `slither train` needs, loadable from TOML.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -102,6 +146,8 @@ pub struct TrainConfig {
     pub rollout: LoopConfig,
     /// Budget and evaluation.
     pub schedule: ScheduleConfig,
+    /// `rlpd`: the teacher's prior data and warm start.
+    pub prior: PriorConfig,
     /// Look-ahead teacher (imitation methods): candidates ending within this
     /// distance of the best are equally good, and the one nearest the
     /// student's action is the label, m.
@@ -119,15 +165,20 @@ pub struct TrainConfig {
 
 impl Default for TrainConfig {
     fn default() -> Self {
+        // The shipped recipe (docs/BENCHMARKS.md, "RL-CPG with prior data").
         TrainConfig {
-            method: Method::Dagger,
+            method: Method::Rlpd,
             seed: 1,
             env: LocalNavConfig::default(),
-            agent: AgentConfig::default(),
-            // 2 learner updates per decision: measured fastest for DAgger
-            // (docs/BENCHMARKS.md, DAgger knobs); 8 collect labels 2× slower.
-            rollout: LoopConfig { updates_per_step: 2.0, ..LoopConfig::default() },
-            schedule: ScheduleConfig::default(),
+            // Layer norm in the critics: without it the critic, fitted on
+            // the teacher's few gaits, extrapolated to the actor's actions
+            // and fine-tuning fell to 0.8–0.9 (with the Q-filter, to 0).
+            agent: AgentConfig { critic_layer_norm: true, ..AgentConfig::default() },
+            // 2 learner updates per decision (4 was no better per decision);
+            // the student explores with N(0, 0.1) while DAgger labels it.
+            rollout: LoopConfig { updates_per_step: 2.0, student_noise: 0.1, ..LoopConfig::default() },
+            schedule: ScheduleConfig { max_decisions: 40_000, eval_every: 2000, ..ScheduleConfig::default() },
+            prior: PriorConfig::default(),
             teacher_tie_m: 0.2,
             teacher_accepts_student: false,
             teacher_horizon: 1,
@@ -165,6 +216,19 @@ impl TrainConfig {
         }
         if !s.stop_success.is_finite() {
             return Err(bad("schedule", "stop_success must be finite".into()));
+        }
+        let p = &self.prior;
+        if !(p.fraction.is_finite() && (0.0..=1.0).contains(&p.fraction)) {
+            return Err(bad("prior", format!("fraction must be in [0, 1], got {}", p.fraction)));
+        }
+        if !(p.bc_alpha.is_finite() && p.bc_alpha >= 0.0) {
+            return Err(bad("prior", format!("bc_alpha must be a finite number ≥ 0, got {}", p.bc_alpha)));
+        }
+        if !(p.bc_updates_per_decision.is_finite() && p.bc_updates_per_decision >= 0.0) {
+            return Err(bad("prior", format!("bc_updates_per_decision must be a finite number ≥ 0, got {}", p.bc_updates_per_decision)));
+        }
+        if self.method == Method::Rlpd && p.decisions == 0 {
+            return Err(bad("prior", "decisions must be ≥ 1 for method rlpd (use td3 for no prior data)".into()));
         }
         Ok(())
     }
@@ -280,6 +344,8 @@ impl Tally {
 }
 
 /// Either data-collection loop.
+// One value per training run: the size difference does not matter.
+#[allow(clippy::large_enum_variant)]
 enum Phase {
     Imitation(Dagger<LocalNavEnv>),
     Rl(OffPolicy<LocalNavEnv>),
@@ -331,8 +397,11 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
     if cfg.method == Method::Ddpg {
         agent_cfg.algo = Algo::Ddpg;
     }
-    if cfg.method == Method::Td3 || cfg.method == Method::DaggerTd3bc {
+    if matches!(cfg.method, Method::Td3 | Method::DaggerTd3bc | Method::Rlpd) {
         agent_cfg.algo = Algo::Td3;
+    }
+    if cfg.method == Method::Rlpd {
+        agent_cfg.bc_alpha = cfg.prior.bc_alpha;
     }
     let imitation = matches!(cfg.method, Method::Bc | Method::Dagger);
     let head = (cfg.discrete_head && imitation).then(|| LookaheadTeacher::default().candidates);
@@ -370,6 +439,11 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
         }
         Phase::Rl(OffPolicy::new(envs, rollout, gamma, seed ^ 0xF1E7, Some(replay)))
     };
+    // rlpd's second phase: TD3 from the warm start, prior data in every batch.
+    let with_prior = |envs: Vec<LocalNavEnv>, replay: Option<Replay>, prior: Replay, seed: u64| {
+        let rollout = LoopConfig { warmup_steps: 0, ..cfg.rollout.clone() };
+        OffPolicy::new(envs, rollout, gamma, seed ^ 0x9_71D, replay).with_prior(prior, cfg.prior.fraction)
+    };
     let metrics_path = out.join("metrics.csv");
     let policy_path = out.join("policy.safetensors");
     let state_path = out.join("state.safetensors");
@@ -380,6 +454,7 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
     // Resuming: counters, networks and data from the last checkpoint; the
     // envs start fresh episodes, seeded by the iteration reached.
     let mut saved_replay = None;
+    let mut saved_prior = None;
     if resume {
         let name = state_path.display().to_string();
         let bytes =
@@ -390,13 +465,18 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
         if c.format != STATE_FORMAT {
             anyhow::bail!("{name}: training state format '{}', this build reads '{STATE_FORMAT}'", c.format);
         }
-        if c.fine_tuning && agent.cfg.bc_alpha == 0.0 {
+        if c.fine_tuning && cfg.method == Method::DaggerTd3bc && agent.cfg.bc_alpha == 0.0 {
             agent.cfg.bc_alpha = 2.5;
         }
         agent.load_state_tensors(&tensors).map_err(|e| anyhow::anyhow!("{name}: {e} (was it written with another config?)"))?;
         let mut replay = Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size);
         replay.load_tensors("replay", &tensors).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
         saved_replay = Some(replay);
+        if tensors.contains_key("prior.reward") {
+            let mut prior = Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size);
+            prior.load_tensors("prior", &tensors).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+            saved_prior = Some(prior);
+        }
         // Rows up to the checkpoint (a kill between writes may have left one more).
         if let Ok(text) = std::fs::read_to_string(&metrics_path) {
             for line in text.lines().skip(1) {
@@ -421,10 +501,21 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
             let replay = saved_replay.take().unwrap_or_else(|| Replay::new(OBS_DIM, slither_gait::ACTION_DIM, cfg.rollout.buffer_size));
             fine_tune(make_envs()?, replay, &mut agent, seed)
         }
-        Method::Bc | Method::Dagger | Method::DaggerTd3bc => {
+        Method::Rlpd if c.fine_tuning => {
+            let replay = saved_replay.take().unwrap_or_else(|| Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size));
+            let prior = saved_prior.take().ok_or_else(|| anyhow::anyhow!("--resume: the training state lacks the prior data"))?;
+            let mut o = with_prior(make_envs()?, Some(replay), prior, seed);
+            o.env_steps = c.env_steps;
+            Phase::Rl(o)
+        }
+        Method::Bc | Method::Dagger | Method::DaggerTd3bc | Method::Rlpd => {
             let mut rollout = cfg.rollout.clone();
             if cfg.method == Method::Bc {
                 rollout.teacher_steps = u64::MAX;
+            }
+            if cfg.method == Method::Rlpd {
+                rollout.teacher_steps = cfg.prior.teacher_acts;
+                rollout.updates_per_step = cfg.prior.bc_updates_per_decision;
             }
             let mut d = Dagger::new(make_envs()?, rollout, gamma, seed);
             d.labels = c.labels;
@@ -462,6 +553,21 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
             phase = fine_tune(envs, replay, &mut agent, cfg.seed);
             c.fine_tuning = true;
         }
+        if let Phase::Imitation(d) = &mut phase
+            && cfg.method == Method::Rlpd
+            && c.env_steps >= cfg.prior.decisions
+        {
+            // The teacher's decisions become prior data; the critics first
+            // learn the cloned actor's value on them, then RL takes over.
+            let prior = std::mem::replace(&mut d.replay, Replay::new(1, 1, 1));
+            let envs = std::mem::take(&mut d.envs.envs);
+            for _ in 0..cfg.prior.critic_warmup_updates {
+                agent.update_from(&prior, None, false);
+            }
+            c.updates += cfg.prior.critic_warmup_updates;
+            phase = Phase::Rl(with_prior(envs, None, prior, cfg.seed));
+            c.fine_tuning = true;
+        }
         let wall_s = wall_before + start.elapsed().as_secs_f64();
         let out_of_budget = wall_s >= cfg.schedule.max_minutes * 60.0 || c.env_steps >= cfg.schedule.max_decisions;
         if c.env_steps < c.next_eval && !out_of_budget {
@@ -489,8 +595,9 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
         csv.push('\n');
         slither_learn::checkpoint::write_atomic(&metrics_path, csv.as_bytes())?;
         let provenance = serde_json::json!({
-            "method": cfg.method, "seed": cfg.seed, "env_steps": c.env_steps, "wall_s": row.wall_s,
-            "success_rate": row.success_rate, "config": cfg,
+            "method": cfg.method, "seed": cfg.seed, "env_steps": c.env_steps, "decisions": c.env_steps,
+            "teacher_labels": c.labels, "updates": c.updates, "wall_s": row.wall_s,
+            "machine": machine_description(), "success_rate": row.success_rate, "config": cfg,
         });
         let policy = as_policy(&agent, provenance);
         policy.save(&out.join("last.safetensors"))?;
@@ -502,6 +609,11 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
         c.divergences = row.divergences;
         let mut tensors = agent.state_tensors();
         tensors.extend(phase.replay().to_tensors("replay"));
+        if let Phase::Rl(o) = &phase
+            && let Some((prior, _)) = &o.prior
+        {
+            tensors.extend(prior.to_tensors("prior"));
+        }
         let meta = std::collections::HashMap::from([("counters".to_string(), serde_json::to_string(&c)?)]);
         slither_learn::checkpoint::write_atomic(&state_path, &slither_learn::checkpoint::tensors_to_bytes(&tensors, meta))?;
         let stop = row.success_rate >= cfg.schedule.stop_success;
@@ -512,4 +624,14 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
         }
     }
     Ok(TrainOutcome { rows, best_success: c.best, policy_path })
+}
+
+/// The machine a run is on, for policy headers: CPU model and core count.
+pub fn machine_description() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|m| m.trim().to_string()))
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    format!("{cpu}, {cores} cores, {}", std::env::consts::OS)
 }

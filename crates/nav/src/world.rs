@@ -6,8 +6,7 @@ use std::path::Path;
 use anyhow::Context;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use slither_plan::planner::random_free_point;
-use slither_plan::{Cell, Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, load_map};
+use slither_plan::{Cell, FreeComponents, Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, load_map, plan_on};
 use slither_sim::WallBox;
 
 /// A map to navigate: its occupancy grid, the simulator's walls, and for a
@@ -52,37 +51,100 @@ impl World {
         World { walls: grid_walls(&grid, wall_height_m), grid, maze: None, label }
     }
 
-    /// Random distinct start and goal for `seed`: maze cell centres, or free
-    /// points of a map (clear of walls by the planner's inflation `plan`).
-    pub fn random_endpoints(&self, seed: u64, plan: &PlanConfig) -> anyhow::Result<((f64, f64), (f64, f64))> {
-        let mut rng = StdRng::seed_from_u64(seed ^ 0x57A2_7600);
-        match &self.maze {
-            Some(m) => {
-                let n = m.width * m.height;
-                anyhow::ensure!(n >= 2, "a maze needs at least 2 cells to have a start and a goal");
-                let s = rng.random_range(0..n);
-                let mut g = rng.random_range(0..n - 1);
-                if g >= s {
-                    g += 1;
-                }
-                Ok((m.cell_centre(s % m.width, s / m.width), m.cell_centre(g % m.width, g / m.width)))
-            }
-            None => {
-                let costs = inflate(&self.grid, plan);
-                let a = random_free_point(&self.grid, &costs, rng.random()).context("the map has no free space to navigate in")?;
-                let b = random_free_point(&self.grid, &costs, rng.random()).context("the map has no free space to navigate in")?;
-                Ok((a, b))
-            }
-        }
+    /// Random distinct start and goal for `seed`: maze cell centres, or cell
+    /// centres of one connected part of a map's inflated free space (the
+    /// largest; SLAM maps often have several), drawn until the planner joins
+    /// them (`rejected` counts the draws it could not).
+    pub fn random_endpoints(&self, seed: u64, plan: &PlanConfig) -> anyhow::Result<Endpoints> {
+        self.endpoints(seed, plan, None, None, false)
     }
 
-    /// The default route: a maze's corner cells, else `random_endpoints`.
-    pub fn default_endpoints(&self, seed: u64, plan: &PlanConfig) -> anyhow::Result<((f64, f64), (f64, f64))> {
-        match &self.maze {
-            Some(m) => Ok((m.cell_centre(0, 0), m.cell_centre(m.width - 1, m.height - 1))),
-            None => self.random_endpoints(seed, plan),
-        }
+    /// The default route: a maze's corner cells, a map's random endpoints.
+    pub fn default_endpoints(&self, seed: u64, plan: &PlanConfig) -> anyhow::Result<Endpoints> {
+        self.endpoints(seed, plan, None, None, true)
     }
+
+    /// The one rule for start and goal that plan, navigate, eval, demo and
+    /// Python share: a given point is kept as it is (an explicit pair that
+    /// cannot be joined then fails `unreachable` when navigating); a missing
+    /// one is the maze's corner cell (`corners`) or a random cell centre; on
+    /// a map, a missing goal is drawn from the part of the free space that
+    /// holds the start, a missing start from the part holding the goal, and
+    /// two missing ones from the largest part.
+    pub fn endpoints(
+        &self,
+        seed: u64,
+        plan: &PlanConfig,
+        start: Option<(f64, f64)>,
+        goal: Option<(f64, f64)>,
+        corners: bool,
+    ) -> anyhow::Result<Endpoints> {
+        let mut rng = StdRng::seed_from_u64(seed ^ 0x57A2_7600);
+        if let Some(m) = &self.maze {
+            let n = m.width * m.height;
+            anyhow::ensure!(n >= 2, "a maze needs at least 2 cells to have a start and a goal");
+            let (s, g) = if corners {
+                (0, n - 1)
+            } else {
+                let s = rng.random_range(0..n);
+                let g = rng.random_range(0..n - 1);
+                (s, if g >= s { g + 1 } else { g })
+            };
+            let centre = |k: usize| m.cell_centre(k % m.width, k / m.width);
+            return Ok(Endpoints { start: start.unwrap_or(centre(s)), goal: goal.unwrap_or(centre(g)), rejected: 0 });
+        }
+        let costs = inflate(&self.grid, plan);
+        let parts = FreeComponents::of(&costs);
+        let largest = parts.largest().with_context(|| {
+            format!(
+                "{}: no free space is left once obstacles are inflated by {:.2} m (the robot's half-width plus margin); check the map or lower the margin",
+                self.label,
+                plan.robot_half_width_m + plan.margin_m
+            )
+        })?;
+        if let (Some(start), Some(goal)) = (start, goal) {
+            return Ok(Endpoints { start, goal, rejected: 0 });
+        }
+        let part_of = |p: (f64, f64)| {
+            self.grid.world_to_cell(p.0, p.1).map(|(i, j)| parts.label[j * self.grid.width + i]).filter(|&l| l != FreeComponents::BLOCKED)
+        };
+        let given = start.or(goal);
+        let part = given.and_then(part_of).unwrap_or(largest);
+        let cells = parts.cells(part);
+        let centre = |k: usize| self.grid.cell_centre(k % self.grid.width, k / self.grid.width);
+        let mut rejected = 0;
+        for _ in 0..100 {
+            let a = centre(cells[rng.random_range(0..cells.len())]);
+            let b = centre(cells[rng.random_range(0..cells.len())]);
+            let (s, g) = match (start, goal) {
+                (Some(s), None) => (s, b),
+                (None, Some(g)) => (a, g),
+                _ => (a, b),
+            };
+            if (s.0 - g.0).hypot(s.1 - g.1) < 1e-9 {
+                continue;
+            }
+            // The part is connected on the fine grid; the planner's coarser
+            // search can still miss a narrow passage: draw again then.
+            match plan_on(&self.grid, &costs, s, g, plan) {
+                Ok(_) => return Ok(Endpoints { start: s, goal: g, rejected }),
+                Err(slither_plan::PlanError::Config(e)) => anyhow::bail!("bad planner config: {e}"),
+                Err(_) => rejected += 1,
+            }
+        }
+        anyhow::bail!("{}: 100 random start/goal pairs in one part of the free space, none joined by the planner", self.label)
+    }
+}
+
+/// A start and a goal, and how many random draws were rejected on the way.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Endpoints {
+    /// Start, m.
+    pub start: (f64, f64),
+    /// Goal, m.
+    pub goal: (f64, f64),
+    /// Random pairs the planner could not join (0 for mazes and given pairs).
+    pub rejected: u32,
 }
 
 /// The maze's walls as the simulator's boxes.

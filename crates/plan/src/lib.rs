@@ -20,7 +20,7 @@ pub mod planner;
 pub use grid::{Cell, OccupancyGrid};
 pub use mapfile::{load_map, map_from_bytes, save_map};
 pub use maze::{Maze, MazeConfig, Rect};
-pub use planner::{CostMap, Plan, PlanConfig, Waypoint, inflate, plan, plan_on};
+pub use planner::{CostMap, FreeComponents, Plan, PlanConfig, Waypoint, inflate, plan, plan_on};
 
 /// Everything that can go wrong while planning.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]

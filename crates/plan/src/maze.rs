@@ -20,7 +20,7 @@ pub struct MazeConfig {
 
 impl Default for MazeConfig {
     fn default() -> Self {
-        Self { cell_m: 3.0, wall_thickness_m: 0.1, wall_height_m: 0.3 }
+        Self { cell_m: 3.0, wall_thickness_m: 0.1, wall_height_m: 1.0 }
     }
 }
 

@@ -363,6 +363,61 @@ pub fn plan_on(grid: &OccupancyGrid, costs: &CostMap, start: (f64, f64), goal: (
     Ok(Plan { start: path[0], goal: *path.last().unwrap_or(&path[0]), path, length_m, waypoints })
 }
 
+/// The connected parts of a cost map's passable cells. 4-connected: the
+/// 8-connected search, which never cuts a corner, joins exactly these.
+#[derive(Clone, Debug)]
+pub struct FreeComponents {
+    /// Part of each cell (row-major), [`FreeComponents::BLOCKED`] for a cell a path may not enter.
+    pub label: Vec<u32>,
+    /// Cells in each part.
+    pub sizes: Vec<usize>,
+}
+
+impl FreeComponents {
+    /// The label of a cell that is not passable.
+    pub const BLOCKED: u32 = u32::MAX;
+
+    /// Labels the passable cells of `costs` by flood fill.
+    pub fn of(costs: &CostMap) -> FreeComponents {
+        let (w, h) = (costs.width, costs.height);
+        let mut label = vec![Self::BLOCKED; w * h];
+        let mut sizes = Vec::new();
+        let mut stack = Vec::new();
+        for seed in 0..w * h {
+            if label[seed] != Self::BLOCKED || !costs.passable(seed) {
+                continue;
+            }
+            let part = sizes.len() as u32;
+            let mut size = 0;
+            label[seed] = part;
+            stack.push(seed);
+            while let Some(k) = stack.pop() {
+                size += 1;
+                let (i, j) = (k % w, k / w);
+                let neighbours = [(i > 0).then(|| k - 1), (i + 1 < w).then(|| k + 1), (j > 0).then(|| k - w), (j + 1 < h).then(|| k + w)];
+                for n in neighbours.into_iter().flatten() {
+                    if label[n] == Self::BLOCKED && costs.passable(n) {
+                        label[n] = part;
+                        stack.push(n);
+                    }
+                }
+            }
+            sizes.push(size);
+        }
+        FreeComponents { label, sizes }
+    }
+
+    /// The part with the most cells (the first of equals), or None when nothing is passable.
+    pub fn largest(&self) -> Option<u32> {
+        (0..self.sizes.len()).max_by(|&a, &b| self.sizes[a].cmp(&self.sizes[b]).then(b.cmp(&a))).map(|k| k as u32)
+    }
+
+    /// Every cell of part `part`.
+    pub fn cells(&self, part: u32) -> Vec<usize> {
+        (0..self.label.len()).filter(|&k| self.label[k] == part).collect()
+    }
+}
+
 /// A uniformly random passable point (a cell centre) drawn from `seed`, or
 /// `None` when nothing is passable.
 pub fn random_free_point(grid: &OccupancyGrid, costs: &CostMap, seed: u64) -> Option<(f64, f64)> {

@@ -179,7 +179,7 @@ struct PyMaze {
 #[pymethods]
 impl PyMaze {
     #[new]
-    #[pyo3(signature = (width, height, seed = 0, cell_m = 3.0, wall_thickness_m = 0.1, wall_height_m = 0.3))]
+    #[pyo3(signature = (width, height, seed = 0, cell_m = 3.0, wall_thickness_m = 0.1, wall_height_m = 1.0))]
     fn new(width: usize, height: usize, seed: u64, cell_m: f64, wall_thickness_m: f64, wall_height_m: f64) -> PyResult<Self> {
         if !(1..=200).contains(&width) || !(1..=200).contains(&height) {
             return Err(PyValueError::new_err(format!("maze size must be 1..=200 cells each way, got {width}×{height}")));
@@ -371,8 +371,8 @@ fn navigate(
     };
     let policy = load_policy(policy.as_deref()).map_err(value_error)?;
     let cfg = NavConfig::default();
-    let (ds, dg) = world.default_endpoints(seed, &cfg.plan).map_err(value_error)?;
-    let (start, goal) = (start.unwrap_or(ds), goal.unwrap_or(dg));
+    let ends = world.endpoints(seed, &cfg.plan, start, goal, true).map_err(value_error)?;
+    let (start, goal) = (ends.start, ends.goal);
     let outcome = py.allow_threads(|| nav_navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)).map_err(value_error)?;
     let rows = trajectory.then(|| outcome.trajectory.iter().map(Sample::row).collect());
     Ok((outcome.summary_json().to_string(), rows))

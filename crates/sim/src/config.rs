@@ -113,7 +113,13 @@ impl Default for SimConfig {
             gravity_mps2: [0.0, 0.0, -9.81],
             robot: RobotConfig::default(),
             ground: ContactConfig::default(),
-            wall: ContactConfig::default(),
+            // Walls are 5× stiffer than the ground: the whole body can run
+            // into a wall through one sphere, and at the ground's 2e4 N/m a
+            // body hitting a wall at gait speed sank 1.6 cm into it. 1e5 N/m
+            // with damping near critical for one link keeps it under 1 cm and
+            // stays well inside semi-implicit Euler's limit at dt = 1 ms
+            // (ω·dt = √(k/m_link)·dt ≈ 0.4 < 2).
+            wall: ContactConfig { stiffness_n_per_m: 1.0e5, damping_ns_per_m: 300.0, ..ContactConfig::default() },
             wall_grid_cell_m: 0.5,
             max_speed: 200.0,
         }

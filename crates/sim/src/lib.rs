@@ -31,7 +31,7 @@ pub mod walls;
 
 pub use config::{ContactConfig, RobotConfig, SimConfig};
 pub use model::{JointAxis, Model};
-pub use sensors::{LinkFrame, Sensors};
+pub use sensors::{LinkFrame, Sensors, WallReport};
 pub use sim::{Sim, State};
 pub use spatial::{Mat3, Motion, Vec3};
 pub use walls::{WallBox, WallGrid};

@@ -62,6 +62,31 @@ impl Sim {
         frames
     }
 
+    /// Where the contact spheres stand against the walls: whether any sphere
+    /// is over a wall (its centre above a box's footprint and its lowest
+    /// point at or above the box's top, i.e. the body got on top of it) and
+    /// the deepest penetration of any sphere into any box, m. Judged on the
+    /// physical boxes, not on a map's cells (rasterised cells are wider).
+    pub fn wall_report(&self) -> WallReport {
+        let radius = self.model().config.robot.link_radius_m;
+        let mut report = WallReport::default();
+        for (frame, link) in self.link_frames().iter().zip(&self.model().links) {
+            for centre_local in &link.spheres {
+                let c = frame.pos + frame.rot * centre_local;
+                for &b in self.wall_grid().near(c.x, c.y) {
+                    let wall = &self.walls()[b as usize];
+                    let above_footprint = (wall.min[0]..=wall.max[0]).contains(&c.x) && (wall.min[1]..=wall.max[1]).contains(&c.y);
+                    if above_footprint && c.z - radius >= wall.height_m {
+                        report.over_wall = true;
+                    } else if let Some((_, depth)) = crate::sim::sphere_box(&c, radius, wall) {
+                        report.max_penetration_m = report.max_penetration_m.max(depth);
+                    }
+                }
+            }
+        }
+        report
+    }
+
     /// Spatial velocities of all links in their own coordinates.
     fn link_velocities(&self) -> Vec<Motion> {
         let model = self.model();
@@ -117,4 +142,13 @@ impl Sim {
         }
         (total.ang, total.lin)
     }
+}
+
+/// The contact spheres against the walls at one instant (see [`Sim::wall_report`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WallReport {
+    /// Some sphere is on top of a wall.
+    pub over_wall: bool,
+    /// Deepest penetration of a sphere into a wall box, m (0 when none touches).
+    pub max_penetration_m: f64,
 }

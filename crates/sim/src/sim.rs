@@ -127,6 +127,11 @@ impl Sim {
         &self.walls.boxes
     }
 
+    /// The walls with their look-up grid.
+    pub fn wall_grid(&self) -> &WallGrid {
+        &self.walls
+    }
+
     /// Advances one time step `dt_s` with the given joint torques (N·m, one
     /// per joint, clamped to the motor limit).
     pub fn step(&mut self, torques: &[f64]) -> Result<(), SimError> {
@@ -350,7 +355,7 @@ impl Sim {
 
 /// Contact of a sphere with a box: the outward normal (world) and the
 /// penetration depth (m), or `None` when apart.
-fn sphere_box(centre: &Vec3, radius: f64, b: &WallBox) -> Option<(Vec3, f64)> {
+pub(crate) fn sphere_box(centre: &Vec3, radius: f64, b: &WallBox) -> Option<(Vec3, f64)> {
     let lo = Vec3::new(b.min[0], b.min[1], 0.0);
     let hi = Vec3::new(b.max[0], b.max[1], b.height_m);
     let closest = centre.sup(&lo).inf(&hi);

@@ -194,16 +194,21 @@ fn dropped_chain_comes_to_rest_without_jitter() {
     assert!(sim.last_contacts() >= 12, "lies on the ground: {} contacts", sim.last_contacts());
 }
 
-/// A straight chain lying along +x pushed at 1 m/s toward a wall 0.3 m ahead of its head.
+/// A straight chain lying along +x pushed at 1.5 m/s toward a wall whose
+/// face is `wall_x`; friction alone would stop it about 0.22 m on, so the
+/// head starts closer than that and must hit the wall (asserted).
 fn push_into_wall(walls: Vec<WallBox>, wall_x: f64, head: (f64, f64)) -> f64 {
     let mut sim = Sim::new(SimConfig::default(), walls).unwrap();
     sim.place_lying(head.0, head.1, 0.0);
     sim.state.head_vel.lin.x = 1.5;
     let mut front = f64::NEG_INFINITY;
+    let mut deepest: f64 = 0.0;
     for _ in 0..2000 {
         sim.step(&[0.0; 11]).unwrap();
         front = front.max(sim.state.head_pos.x + 0.075);
+        deepest = deepest.max(sim.wall_report().max_penetration_m);
     }
+    assert!(deepest > 0.0, "the head never reached the wall");
     assert!(sim.com_velocity().norm() < 0.05, "stopped: {}", sim.com_velocity().norm());
     front - wall_x
 }
@@ -211,7 +216,7 @@ fn push_into_wall(walls: Vec<WallBox>, wall_x: f64, head: (f64, f64)) -> f64 {
 #[test]
 fn link_pushed_into_a_wall_is_stopped() {
     let wall = WallBox { min: [0.4, -1.0], max: [0.5, 1.0], height_m: 0.3 };
-    let overshoot = push_into_wall(vec![wall], 0.4, (0.0, 0.0));
+    let overshoot = push_into_wall(vec![wall], 0.4, (0.25, 0.0));
     assert!(overshoot < 0.01, "head went {overshoot} m into the wall");
 }
 
@@ -229,8 +234,8 @@ fn wall_stops_the_robot_in_a_20x20_layout_too() {
         }
     }
     assert!(walls.len() > 500);
-    // Cell (10, 10) spans x ∈ [30, 33]; (i, k) = (11, 10) has a wall at x = 33.
-    let overshoot = push_into_wall(walls, 32.95, (32.6, 31.5));
+    // Cell (10, 11) spans x ∈ [30, 33], y ∈ [33, 36]; (i, k) = (11, 11) has a wall at x = 33.
+    let overshoot = push_into_wall(walls, 32.95, (32.8, 34.5));
     assert!(overshoot < 0.01, "head went {overshoot} m into the wall");
 }
 
@@ -289,4 +294,47 @@ fn bad_config_values_are_rejected_naming_the_field() {
     assert!(err.contains("dt_s"), "{err}");
     let err = SimConfig::from_toml("[robot]\nlink_mass = 1.0").unwrap_err().to_string();
     assert!(err.contains("link_mass"), "{err}");
+}
+
+#[test]
+fn wall_report_tells_a_body_beside_a_wall_from_one_on_top() {
+    // A 0.1 m wall across x ∈ [0.95, 1.05] (like a maze wall at x = 1).
+    let wall = WallBox { min: [0.95, -2.0], max: [1.05, 2.0], height_m: 0.2 };
+    let mut sim = Sim::new(SimConfig::default(), vec![wall]).unwrap();
+    let r = SimConfig::default().robot.link_radius_m;
+    // Lying along y with the sphere surfaces just touching the wall face:
+    // beside it, not over it, and (at rest) no penetration.
+    sim.place_lying(0.95 - r, 0.8, -std::f64::consts::FRAC_PI_2);
+    let beside = sim.wall_report();
+    assert!(!beside.over_wall);
+    assert!(beside.max_penetration_m < 1e-9, "touching only: {}", beside.max_penetration_m);
+    // 5 mm into the face: a penetration of 5 mm, still not over.
+    sim.place_lying(0.95 - r + 0.005, 0.8, -std::f64::consts::FRAC_PI_2);
+    let pressed = sim.wall_report();
+    assert!(!pressed.over_wall);
+    assert!((pressed.max_penetration_m - 0.005).abs() < 1e-9, "{}", pressed.max_penetration_m);
+    // Lying along the wall's top: over it.
+    sim.place_lying(1.0, 0.8, -std::f64::consts::FRAC_PI_2);
+    sim.state.head_pos.z = 0.2 + r;
+    assert!(sim.wall_report().over_wall);
+    // Lifted above the footprint but lower than the top (inside the box): not "over".
+    sim.state.head_pos.z = 0.2 + r - 0.01;
+    assert!(!sim.wall_report().over_wall);
+}
+
+#[test]
+fn wall_contact_is_stiff_enough_that_a_pushed_body_stays_within_a_centimetre() {
+    // The body driven into a 1 m wall at 1.5 m/s (faster than any gait) sinks
+    // less than 1 cm into it: a sphere 4 cm inside a wall is not contact.
+    let wall = WallBox { min: [0.4, -1.0], max: [0.5, 1.0], height_m: 1.0 };
+    let mut sim = Sim::new(SimConfig::default(), vec![wall]).unwrap();
+    sim.place_lying(0.25, 0.0, 0.0);
+    sim.state.head_vel.lin.x = 1.5;
+    let mut deepest: f64 = 0.0;
+    for _ in 0..2000 {
+        sim.step(&[0.0; 11]).unwrap();
+        deepest = deepest.max(sim.wall_report().max_penetration_m);
+    }
+    assert!(deepest > 0.0, "the body reached the wall");
+    assert!(deepest < 0.01, "deepest penetration {deepest} m");
 }

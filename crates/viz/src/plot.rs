@@ -29,16 +29,24 @@ pub struct Series {
     pub thin: bool,
     /// Palette index; `None` takes the curve's position in the plot.
     pub color: Option<usize>,
+    /// A shaded range around the curve, (x, low, high) (e.g. the spread of
+    /// several seeds around their median).
+    pub band: Vec<(f64, f64, f64)>,
 }
 
 impl Series {
     /// A solid curve.
     pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { name: name.into(), points, thin: false, color: None }
+        Series { name: name.into(), points, thin: false, color: None, band: vec![] }
     }
     /// A thin curve (targets, references).
     pub fn thin(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { name: name.into(), points, thin: true, color: None }
+        Series { name: name.into(), points, thin: true, color: None, band: vec![] }
+    }
+    /// The curve with a shaded range, (x, low, high) per point.
+    pub fn with_band(mut self, band: Vec<(f64, f64, f64)>) -> Self {
+        self.band = band;
+        self
     }
     /// The same curve in palette colour `index` (pairs a target with its measurement).
     pub fn colored(mut self, index: usize) -> Self {
@@ -97,7 +105,8 @@ impl LinePlot {
         let mut x = (f64::INFINITY, f64::NEG_INFINITY);
         let mut y = (f64::INFINITY, f64::NEG_INFINITY);
         for s in &self.series {
-            for &(a, b) in s.points.iter().filter(|(a, b)| a.is_finite() && b.is_finite()) {
+            let band = s.band.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]);
+            for (a, b) in s.points.iter().copied().chain(band).filter(|(a, b)| a.is_finite() && b.is_finite()) {
                 x = (x.0.min(a), x.1.max(a));
                 y = (y.0.min(b), y.1.max(b));
             }
@@ -151,6 +160,12 @@ impl LinePlot {
         for (i, s) in self.series.iter().enumerate() {
             let color = palette(s.color.unwrap_or(i));
             let style = if s.thin { color.mix(0.45).stroke_width(4) } else { color.stroke_width(1) };
+            let band: Vec<(f64, f64, f64)> =
+                s.band.iter().copied().filter(|b| b.0.is_finite() && b.1.is_finite() && b.2.is_finite()).collect();
+            if band.len() >= 2 {
+                let outline: Vec<(f64, f64)> = band.iter().map(|b| (b.0, b.2)).chain(band.iter().rev().map(|b| (b.0, b.1))).collect();
+                chart.draw_series(std::iter::once(Polygon::new(outline, color.mix(0.2).filled()))).map_err(err)?;
+            }
             chart
                 .draw_series(LineSeries::new(s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()), style))
                 .map_err(err)?

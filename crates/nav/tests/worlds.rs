@@ -1,0 +1,104 @@
+//! Honest worlds (issue 14): endpoints drawn from one connected part of a
+//! map, the large warehouse map, `over_wall` judged on the physical walls.
+
+use std::path::Path;
+
+use slither_nav::{NavConfig, Reason, World, load_policy, navigate};
+use slither_plan::{Cell, OccupancyGrid, PlanConfig, Rect};
+use slither_sim::WallBox;
+
+/// Two 4 m × 4 m rooms side by side (0.1 m cells) that share no door.
+fn two_rooms() -> World {
+    let mut grid = OccupancyGrid::new(90, 50, 0.1, [0.0, 0.0]);
+    let wall = |x0: f64, y0: f64, x1: f64, y1: f64| Rect { min: [x0, y0], max: [x1, y1] };
+    for r in
+        [wall(0.0, 0.0, 9.0, 0.2), wall(0.0, 4.8, 9.0, 5.0), wall(0.0, 0.0, 0.2, 5.0), wall(8.8, 0.0, 9.0, 5.0), wall(4.4, 0.0, 4.6, 5.0)]
+    {
+        grid.fill_rect(&r, Cell::Occupied);
+    }
+    World::from_grid(grid, 1.0, "two rooms".into())
+}
+
+#[test]
+fn random_endpoints_on_a_map_come_from_one_connected_part() {
+    let world = two_rooms();
+    let plan = PlanConfig::default();
+    let mut sides = [0, 0];
+    for seed in 0..40 {
+        let e = world.random_endpoints(seed, &plan).unwrap();
+        let left = e.start.0 < 4.5;
+        assert_eq!(left, e.goal.0 < 4.5, "seed {seed}: start {:?} and goal {:?} in different rooms", e.start, e.goal);
+        assert_eq!(e.rejected, 0, "both rooms are convex: every pair in one joins");
+        sides[left as usize] += 1;
+    }
+    // Equal rooms: the first largest part is always taken.
+    assert!(sides[0] == 40 || sides[1] == 40, "{sides:?}");
+    // A given start keeps its own room for the goal it draws.
+    for (start, left) in [((1.5, 2.5), true), ((7.5, 2.5), false)] {
+        for seed in 0..10 {
+            let e = world.endpoints(seed, &plan, Some(start), None, false).unwrap();
+            assert_eq!(e.start, start);
+            assert_eq!(e.goal.0 < 4.5, left, "seed {seed}: goal {:?}", e.goal);
+        }
+    }
+}
+
+#[test]
+fn an_explicit_pair_across_rooms_fails_unreachable() {
+    let world = two_rooms();
+    let e = world.endpoints(0, &PlanConfig::default(), Some((1.5, 2.5)), Some((7.5, 2.5)), false).unwrap();
+    let policy = load_policy(None).unwrap();
+    let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), e.start, e.goal, &policy).unwrap();
+    assert_eq!(o.reason, Reason::Unreachable);
+    assert!(!o.reached);
+}
+
+#[test]
+fn a_map_with_no_free_space_after_inflation_is_a_one_line_error() {
+    // A 1 m corridor-free box: 0.4 m of free space, less than the inflation.
+    let mut grid = OccupancyGrid::new(20, 20, 0.1, [0.0, 0.0]);
+    grid.fill_rect(&Rect { min: [0.0, 0.0], max: [2.0, 0.8] }, Cell::Occupied);
+    grid.fill_rect(&Rect { min: [0.0, 1.2], max: [2.0, 2.0] }, Cell::Occupied);
+    let world = World::from_grid(grid, 1.0, "narrow".into());
+    let e = world.random_endpoints(0, &PlanConfig::default()).unwrap_err().to_string();
+    assert!(e.contains("no free space is left"), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+}
+
+#[test]
+fn the_warehouse_map_loads_and_its_random_endpoints_all_join() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../maps/warehouse.yaml");
+    let world = World::map(&path, 1.0).unwrap();
+    let (w, h) = world.grid.extent_m();
+    assert!((w - 64.0).abs() < 1e-6 && (h - 44.0).abs() < 1e-6, "{w} × {h} m");
+    let plan = PlanConfig::default();
+    for seed in 0..12 {
+        let e = world.random_endpoints(seed, &plan).unwrap();
+        // Never inside an office (y > 33 m between x 4-14 or 40-52 m).
+        for p in [e.start, e.goal] {
+            let in_office = p.1 > 33.0 && ((4.0..14.0).contains(&p.0) || (40.0..52.0).contains(&p.0));
+            assert!(!in_office, "seed {seed}: {p:?} is in a closed office");
+        }
+        slither_plan::plan(&world.grid, e.start, e.goal, &plan).unwrap();
+    }
+}
+
+#[test]
+fn a_body_that_gets_over_a_low_wall_fails_over_wall() {
+    // Open ground for the planner, but the simulator has a 4 cm kerb across
+    // the route: the gait lifts the body over it, which SPEC §5 counts as a
+    // failure, however low the wall.
+    let grid = OccupancyGrid::new(120, 60, 0.1, [0.0, 0.0]);
+    let kerb = WallBox { min: [5.0, 0.0], max: [5.1, 6.0], height_m: 0.04 };
+    let policy = load_policy(None).unwrap();
+    let o = navigate(&NavConfig::default(), &grid, vec![kerb], (2.0, 3.0), (9.0, 3.0), &policy).unwrap();
+    assert_eq!(o.reason, Reason::OverWall, "{}", o.detail);
+    assert!(!o.reached);
+    assert!(o.samples_over_walls >= 1);
+    assert_eq!(o.wall_height_m, Some(0.04));
+    assert_eq!(o.summary_json()["reason"], "over_wall");
+    // The same route with a 1 m wall in the way of nothing: reached, no contact.
+    let o = navigate(&NavConfig::default(), &grid, vec![], (2.0, 3.0), (9.0, 3.0), &policy).unwrap();
+    assert!(o.reached, "{}", o.detail);
+    assert_eq!(o.max_wall_penetration_m, 0.0);
+}
