@@ -83,7 +83,8 @@ pub fn gait(preset: &str, params: Option<Vec<f64>>, seconds: f64, out: &Path, js
     let run = run_open_loop(&SimConfig::default(), &GaitConfig::default(), p, seconds, 0.02)?;
     write_gait_outputs(&run, out, &name)?;
     let s = run.summary;
-    println!(
+    crate::say!(
+        json_out,
         "{name}: {:.2} m in {:.0} s ({:.3} m/s), heading of travel {:+.1}°; wrote {}",
         s.distance_m,
         s.seconds,
@@ -112,14 +113,19 @@ pub fn gait_sweep(seconds: f64, out: &Path, json_out: bool) -> Result<()> {
         )?;
     }
     write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
-    println!("{} gaits of {seconds:.0} s each; fastest:", results.len());
+    crate::say!(json_out, "{} gaits of {seconds:.0} s each; fastest:", results.len());
     for (p, s) in results.iter().take(5) {
-        println!(
+        crate::say!(
+            json_out,
             "  R_yaw {:.2} R_pitch {:.2} θ {:.2}: {:.3} m/s, heading {:+.0}°",
-            p.amplitude_yaw, p.amplitude_pitch, p.lag_yaw, s.mean_speed_mps, s.heading_change_deg
+            p.amplitude_yaw,
+            p.amplitude_pitch,
+            p.lag_yaw,
+            s.mean_speed_mps,
+            s.heading_change_deg
         );
     }
-    println!("wrote {}", out.join("sweep.csv").display());
+    crate::say!(json_out, "wrote {}", out.join("sweep.csv").display());
     if json_out {
         let (p, s) = &results[0];
         println!("{}", json!({"best_params": p, "best": s}));
@@ -140,16 +146,19 @@ pub fn bench_sim(json_out: bool) -> Result<()> {
         // Start in the middle cell, close to the walls of a corridor.
         let (x, y) = maze.cell_centre(n / 2, n / 2);
         let t = time_steps(walls, x + 0.6, y + 1.0, batches, steps)?;
-        println!("maze {n}×{n} ({boxes} wall boxes): {:.3} µs/step, {:.1} contacts/step", t.median_step_us, t.mean_contacts);
+        crate::say!(json_out, "maze {n}×{n} ({boxes} wall boxes): {:.3} µs/step, {:.1} contacts/step", t.median_step_us, t.mean_contacts);
         maze_us.push(t.median_step_us);
     }
-    println!(
+    crate::say!(
+        json_out,
         "flat ground: {:.3} µs/step ({:.1} contacts/step), realtime factor {:.0}×",
-        flat.median_step_us, flat.mean_contacts, flat.realtime_factor
+        flat.median_step_us,
+        flat.mean_contacts,
+        flat.realtime_factor
     );
     let gait_us = time_gait_layer(20_000)?;
     let gait_overhead_pct = 100.0 * gait_us / flat.median_step_us;
-    println!("gait layer (CPG + 11 PIDs): {gait_us:.3} µs per physics step = {gait_overhead_pct:.1}% of a step");
+    crate::say!(json_out, "gait layer (CPG + 11 PIDs): {gait_us:.3} µs per physics step = {gait_overhead_pct:.1}% of a step");
     if json_out {
         let j = json!({
             "step_us": flat.median_step_us,
@@ -219,7 +228,8 @@ pub fn plan(
     });
     let full = json!({"summary": summary, "path": p.path});
     write_atomic(&out.join("plan.json"), serde_json::to_string_pretty(&full)?.as_bytes())?;
-    println!(
+    crate::say!(
+        json_out,
         "plan: {:.1} m from ({:.2}, {:.2}) to ({:.2}, {:.2}), {} waypoints, {plan_ms:.1} ms; wrote {}/{{plan.png, plan.json}}",
         p.length_m,
         p.start.0,
@@ -261,13 +271,15 @@ pub fn bench_plan(json_out: bool) -> Result<()> {
         let astar_ms = median(
             (0..9).map(|_| time(&mut || length = plan_on(&grid, &costs, s, g, &cfg).map(|p| p.length_m).unwrap_or(f64::NAN))).collect(),
         );
-        println!(
+        crate::say!(
+            json_out,
             "grid {}×{} ({n}×{n} maze at 0.1 m): inflation {inflate_ms:.1} ms, A* corner to corner {astar_ms:.1} ms ({length:.0} m path)",
-            grid.width, grid.height
+            grid.width,
+            grid.height
         );
         rows.push((astar_ms, inflate_ms));
     }
-    println!("maze 50×50 (Kruskal + walls): {maze_ms:.2} ms");
+    crate::say!(json_out, "maze 50×50 (Kruskal + walls): {maze_ms:.2} ms");
     if json_out {
         println!("{}", json!({"astar_ms": rows[0].0, "inflate_ms": rows[0].1, "astar_1201_ms": rows[1].0, "maze_ms": maze_ms}));
     }

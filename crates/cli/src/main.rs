@@ -9,7 +9,12 @@ use std::path::PathBuf;
 
 /// Hierarchical RL navigation of a simulated COBRA snake robot.
 #[derive(Parser)]
-#[command(name = "slither", version, about)]
+#[command(
+    name = "slither",
+    version,
+    about,
+    after_help = "Exit status: 0 success; 1 the robot did not reach the goal (navigate, demo); 2 bad input or any other error.\nWith --json, stdout holds exactly one JSON object; everything for people goes to stderr."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -203,6 +208,27 @@ fn parse_point(s: &str) -> Result<(f64, f64), String> {
     Ok((parse(a)?, parse(b)?))
 }
 
+/// Prose for people: stdout, or stderr when `json` is set, so that with
+/// `--json` stdout holds exactly one JSON object (SPEC §7).
+#[macro_export]
+macro_rules! say {
+    ($json:expr, $($arg:tt)*) => {
+        if $json { eprintln!($($arg)*) } else { println!($($arg)*) }
+    };
+}
+
+/// A run whose robot did not reach the goal: exit status 1 (bad input is 2).
+#[derive(Debug)]
+pub struct NavigationFailed(pub String);
+
+impl std::fmt::Display for NavigationFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for NavigationFailed {}
+
 fn main() {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -253,6 +279,6 @@ fn main() {
     };
     if let Err(e) = result {
         eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
-        std::process::exit(1);
+        std::process::exit(if e.downcast_ref::<NavigationFailed>().is_some() { 1 } else { 2 });
     }
 }

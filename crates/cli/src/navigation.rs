@@ -77,7 +77,8 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome, gif: bool) -> Result
 }
 
 fn report(o: &NavOutcome, out: &Path, json_out: bool) -> Result<()> {
-    println!(
+    crate::say!(
+        json_out,
         "{}: {} — {:.1} s simulated ({:.1} s wall), plan {:.1} m, travelled {:.1} m, {} waypoints, {} replans",
         if o.reached { "reached" } else { "failed" },
         o.detail,
@@ -88,12 +89,12 @@ fn report(o: &NavOutcome, out: &Path, json_out: bool) -> Result<()> {
         o.waypoints,
         o.replans
     );
-    println!("  wrote {}/{{summary.json, trajectory.csv, maze.png, replay.html}}", out.display());
+    crate::say!(json_out, "  wrote {}/{{summary.json, trajectory.csv, maze.png, replay.html}}", out.display());
     if json_out {
         println!("{}", o.summary_json());
     }
     if !o.reached {
-        bail!("navigation failed: {} ({})", o.reason.name(), o.detail);
+        return Err(crate::NavigationFailed(format!("navigation failed: {} ({})", o.reason.name(), o.detail)).into());
     }
     Ok(())
 }

@@ -91,9 +91,20 @@ fn unreachable_goal_and_goal_in_a_wall_fail_with_their_reason() {
     let out = dir.join("out");
     let (ok, stdout, stderr) = navigate_room(&map, "4.8,1.2", &out);
     assert!(!ok, "an unreachable goal must not exit 0");
-    assert_eq!(last_json(&stdout)["reason"], "unreachable", "{stdout}");
-    assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
-    assert!(stderr.contains("unreachable"), "{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(stdout.trim()).expect("with --json, stdout is exactly one JSON object");
+    assert_eq!(summary["reason"], "unreachable", "{stdout}");
+    let error = stderr.lines().last().unwrap_or_default();
+    assert!(error.starts_with("error:") && error.contains("unreachable"), "one error line: {stderr}");
+    // Exit status 1: the robot did not reach the goal; 2: bad input.
+    let status = |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_slither")).args(args).output().unwrap().status.code();
+    let m = map.to_str().unwrap();
+    let o = out.to_str().unwrap();
+    assert_eq!(status(&["navigate", "--map", m, "--start", "1.2,1.2", "--goal", "4.8,1.2", "--out", o, "--json"]), Some(1));
+    assert_eq!(status(&["navigate", "--map", m, "--wall-height", "-1", "--out", o]), Some(2));
+    assert_eq!(status(&["navigate", "--map", &format!("{m}.missing"), "--out", o]), Some(2));
+    let (ok, stdout, _) = slither(&["plan", "--map", m, "--start", "1.2,1.2", "--goal", "1.2,3.8", "--out", o, "--json"]);
+    assert!(ok);
+    serde_json::from_str::<serde_json::Value>(stdout.trim()).expect("plan --json: stdout is one JSON object");
     let (ok, stdout, stderr) = navigate_room(&map, "3.0,1.2", &out);
     assert!(!ok);
     assert_eq!(last_json(&stdout)["reason"], "invalid_endpoint", "{stdout}");

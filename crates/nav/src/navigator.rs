@@ -144,6 +144,8 @@ pub struct NavOutcome {
     pub wall_time_s: f64,
     /// Length of the first A* path, m.
     pub path_length_m: f64,
+    /// Wall time of the first A* plan (inflation excluded), ms.
+    pub plan_ms: f64,
     /// Distance the CoM travelled, m.
     pub travelled_m: f64,
     /// Waypoints of the first plan.
@@ -182,7 +184,7 @@ impl NavOutcome {
     pub fn summary_json(&self) -> serde_json::Value {
         serde_json::json!({
             "reached": self.reached, "reason": self.reason.name(), "sim_time_s": self.sim_time_s,
-            "wall_time_s": self.wall_time_s, "path_length_m": self.path_length_m, "travelled_m": self.travelled_m,
+            "wall_time_s": self.wall_time_s, "path_length_m": self.path_length_m, "plan_ms": self.plan_ms, "travelled_m": self.travelled_m,
             "waypoints": self.waypoints, "replans": self.replans, "start": self.start, "goal": self.goal,
             "detail": self.detail, "samples_over_walls": self.samples_over_walls,
             "max_wall_penetration_m": self.max_wall_penetration_m, "wall_height_m": self.wall_height_m,
@@ -239,6 +241,7 @@ pub fn navigate(
         sim_time_s: 0.0,
         wall_time_s: 0.0,
         path_length_m: 0.0,
+        plan_ms: 0.0,
         travelled_m: 0.0,
         waypoints: 0,
         replans: 0,
@@ -252,7 +255,10 @@ pub fn navigate(
         path: vec![],
         trajectory: vec![],
     };
-    let first = match plan_on(grid, &costs, start, goal, &cfg.plan) {
+    let planning = Instant::now();
+    let first = plan_on(grid, &costs, start, goal, &cfg.plan);
+    outcome.plan_ms = planning.elapsed().as_secs_f64() * 1e3;
+    let first = match first {
         Ok(p) => p,
         Err(e) => {
             outcome.reason = match e {
@@ -275,11 +281,26 @@ pub fn navigate(
     outcome.plans.push(waypoints.clone());
 
     // Lie across the first leg, centred on the start: sidewinding moves the
-    // body sideways, so this way it sets off along the corridor.
+    // body sideways, so this way it sets off along the corridor. Where the
+    // 1.8 m body does not fit across (a corridor or door narrower than it),
+    // turn it toward the leg until no sphere touches a wall: a body spawned
+    // inside a wall is thrown out of it by the contact springs.
     let lead = waypoints.first().map(|w| w.heading_rad).unwrap_or(0.0);
-    let heading = lead + std::f64::consts::FRAC_PI_2;
     let mut robot = Robot::new(&cfg.local.sim, &cfg.local.gait, walls)?;
     let half = 0.5 * robot.sim.model().config.robot.n_links as f64 * robot.sim.model().config.robot.link_length_m;
+    let turns = [0.5, 0.375, 0.625, 0.25, 0.75, 0.125, 0.875, 0.0].map(|f| lead + f * std::f64::consts::PI);
+    let mut placement = (f64::INFINITY, turns[0]);
+    for heading in turns {
+        robot.sim.place_lying(first.start.0 + half * heading.cos(), first.start.1 + half * heading.sin(), heading);
+        let depth = robot.sim.wall_report().max_penetration_m;
+        if depth < placement.0 {
+            placement = (depth, heading);
+        }
+        if depth == 0.0 {
+            break;
+        }
+    }
+    let heading = placement.1;
     robot.sim.place_lying(first.start.0 + half * heading.cos(), first.start.1 + half * heading.sin(), heading);
     if let Err(e) = robot.settle(cfg.local.settle_s) {
         outcome.reason = Reason::Diverged;

@@ -18,7 +18,9 @@ fn shipped_recipe_is_the_default_training() {
 
 #[test]
 fn rl_recipes_use_one_update_per_decision() {
-    for (path, method) in [("configs/td3.toml", Method::Td3), ("configs/ddpg.toml", Method::Ddpg), ("configs/ddpg-paper.toml", Method::Ddpg)] {
+    for (path, method) in
+        [("configs/td3.toml", Method::Td3), ("configs/ddpg.toml", Method::Ddpg), ("configs/ddpg-paper.toml", Method::Ddpg)]
+    {
         let cfg = load(path);
         assert_eq!(cfg.method, method, "{path}");
         assert_eq!(cfg.rollout.updates_per_step, 1.0, "{path}");

@@ -102,3 +102,20 @@ fn a_body_that_gets_over_a_low_wall_fails_over_wall() {
     assert!(o.reached, "{}", o.detail);
     assert_eq!(o.max_wall_penetration_m, 0.0);
 }
+
+#[test]
+fn a_body_longer_than_the_corridor_is_wide_spawns_clear_of_the_walls() {
+    // A 1.4 m corridor: lying across the first leg (the usual start) would put
+    // both ends of the 1.8 m body inside the walls; the spawn turns it instead.
+    let mut grid = OccupancyGrid::new(120, 34, 0.1, [0.0, 0.0]);
+    grid.fill_rect(&Rect { min: [0.0, 0.0], max: [12.0, 1.0] }, Cell::Occupied);
+    grid.fill_rect(&Rect { min: [0.0, 2.4], max: [12.0, 3.4] }, Cell::Occupied);
+    let world = World::from_grid(grid, 1.0, "corridor".into());
+    let policy = load_policy(None).unwrap();
+    let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), (1.5, 1.7), (10.0, 1.7), &policy).unwrap();
+    assert_ne!(o.reason, Reason::Diverged, "{}", o.detail);
+    let first = &o.trajectory[0];
+    let spread = first.links.iter().map(|p| (p[1] as f64 - 1.7).abs()).fold(0.0, f64::max);
+    assert!(spread < 0.7, "the body lies within the corridor, not across it: {spread} m");
+    assert!(o.max_wall_penetration_m < 0.01, "{}", o.max_wall_penetration_m);
+}
