@@ -30,6 +30,12 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "slither-out")]
         out: PathBuf,
+        /// Policy file (default: the shipped policy).
+        #[arg(long)]
+        policy: Option<PathBuf>,
+        /// Print the run's summary as one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
     },
     /// Open-loop gaits: CoM trajectory and joint plots.
     Gait {
@@ -244,7 +250,7 @@ fn main() {
         }
     };
     let result = match cli.command {
-        Command::Demo { seed, out } => navigation::demo(seed, &out),
+        Command::Demo { seed, out, policy, json } => navigation::demo(seed, &out, policy.as_deref(), json),
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
         Command::Gait { preset, params, seconds, out, json, .. } => commands::gait(&preset, params, seconds, &out, json),
         Command::Plan { target: t, out, json } => commands::plan(t.maze.as_deref(), t.map.as_deref(), t.start, t.goal, t.seed, &out, json),

@@ -123,23 +123,30 @@ pub fn navigate_cmd(
     report(&o, out, json_out)
 }
 
-/// `slither demo`: a random maze, random start and goal, the shipped policy.
-pub fn demo(seed: u64, out: &Path) -> Result<()> {
-    let policy = load_policy(None)?;
+/// `slither demo`: a random maze, random start and goal, the shipped policy
+/// (or `policy`).
+pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool) -> Result<()> {
+    let name = policy.map(|p| format!("policy {}", p.display())).unwrap_or_else(|| "the shipped policy".into());
+    let policy = load_policy(policy)?;
     let mut rng = StdRng::seed_from_u64(seed);
     let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
     let world = World::maze(w, h, seed, MazeConfig::default().wall_height_m);
     let ends = world.random_endpoints(seed, &NavConfig::default().plan)?;
     let (start, goal) = (ends.start, ends.goal);
-    println!(
-        "slither demo: {} from ({:.1}, {:.1}) to ({:.1}, {:.1}) with the shipped policy",
-        world.label, start.0, start.1, goal.0, goal.1
+    crate::say!(
+        json_out,
+        "slither demo: {} from ({:.1}, {:.1}) to ({:.1}, {:.1}) with {name} ({} actor)",
+        world.label,
+        start.0,
+        start.1,
+        goal.0,
+        goal.1,
+        policy.header.kind
     );
     let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
     write_outputs(out, &world, &o, true)?;
-    report(&o, out, false)?;
-    println!("  and {}/run.gif; open replay.html in a browser to watch the run", out.display());
-    Ok(())
+    crate::say!(json_out, "  and {}/run.gif; open replay.html in a browser to watch the run", out.display());
+    report(&o, out, json_out)
 }
 
 /// `slither eval` over random mazes (or random start/goal pairs on a map).

@@ -29,7 +29,9 @@ pub struct NavConfig {
     pub stall_progress_m: f64,
     /// … else the robot replans from where it is, s.
     pub stall_s: f64,
-    /// Replans allowed before the run fails as stuck.
+    /// Replans in a row without passing a waypoint before the run fails as
+    /// stuck (a bound per stall, not per run: a 1 km route may stall and
+    /// recover many times, each time moving on).
     pub max_replans: u32,
     /// Time limit: this much plus `time_per_m_s` per metre of the plan, s.
     pub time_base_s: f64,
@@ -319,6 +321,7 @@ pub fn navigate(
     let mut best_t = t0;
     let sample_every = ((cfg.sample_s / robot.gait_tick_s()).round() as usize).max(1);
     let mut ticks = 0usize;
+    let mut replans_since_waypoint = 0u32;
     outcome.trajectory.push(sample(&robot.sim, 0));
     loop {
         let now = robot.sim.state.time_s - t0;
@@ -389,6 +392,7 @@ pub fn navigate(
                         break;
                     }
                     wp = reached + 1;
+                    replans_since_waypoint = 0;
                     best_d = f64::INFINITY;
                     best_t = robot.sim.state.time_s;
                     continue;
@@ -403,15 +407,16 @@ pub fn navigate(
             best_t = robot.sim.state.time_s;
         }
         if robot.sim.state.time_s - best_t > cfg.stall_s {
-            if outcome.replans >= cfg.max_replans {
+            if replans_since_waypoint >= cfg.max_replans {
                 outcome.reason = Reason::Stuck;
-                outcome.detail = format!("no progress after {} replans and recoveries", outcome.replans);
+                outcome.detail = format!("no waypoint passed in {replans_since_waypoint} replans and recoveries in a row");
                 break;
             }
             outcome.replans += 1;
+            replans_since_waypoint += 1;
             // Recovery: back off with the opposite sidewinding direction for
             // one decision, then plan again from wherever the robot ends up.
-            let escape = if outcome.replans % 2 == 1 {
+            let escape = if replans_since_waypoint % 2 == 1 {
                 CpgParams::SIDEWIND
             } else {
                 CpgParams { omega_rad_per_tick: -0.1, lag_yaw: -1.0, lag_pitch: -1.0, ..CpgParams::SIDEWIND }

@@ -119,3 +119,24 @@ fn a_body_longer_than_the_corridor_is_wide_spawns_clear_of_the_walls() {
     assert!(spread < 0.7, "the body lies within the corridor, not across it: {spread} m");
     assert!(o.max_wall_penetration_m < 0.01, "{}", o.max_wall_penetration_m);
 }
+
+/// A local policy that never moves (ω = 0: the CPGs hold still).
+struct Motionless;
+
+impl slither_nav::LocalPolicy for Motionless {
+    fn act(&self, _obs: &[f32]) -> Vec<f32> {
+        vec![0.0; 7]
+    }
+}
+
+#[test]
+fn a_robot_that_never_moves_fails_stuck_after_max_replans_in_a_row() {
+    let grid = OccupancyGrid::new(100, 60, 0.1, [0.0, 0.0]);
+    let cfg = NavConfig { max_replans: 3, ..NavConfig::default() };
+    let o = navigate(&cfg, &grid, vec![], (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
+    assert_eq!(o.reason, Reason::Stuck, "{}", o.detail);
+    assert_eq!(o.replans, 3);
+    assert!(o.detail.contains("3 replans"), "{}", o.detail);
+    // Stalls of 30 s each, plus one 2 s recovery per replan, before giving up.
+    assert!(o.sim_time_s > 4.0 * cfg.stall_s, "{}", o.sim_time_s);
+}
