@@ -9,7 +9,10 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 use slither_learn::Env;
-use slither_nav::{JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, Sample, World, load_policy, navigate as nav_navigate};
+use slither_nav::{
+    EvalWorlds, JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, Sample, World, evaluate as nav_evaluate, load_policy,
+    navigate as nav_navigate,
+};
 use slither_plan::{Cell, Maze, MazeConfig, OccupancyGrid, plan};
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
@@ -378,6 +381,35 @@ fn navigate(
     Ok((outcome.summary_json().to_string(), rows))
 }
 
+/// The maze/map evaluation of `slither eval` (nav::eval): random N×N mazes
+/// with sides in `sizes`, or random start/goal pairs on the map file `map`.
+/// Returns the JSON `slither eval --json` prints.
+#[pyfunction]
+#[pyo3(signature = (episodes, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = 1.0))]
+fn evaluate(
+    py: Python<'_>,
+    episodes: usize,
+    sizes: (usize, usize),
+    map: Option<PathBuf>,
+    seed: u64,
+    policy: Option<PathBuf>,
+    wall_height_m: f64,
+) -> PyResult<String> {
+    if !(wall_height_m.is_finite() && wall_height_m > 0.0) {
+        return Err(PyValueError::new_err(format!("wall_height_m must be finite and > 0, got {wall_height_m}")));
+    }
+    if !(2 <= sizes.0 && sizes.0 <= sizes.1 && sizes.1 <= 200) {
+        return Err(PyValueError::new_err(format!("sizes must be (a, b) with 2 ≤ a ≤ b ≤ 200, got {sizes:?}")));
+    }
+    let worlds = match map {
+        Some(path) => EvalWorlds::Map(World::map(&path, wall_height_m).map_err(value_error)?),
+        None => EvalWorlds::Mazes { min: sizes.0, max: sizes.1, wall_height_m },
+    };
+    let policy = load_policy(policy.as_deref()).map_err(value_error)?;
+    let report = py.allow_threads(|| nav_evaluate(&NavConfig::default(), &worlds, episodes, seed, &policy, &|| {})).map_err(value_error)?;
+    serde_json::to_string(&report).map_err(value_error)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<CoreEnv>()?;
@@ -387,6 +419,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reference_trace, m)?)?;
     m.add_function(wrap_pyfunction!(load_map, m)?)?;
     m.add_function(wrap_pyfunction!(navigate, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add("OBS_DIM", slither_nav::OBS_DIM)?;
     // Columns of `navigate(..., trajectory=True)`'s rows (trajectory.csv's).
     m.add("TRAJECTORY_COLUMNS", Sample::columns(LocalNavConfig::default().sim.robot.n_links - 1))?;

@@ -165,3 +165,17 @@ def test_bad_arguments_raise_python_exceptions():
         slither.navigate(slither.Maze(2, 2), policy="/nonexistent/policy.safetensors")
     with pytest.raises(ValueError, match="wall_height_m"):
         slither.navigate(slither.Maze(2, 2), wall_height_m=-1)
+
+
+def test_evaluate_returns_the_cli_eval_fields():
+    r = slither.evaluate(3, sizes=(2, 3), seed=4)
+    for key in ["episodes", "success_rate", "median_time_s", "median_time_per_m", "failures", "runs_over_walls",
+                "max_wall_penetration_m", "rejected_draws", "wall_height_m", "by_size"]:
+        assert key in r, key
+    assert r["episodes"] == 3 and r["wall_height_m"] == 1.0
+    assert sum(row["episodes"] for row in r["by_size"]) == 3
+    assert all(2 <= row["size"] <= 3 for row in r["by_size"])
+    # The same episodes as `slither eval --episodes 3 --sizes 2-3 --seed 4`: deterministic.
+    assert slither.evaluate(3, sizes=(2, 3), seed=4)["success_rate"] == r["success_rate"]
+    with pytest.raises(ValueError, match="sizes"):
+        slither.evaluate(1, sizes=(5, 3))

@@ -34,6 +34,7 @@ __all__ = [
     "OccupancyGrid",
     "load_map",
     "navigate",
+    "evaluate",
     "grid_cells",
     "OBS_DIM",
     "TRAJECTORY_COLUMNS",
@@ -202,6 +203,26 @@ def navigate(world, start=None, goal=None, *, seed=0, policy=None, wall_height_m
     if trajectory:
         return summary, np.asarray(rows, dtype=np.float64).reshape(-1, len(TRAJECTORY_COLUMNS))
     return summary
+
+
+def evaluate(episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_height_m=1.0):
+    """Zero-shot evaluation, as `slither eval --json`: `episodes` random N×N
+    mazes with N in `sizes` (inclusive), or random start/goal pairs drawn from
+    one connected part of the map file `map`. Episode k uses seed `seed + k`.
+    Returns the same fields as the CLI: episodes, success_rate,
+    median_time_s, median_time_per_m, failures, runs_over_walls,
+    max_wall_penetration_m, rejected_draws, wall_height_m, by_size."""
+    lo, hi = (int(sizes), int(sizes)) if np.isscalar(sizes) else tuple(int(v) for v in sizes)
+    return json.loads(
+        _core.evaluate(
+            int(episodes),
+            (lo, hi),
+            None if map is None else str(map),
+            _check_seed(seed),
+            None if policy is None else str(policy),
+            float(wall_height_m),
+        )
+    )
 
 
 gym.register(id="slither/LocalNav-v0", entry_point=LocalNavEnv)
