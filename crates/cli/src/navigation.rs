@@ -7,7 +7,9 @@ use std::path::Path;
 use anyhow::{Result, bail};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use slither_nav::{EvalWorlds, NavConfig, NavOutcome, Sample, World, evaluate, navigate};
+use slither_nav::{
+    EvalWorlds, NavConfig, NavOutcome, Provenance, Sample, World, evaluate, load_policy_with_source, navigate, round_floats,
+};
 use slither_plan::MazeConfig;
 use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
 
@@ -26,9 +28,18 @@ fn world(maze: Option<&str>, map: Option<&Path>, seed: u64, wall_height_m: f64) 
     }
 }
 
-fn write_outputs(out: &Path, world: &World, o: &NavOutcome, gif: bool) -> Result<()> {
+/// The run's summary (SPEC §7's fields and more) with its provenance, floats
+/// rounded to 6 significant digits.
+fn summary(o: &NavOutcome, provenance: &Provenance) -> Result<serde_json::Value> {
+    let mut s = o.summary_json();
+    s["provenance"] = serde_json::to_value(provenance)?;
+    round_floats(&mut s, 6);
+    Ok(s)
+}
+
+fn write_outputs(out: &Path, world: &World, o: &NavOutcome, summary: &serde_json::Value, gif: bool) -> Result<()> {
     create_dir(out)?;
-    write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(&o.summary_json())?.as_bytes())?;
+    write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(summary)?.as_bytes())?;
     let joints = o.trajectory.first().map(|s| s.joints.len()).unwrap_or(0);
     let mut csv = Sample::columns(joints).join(",") + "\n";
     for s in &o.trajectory {
@@ -76,7 +87,7 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome, gif: bool) -> Result
     Ok(())
 }
 
-fn report(o: &NavOutcome, out: &Path, json_out: bool) -> Result<()> {
+fn report(o: &NavOutcome, summary: &serde_json::Value, out: &Path, json_out: bool) -> Result<()> {
     crate::say!(
         json_out,
         "{}: {} — {:.1} s simulated ({:.1} s wall), plan {:.1} m, travelled {:.1} m, {} waypoints, {} replans",
@@ -91,7 +102,7 @@ fn report(o: &NavOutcome, out: &Path, json_out: bool) -> Result<()> {
     );
     crate::say!(json_out, "  wrote {}/{{summary.json, trajectory.csv, maze.png, replay.html}}", out.display());
     if json_out {
-        println!("{}", o.summary_json());
+        println!("{summary}");
     }
     if !o.reached {
         return Err(crate::NavigationFailed(format!("navigation failed: {} ({})", o.reason.name(), o.detail)).into());
@@ -113,25 +124,28 @@ pub fn navigate_cmd(
     wall_height_m: f64,
     gif: bool,
 ) -> Result<()> {
-    let policy = load_policy(policy)?;
+    let (policy, source) = load_policy_with_source(policy)?;
+    let cfg = NavConfig::default();
     let world = world(maze, map, seed, wall_height_m)?;
     // A maze's default route is corner to corner, a map's random (World::endpoints).
-    let ends = world.endpoints(seed, &NavConfig::default().plan, start, goal, true)?;
+    let ends = world.endpoints(seed, &cfg.plan, start, goal, true)?;
     let (start, goal) = (ends.start, ends.goal);
-    let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
-    write_outputs(out, &world, &o, gif)?;
-    report(&o, out, json_out)
+    let o = navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)?;
+    let summary = summary(&o, &Provenance::of_world(seed, &world, source, &cfg))?;
+    write_outputs(out, &world, &o, &summary, gif)?;
+    report(&o, &summary, out, json_out)
 }
 
 /// `slither demo`: a random maze, random start and goal, the shipped policy
 /// (or `policy`).
 pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool) -> Result<()> {
     let name = policy.map(|p| format!("policy {}", p.display())).unwrap_or_else(|| "the shipped policy".into());
-    let policy = load_policy(policy)?;
+    let (policy, source) = load_policy_with_source(policy)?;
+    let cfg = NavConfig::default();
     let mut rng = StdRng::seed_from_u64(seed);
     let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
     let world = World::maze(w, h, seed, MazeConfig::default().wall_height_m);
-    let ends = world.random_endpoints(seed, &NavConfig::default().plan)?;
+    let ends = world.random_endpoints(seed, &cfg.plan)?;
     let (start, goal) = (ends.start, ends.goal);
     crate::say!(
         json_out,
@@ -143,10 +157,11 @@ pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool) -> Res
         goal.1,
         policy.header.kind
     );
-    let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), start, goal, &policy)?;
-    write_outputs(out, &world, &o, true)?;
+    let o = navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)?;
+    let summary = summary(&o, &Provenance::of_world(seed, &world, source, &cfg))?;
+    write_outputs(out, &world, &o, &summary, true)?;
     crate::say!(json_out, "  and {}/run.gif; open replay.html in a browser to watch the run", out.display());
-    report(&o, out, json_out)
+    report(&o, &summary, out, json_out)
 }
 
 /// `slither eval` over random mazes (or random start/goal pairs on a map).
@@ -161,7 +176,8 @@ pub fn eval_cmd(
     json_out: bool,
     wall_height_m: f64,
 ) -> Result<()> {
-    let policy = load_policy(policy)?;
+    let (policy, source) = load_policy_with_source(policy)?;
+    let cfg = NavConfig::default();
     if episodes == 0 {
         bail!("--episodes must be ≥ 1");
     }
@@ -193,7 +209,7 @@ pub fn eval_cmd(
             b.inc(1);
         }
     };
-    let r = evaluate(&NavConfig::default(), &worlds, episodes, seed, &policy, &tick)?;
+    let r = evaluate(&cfg, &worlds, episodes, seed, &policy, &tick)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -235,7 +251,16 @@ pub fn eval_cmd(
     }
     if json_out {
         eprint!("{text}");
-        println!("{}", serde_json::to_string(&r)?);
+        let world = match &worlds {
+            EvalWorlds::Map(w) => w.source.clone(),
+            EvalWorlds::Mazes { min, max, wall_height_m } => {
+                serde_json::json!({"kind": "mazes", "sides": [min, max], "wall_height_m": wall_height_m})
+            }
+        };
+        let mut out = serde_json::to_value(&r)?;
+        out["provenance"] = serde_json::to_value(Provenance::new(seed, world, source, &cfg))?;
+        round_floats(&mut out, 6);
+        println!("{out}");
     } else {
         print!("{text}");
     }

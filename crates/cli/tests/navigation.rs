@@ -184,6 +184,39 @@ fn maze_eval_reports_per_size_rows_and_counts_over_wall_as_failure() {
 }
 
 #[test]
+fn outputs_say_which_version_seed_world_policy_and_params_made_them() {
+    let dir = temp("provenance");
+    let (_, stdout, _) = slither(&["navigate", "--maze", "2x3", "--seed", "9", "--out", dir.to_str().unwrap(), "--json"]);
+    let printed: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(printed, written, "summary.json is what --json prints");
+    let p = &written["provenance"];
+    assert_eq!(p["slither_version"], env!("CARGO_PKG_VERSION"));
+    assert!(p.get("git_commit").is_some());
+    assert_eq!(p["seed"], 9);
+    assert_eq!(
+        (p["world"]["kind"].as_str(), p["world"]["width"].as_u64(), p["world"]["height"].as_u64()),
+        (Some("maze"), Some(2), Some(3))
+    );
+    assert_eq!(p["world"]["seed"], 9);
+    assert_eq!(p["policy"]["sha256"], slither_nav::sha256_hex(slither_nav::SHIPPED_POLICY));
+    assert_eq!(p["policy"]["method"], "rlpd");
+    assert_eq!(p["params"]["switch_m"], 0.5, "the effective navigator parameters");
+    // Floats are rounded (6 significant digits), not printed to 17.
+    let t = written["sim_time_s"].to_string();
+    assert!(t.len() <= 9, "{t}");
+    // On a map: its path and the hashes of both files.
+    let map = room_map(&dir, 28);
+    let (_, stdout, _) = slither(&["eval", "--map", map.to_str().unwrap(), "--episodes", "1", "--seed", "3", "--json"]);
+    let r: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    let w = &r["provenance"]["world"];
+    assert_eq!(w["kind"], "map");
+    assert_eq!(w["yaml_sha256"], slither_nav::sha256_hex(&std::fs::read(&map).unwrap()));
+    assert_eq!(w["image_sha256"], slither_nav::sha256_hex(&std::fs::read(dir.join("room.pgm")).unwrap()));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn local_eval_reports_a_success_rate() {
     let (ok, stdout, stderr) = slither(&["eval", "--local", "--episodes", "6", "--seed", "3", "--json"]);
     assert!(ok, "{stderr}");

@@ -11,6 +11,8 @@
 //!   overall and per maze size;
 //! - [`navigator`]: the hierarchical navigator (plan → waypoints → policy →
 //!   CPG → PID → physics) with replanning and failure reasons;
+//! - [`provenance`]: what produced an output (version, commit, seed, world,
+//!   policy hash, parameters);
 //! - [`world`]: mazes and map files as worlds (planner grid + simulator
 //!   walls), random start/goal pairs; [`shipped`]: the shipped policy.
 
@@ -20,6 +22,7 @@ pub mod joint_space;
 pub mod local;
 pub mod navigator;
 pub mod open_loop;
+pub mod provenance;
 pub mod robot;
 pub mod shipped;
 pub mod train;
@@ -32,7 +35,8 @@ pub use eval::{EvalReport, EvalWorlds, evaluate};
 pub use joint_space::JointSpaceEnv;
 pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval, local_eval_in};
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
+pub use provenance::{PolicySource, Provenance, round_floats, sha256_hex};
 pub use robot::{Frame, FrameKind, Robot};
-pub use shipped::{SHIPPED_POLICY, load_policy};
+pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source};
 pub use train::{Method, MetricsRow, PriorConfig, ScheduleConfig, TrainConfig, TrainOutcome, machine_description, train};
 pub use world::{Endpoints, World, grid_walls, maze_walls};

@@ -12,12 +12,22 @@ pub const SHIPPED_POLICY: &[u8] = include_bytes!("../../../policies/local-nav.sa
 
 /// The policy in `path`, or the shipped one; checked against the task's sizes.
 pub fn load_policy(path: Option<&Path>) -> anyhow::Result<Policy> {
-    let policy = match path {
-        Some(p) => Policy::load(p)?,
-        None => Policy::from_bytes(SHIPPED_POLICY, "the shipped policy")?,
+    Ok(load_policy_with_source(path)?.0)
+}
+
+/// [`load_policy`], with what identifies it (path, SHA-256, kind, method).
+pub fn load_policy_with_source(path: Option<&Path>) -> anyhow::Result<(Policy, crate::provenance::PolicySource)> {
+    let owned;
+    let bytes: &[u8] = match path {
+        Some(p) => {
+            owned = std::fs::read(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+            &owned
+        }
+        None => SHIPPED_POLICY,
     };
-    policy
-        .check_shape(OBS_DIM, slither_gait::ACTION_DIM)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.map(|p| p.display().to_string()).unwrap_or_else(|| "the shipped policy".into())))?;
-    Ok(policy)
+    let name = path.map(|p| p.display().to_string()).unwrap_or_else(|| "the shipped policy".into());
+    let policy = Policy::from_bytes(bytes, &name)?;
+    policy.check_shape(OBS_DIM, slither_gait::ACTION_DIM).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let source = crate::provenance::PolicySource::new(path, bytes, &policy);
+    Ok((policy, source))
 }

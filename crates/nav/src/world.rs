@@ -21,13 +21,18 @@ pub struct World {
     pub maze: Option<Maze>,
     /// A name for people ("5×4 maze, seed 3", a map file's path).
     pub label: String,
+    /// Where it came from, for provenance: a maze's size and seed, or a map
+    /// file's path and SHA-256 hashes (`crate::provenance`).
+    pub source: serde_json::Value,
 }
 
 impl World {
     /// A `width` × `height` Kruskal maze (SPEC §5) with walls `wall_height_m` tall.
     pub fn maze(width: usize, height: usize, seed: u64, wall_height_m: f64) -> World {
         let maze = Maze::kruskal(width, height, seed, MazeConfig { wall_height_m, ..MazeConfig::default() });
-        World::from_maze(maze, World::maze_label(width, height, seed))
+        let mut world = World::from_maze(maze, World::maze_label(width, height, seed));
+        world.source["seed"] = seed.into();
+        world
     }
 
     /// How a maze world is named for people ("5×4 maze, seed 3").
@@ -37,18 +42,33 @@ impl World {
 
     /// A world made of an existing maze.
     pub fn from_maze(maze: Maze, label: String) -> World {
-        World { grid: OccupancyGrid::from_maze(&maze, 0.1), walls: maze_walls(&maze), label, maze: Some(maze) }
+        let source = serde_json::json!({
+            "kind": "maze", "width": maze.width, "height": maze.height, "label": label,
+            "cell_m": maze.config.cell_m, "wall_height_m": maze.config.wall_height_m,
+        });
+        World { grid: OccupancyGrid::from_maze(&maze, 0.1), walls: maze_walls(&maze), label, maze: Some(maze), source }
     }
 
     /// A ROS map file (YAML + image); occupied and unknown cells become walls.
     pub fn map(yaml_path: &Path, wall_height_m: f64) -> anyhow::Result<World> {
         let grid = load_map(yaml_path)?;
-        Ok(World::from_grid(grid, wall_height_m, yaml_path.display().to_string()))
+        let mut world = World::from_grid(grid, wall_height_m, yaml_path.display().to_string());
+        // load_map has read both files; hash what it read.
+        let yaml = std::fs::read(yaml_path).with_context(|| format!("cannot read {}", yaml_path.display()))?;
+        let meta = slither_plan::mapfile::parse_yaml(yaml_path, &String::from_utf8_lossy(&yaml))?;
+        let image = std::fs::read(&meta.image).with_context(|| format!("cannot read {}", meta.image.display()))?;
+        world.source = serde_json::json!({
+            "kind": "map", "path": yaml_path.display().to_string(),
+            "yaml_sha256": crate::provenance::sha256_hex(&yaml), "image_sha256": crate::provenance::sha256_hex(&image),
+            "wall_height_m": wall_height_m,
+        });
+        Ok(world)
     }
 
     /// A world made of an occupancy grid.
     pub fn from_grid(grid: OccupancyGrid, wall_height_m: f64, label: String) -> World {
-        World { walls: grid_walls(&grid, wall_height_m), grid, maze: None, label }
+        let source = serde_json::json!({"kind": "grid", "label": label, "wall_height_m": wall_height_m});
+        World { walls: grid_walls(&grid, wall_height_m), grid, maze: None, label, source }
     }
 
     /// Random distinct start and goal for `seed`: maze cell centres, or cell

@@ -1,0 +1,94 @@
+//! What produced an output: the slither version and commit, the seed, the
+//! world, the policy and the effective navigator parameters, written into
+//! `summary.json` and eval JSON so a result can be traced and rerun.
+
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+
+use crate::navigator::NavConfig;
+use crate::world::World;
+
+/// Hex SHA-256 of `bytes`.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The policy that drove a run.
+#[derive(Clone, Debug, Serialize)]
+pub struct PolicySource {
+    /// The file, or "shipped" for the policy built into the binary.
+    pub path: String,
+    /// SHA-256 of the policy file's bytes.
+    pub sha256: String,
+    /// "continuous" or "discrete".
+    pub kind: String,
+    /// The training method its header records (`rlpd`, `dagger`, …), if any.
+    pub method: Option<String>,
+}
+
+impl PolicySource {
+    /// Describes `policy`, loaded from `bytes` at `path` (None: the shipped one).
+    pub fn new(path: Option<&std::path::Path>, bytes: &[u8], policy: &slither_learn::checkpoint::Policy) -> PolicySource {
+        PolicySource {
+            path: path.map(|p| p.display().to_string()).unwrap_or_else(|| "shipped".into()),
+            sha256: sha256_hex(bytes),
+            kind: policy.header.kind.clone(),
+            method: policy.header.extra.get("method").and_then(|m| m.as_str()).map(str::to_string),
+        }
+    }
+}
+
+/// Everything that identifies a run or an evaluation.
+#[derive(Clone, Debug, Serialize)]
+pub struct Provenance {
+    /// `slither` version.
+    pub slither_version: &'static str,
+    /// Git commit the binary was built from, when the build knew it.
+    pub git_commit: Option<&'static str>,
+    /// The seed given on the command line.
+    pub seed: u64,
+    /// The world: a maze's size and seed, or a map's path and hashes.
+    pub world: serde_json::Value,
+    /// The policy.
+    pub policy: PolicySource,
+    /// The navigator and planner parameters in force.
+    pub params: NavConfig,
+}
+
+impl Provenance {
+    /// The provenance of a run in `world` (None: a fresh maze per episode,
+    /// described by `world_json`).
+    pub fn new(seed: u64, world: serde_json::Value, policy: PolicySource, params: &NavConfig) -> Provenance {
+        Provenance {
+            slither_version: env!("CARGO_PKG_VERSION"),
+            git_commit: option_env!("SLITHER_GIT_COMMIT").filter(|c| !c.is_empty()),
+            seed,
+            world,
+            policy,
+            params: params.clone(),
+        }
+    }
+
+    /// For a run in one world.
+    pub fn of_world(seed: u64, world: &World, policy: PolicySource, params: &NavConfig) -> Provenance {
+        Provenance::new(seed, world.source.clone(), policy, params)
+    }
+}
+
+/// Rounds every float in `value` to `digits` significant digits, so outputs
+/// say 12.35 rather than 12.349999999997: results are not that precise.
+pub fn round_floats(value: &mut serde_json::Value, digits: i32) {
+    match value {
+        serde_json::Value::Number(n) if n.is_f64() => {
+            if let Some(x) = n.as_f64().filter(|x| x.is_finite() && *x != 0.0) {
+                let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+                if let Some(r) = serde_json::Number::from_f64((x * scale).round() / scale) {
+                    *n = r;
+                }
+            }
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(|v| round_floats(v, digits)),
+        serde_json::Value::Object(o) => o.values_mut().for_each(|v| round_floats(v, digits)),
+        _ => {}
+    }
+}
