@@ -200,7 +200,7 @@ pub fn eval_cmd(
         (None, None) => (4, 8),
     };
     let worlds = match map {
-        Some(p) => EvalWorlds::Map(world(None, Some(p), seed, wall_height_m)?),
+        Some(p) => EvalWorlds::Map(Box::new(world(None, Some(p), seed, wall_height_m)?)),
         None => EvalWorlds::Mazes { min, max, wall_height_m },
     };
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(episodes as u64));

@@ -23,7 +23,7 @@ pub enum EvalWorlds {
         wall_height_m: f64,
     },
     /// Random start/goal pairs on one map.
-    Map(World),
+    Map(Box<World>),
 }
 
 /// One episode's result.
@@ -109,7 +109,7 @@ fn per_m(e: &EvalEpisode) -> f64 {
 /// The world of episode `seed`: a maze drawn from the seed, or the map.
 pub fn episode_world(worlds: &EvalWorlds, seed: u64) -> (World, Option<usize>) {
     match worlds {
-        EvalWorlds::Map(w) => (w.clone(), None),
+        EvalWorlds::Map(w) => ((**w).clone(), None),
         EvalWorlds::Mazes { min, max, wall_height_m } => {
             let side = StdRng::seed_from_u64(seed ^ 0x51CE).random_range(*min..=*max);
             (World::maze(side, side, seed, *wall_height_m), Some(side))

@@ -402,7 +402,7 @@ fn evaluate(
         return Err(PyValueError::new_err(format!("sizes must be (a, b) with 2 ≤ a ≤ b ≤ 200, got {sizes:?}")));
     }
     let worlds = match map {
-        Some(path) => EvalWorlds::Map(World::map(&path, wall_height_m).map_err(value_error)?),
+        Some(path) => EvalWorlds::Map(Box::new(World::map(&path, wall_height_m).map_err(value_error)?)),
         None => EvalWorlds::Mazes { min: sizes.0, max: sizes.1, wall_height_m },
     };
     let policy = load_policy(policy.as_deref()).map_err(value_error)?;
