@@ -8,7 +8,7 @@ use anyhow::{Result, bail};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use slither_nav::{
-    EvalWorlds, NavConfig, NavOutcome, Provenance, Sample, World, evaluate, load_policy_with_source, navigate, round_floats,
+    EvalWorlds, NavOutcome, Provenance, Sample, World, evaluate, load_policy_with_source, nav_config_for, navigate, round_floats,
 };
 use slither_plan::MazeConfig;
 use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
@@ -125,7 +125,7 @@ pub fn navigate_cmd(
     gif: bool,
 ) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
-    let cfg = NavConfig::default();
+    let cfg = nav_config_for(&policy)?;
     let world = world(maze, map, seed, wall_height_m)?;
     // A maze's default route is corner to corner, a map's random (World::endpoints).
     let ends = world.endpoints(seed, &cfg.plan, start, goal, true)?;
@@ -141,7 +141,7 @@ pub fn navigate_cmd(
 pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool) -> Result<()> {
     let name = policy.map(|p| format!("policy {}", p.display())).unwrap_or_else(|| "the shipped policy".into());
     let (policy, source) = load_policy_with_source(policy)?;
-    let cfg = NavConfig::default();
+    let cfg = nav_config_for(&policy)?;
     let mut rng = StdRng::seed_from_u64(seed);
     let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
     let world = World::maze(w, h, seed, MazeConfig::default().wall_height_m);
@@ -177,7 +177,7 @@ pub fn eval_cmd(
     wall_height_m: f64,
 ) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
-    let cfg = NavConfig::default();
+    let cfg = nav_config_for(&policy)?;
     if episodes == 0 {
         bail!("--episodes must be ≥ 1");
     }

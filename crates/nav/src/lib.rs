@@ -37,6 +37,6 @@ pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeac
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
 pub use provenance::{PolicySource, Provenance, round_floats, sha256_hex};
 pub use robot::{Frame, FrameKind, Robot};
-pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source};
+pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source, nav_config_for};
 pub use train::{Method, MetricsRow, PriorConfig, ScheduleConfig, TrainConfig, TrainOutcome, machine_description, train};
 pub use world::{Endpoints, World, grid_walls, maze_walls};

@@ -31,3 +31,18 @@ pub fn load_policy_with_source(path: Option<&Path>) -> anyhow::Result<(Policy, c
     let source = crate::provenance::PolicySource::new(path, bytes, &policy);
     Ok((policy, source))
 }
+
+/// The navigator settings for `policy`: the defaults, with the local task
+/// (robot, gait, frame, decision period, observation scaling) the policy was
+/// trained on when its header records one, so a policy trained on a changed
+/// robot or decision period does not silently run on the defaults.
+pub fn nav_config_for(policy: &Policy) -> anyhow::Result<crate::NavConfig> {
+    let mut cfg = crate::NavConfig::default();
+    if let Some(env) = policy.header.extra.get("config").and_then(|c| c.get("env")) {
+        cfg.local = serde_json::from_value(env.clone()).map_err(|e| {
+            anyhow::anyhow!("the policy's header has an environment config this build cannot read ({e}); retrain or use a matching slither")
+        })?;
+        cfg.local.validate().map_err(|e| anyhow::anyhow!("the policy's stored environment config is invalid: {e}"))?;
+    }
+    Ok(cfg)
+}

@@ -140,3 +140,18 @@ fn a_robot_that_never_moves_fails_stuck_after_max_replans_in_a_row() {
     // Stalls of 30 s each, plus one 2 s recovery per replan, before giving up.
     assert!(o.sim_time_s > 4.0 * cfg.stall_s, "{}", o.sim_time_s);
 }
+
+#[test]
+fn navigation_runs_the_task_the_policy_was_trained_on() {
+    use slither_learn::checkpoint::Policy;
+    let shipped = load_policy(None).unwrap();
+    assert_eq!(slither_nav::nav_config_for(&shipped).unwrap(), NavConfig::default(), "trained on the defaults");
+    // A policy whose header records a 1 s decision period navigates with it.
+    let mut changed: Policy = shipped.clone();
+    changed.header.extra["config"]["env"]["decision_s"] = 1.0.into();
+    assert_eq!(slither_nav::nav_config_for(&changed).unwrap().local.decision_s, 1.0);
+    // A header this build cannot read is an error naming the cause.
+    changed.header.extra["config"]["env"]["decision_s"] = "fast".into();
+    let e = slither_nav::nav_config_for(&changed).unwrap_err().to_string();
+    assert!(e.contains("environment config") && e.lines().count() == 1, "{e}");
+}

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use slither_learn::Env;
 use slither_nav::{
     EvalWorlds, JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, Sample, World, evaluate as nav_evaluate, load_policy,
-    navigate as nav_navigate,
+    nav_config_for, navigate as nav_navigate,
 };
 use slither_plan::{Cell, Maze, MazeConfig, OccupancyGrid, plan};
 
@@ -373,7 +373,7 @@ fn navigate(
         return Err(PyValueError::new_err("world must be a slither.Maze, a slither.OccupancyGrid or a map file path"));
     };
     let policy = load_policy(policy.as_deref()).map_err(value_error)?;
-    let cfg = NavConfig::default();
+    let cfg = nav_config_for(&policy).map_err(value_error)?;
     let ends = world.endpoints(seed, &cfg.plan, start, goal, true).map_err(value_error)?;
     let (start, goal) = (ends.start, ends.goal);
     let outcome = py.allow_threads(|| nav_navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)).map_err(value_error)?;
@@ -406,7 +406,8 @@ fn evaluate(
         None => EvalWorlds::Mazes { min: sizes.0, max: sizes.1, wall_height_m },
     };
     let policy = load_policy(policy.as_deref()).map_err(value_error)?;
-    let report = py.allow_threads(|| nav_evaluate(&NavConfig::default(), &worlds, episodes, seed, &policy, &|| {})).map_err(value_error)?;
+    let cfg = nav_config_for(&policy).map_err(value_error)?;
+    let report = py.allow_threads(|| nav_evaluate(&cfg, &worlds, episodes, seed, &policy, &|| {})).map_err(value_error)?;
     serde_json::to_string(&report).map_err(value_error)
 }
 
