@@ -106,6 +106,9 @@ enum Command {
         /// Also write run.gif (an animation of the run).
         #[arg(long)]
         gif: bool,
+        /// Also plot the CoM path, joint angles and the CPG parameters the policy chose.
+        #[arg(long)]
+        plots: bool,
     },
     /// Zero-shot evaluation over random mazes or map start/goal pairs; `--local` runs SPEC §4's local evaluation.
     Eval {
@@ -257,7 +260,7 @@ fn main() {
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Navigate { target: t, policy, out, json, wall_height, gif } => navigation::navigate_cmd(
+        Command::Navigate { target: t, policy, out, json, wall_height, gif, plots } => navigation::navigate_cmd(
             t.maze.as_deref(),
             t.map.as_deref(),
             t.start,
@@ -268,6 +271,7 @@ fn main() {
             json,
             wall_height,
             gif,
+            plots,
         ),
         Command::Eval { local: true, episodes, seed, policy, json, .. } => {
             navigation::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))

@@ -87,6 +87,61 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome, summary: &serde_json
     Ok(())
 }
 
+/// `navigate --plots`: the CoM path, three yaw and three pitch joints over
+/// time, and the 7 CPG parameters the policy chose at each decision
+/// (`com_trajectory.png`, `joints_yaw.png`, `joints_pitch.png`,
+/// `cpg_params.png`, `decisions.csv`).
+fn write_plots(out: &Path, o: &NavOutcome) -> Result<()> {
+    use slither_viz::{LinePlot, Series, save_grid};
+    let mut top = LinePlot::new("CoM path, top view", "x (m)", "y (m)")
+        .with(Series::thin("A* plan", o.path.clone()))
+        .with(Series::new("CoM", o.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect()));
+    top.equal_aspect = true;
+    top.save(&out.join("com_trajectory.png"))?;
+    let nj = o.trajectory.first().map_or(0, |s| s.joints.len());
+    for (kind, first) in [("yaw", 1usize), ("pitch", 2usize)] {
+        let mut plot = LinePlot::new(format!("{kind} joints (measured)"), "time (s)", "angle (rad)");
+        for (k, j) in [first, first + 4, first + 8].into_iter().filter(|&j| j <= nj).enumerate() {
+            plot.series.push(Series::new(format!("joint {j}"), o.trajectory.iter().map(|s| (s.t, s.joints[j - 1])).collect()).colored(k));
+        }
+        plot.save(&out.join(format!("joints_{kind}.png")))?;
+    }
+    // Held values as steps: each decision's value from its start to the next.
+    let end = o.trajectory.last().map_or(0.0, |s| s.t);
+    let steps = |f: &dyn Fn(&slither_gait::CpgParams) -> f64| -> Vec<(f64, f64)> {
+        o.decisions
+            .iter()
+            .enumerate()
+            .flat_map(|(k, (t, p))| {
+                let next = o.decisions.get(k + 1).map_or(end, |d| d.0);
+                [(*t, f(p)), (next, f(p))]
+            })
+            .collect()
+    };
+    let panel = |title: &str, unit: &str, series: Vec<(&str, Vec<(f64, f64)>)>| {
+        let mut plot = LinePlot::new(title, "time (s)", unit);
+        for (k, (name, pts)) in series.into_iter().enumerate() {
+            plot.series.push(Series::new(name, pts).colored(k));
+        }
+        plot.size = (700, 380);
+        plot
+    };
+    let panels = [
+        panel("amplitudes R", "rad", vec![("R_yaw", steps(&|p| p.amplitude_yaw)), ("R_pitch", steps(&|p| p.amplitude_pitch))]),
+        panel("frequency ω", "rad per CPG tick", vec![("ω", steps(&|p| p.omega_rad_per_tick))]),
+        panel("phase lags θ", "rad", vec![("θ_yaw", steps(&|p| p.lag_yaw)), ("θ_pitch", steps(&|p| p.lag_pitch))]),
+        panel("offsets δ", "rad", vec![("δ_yaw", steps(&|p| p.offset_yaw)), ("δ_pitch", steps(&|p| p.offset_pitch))]),
+    ];
+    save_grid(&out.join("cpg_params.png"), &panels, 2)?;
+    let mut csv = String::from("t_s,R_yaw_rad,R_pitch_rad,omega_rad_per_tick,lag_yaw_rad,lag_pitch_rad,offset_yaw_rad,offset_pitch_rad\n");
+    for (t, p) in &o.decisions {
+        let v = [p.amplitude_yaw, p.amplitude_pitch, p.omega_rad_per_tick, p.lag_yaw, p.lag_pitch, p.offset_yaw, p.offset_pitch];
+        writeln!(csv, "{t:.3},{}", v.map(|x| format!("{x:.5}")).join(","))?;
+    }
+    write_atomic(&out.join("decisions.csv"), csv.as_bytes())?;
+    Ok(())
+}
+
 fn report(o: &NavOutcome, summary: &serde_json::Value, out: &Path, json_out: bool) -> Result<()> {
     crate::say!(
         json_out,
@@ -123,6 +178,7 @@ pub fn navigate_cmd(
     json_out: bool,
     wall_height_m: f64,
     gif: bool,
+    plots: bool,
 ) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
     let cfg = nav_config_for(&policy)?;
@@ -133,6 +189,10 @@ pub fn navigate_cmd(
     let o = navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)?;
     let summary = summary(&o, &Provenance::of_world(seed, &world, source, &cfg))?;
     write_outputs(out, &world, &o, &summary, gif)?;
+    if plots {
+        write_plots(out, &o)?;
+        crate::say!(json_out, "  and {}/{{com_trajectory, joints_yaw, joints_pitch, cpg_params}}.png, decisions.csv", out.display());
+    }
     report(&o, &summary, out, json_out)
 }
 

@@ -48,7 +48,7 @@ fn navigate_room(map: &Path, goal: &str, out: &Path) -> (bool, String, String) {
 #[test]
 fn shipped_policy_crosses_a_3x3_maze_corner_to_corner_visiting_waypoints_in_order() {
     let dir = temp("maze");
-    let (ok, stdout, stderr) = slither(&["navigate", "--maze", "3x3", "--seed", "1", "--out", dir.to_str().unwrap(), "--json"]);
+    let (ok, stdout, stderr) = slither(&["navigate", "--maze", "3x3", "--seed", "1", "--out", dir.to_str().unwrap(), "--json", "--plots"]);
     assert!(ok, "{stdout}\n{stderr}");
     let s = last_json(&stdout);
     assert_eq!(s["reached"], true, "{s}");
@@ -56,8 +56,25 @@ fn shipped_policy_crosses_a_3x3_maze_corner_to_corner_visiting_waypoints_in_orde
     for key in ["sim_time_s", "wall_time_s", "path_length_m", "travelled_m", "waypoints", "replans"] {
         assert!(s[key].is_number(), "{key} in {s}");
     }
-    for f in ["summary.json", "trajectory.csv", "maze.png", "replay.html"] {
+    for f in [
+        "summary.json",
+        "trajectory.csv",
+        "maze.png",
+        "replay.html",
+        "com_trajectory.png",
+        "joints_yaw.png",
+        "joints_pitch.png",
+        "cpg_params.png",
+    ] {
         assert!(dir.join(f).metadata().unwrap().len() > 100, "{f}");
+    }
+    // --plots: one row per decision of the policy, 7 CPG parameters within SPEC §4's ranges.
+    let decisions = std::fs::read_to_string(dir.join("decisions.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = decisions.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert!(!rows.is_empty());
+    for r in &rows {
+        assert_eq!(r.len(), 8);
+        assert!((0.0..=1.5).contains(&r[1]) && (-0.1..=0.1).contains(&r[3]) && r[4].abs() <= std::f64::consts::PI, "{r:?}");
     }
     // The waypoint column only moves forward between replans, and ends at the last waypoint.
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
@@ -124,7 +141,7 @@ fn replay_page_loads_in_headless_chromium_with_frames_and_a_drawn_canvas() {
         return;
     };
     let dir = temp("replay");
-    let (ok, stdout, stderr) = slither(&["navigate", "--maze", "3x3", "--seed", "1", "--out", dir.to_str().unwrap(), "--json"]);
+    let (ok, stdout, stderr) = slither(&["navigate", "--maze", "3x3", "--seed", "1", "--out", dir.to_str().unwrap(), "--json", "--plots"]);
     assert!(ok, "{stdout}\n{stderr}");
     let samples = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap().lines().count() - 1;
     let page = format!("file://{}", dir.join("replay.html").display());

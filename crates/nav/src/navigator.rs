@@ -177,6 +177,10 @@ pub struct NavOutcome {
     /// Samples every `sample_s`.
     #[serde(skip)]
     pub trajectory: Vec<Sample>,
+    /// Every decision of the local policy: (simulated time it started, s;
+    /// the CPG parameters it chose), for plots of what the policy did.
+    #[serde(skip)]
+    pub decisions: Vec<(f64, CpgParams)>,
 }
 
 impl NavOutcome {
@@ -256,6 +260,7 @@ pub fn navigate(
         plans: vec![],
         path: vec![],
         trajectory: vec![],
+        decisions: vec![],
     };
     let planning = Instant::now();
     let first = plan_on(grid, &costs, start, goal, &cfg.plan);
@@ -333,6 +338,7 @@ pub fn navigate(
         let target = waypoints[wp];
         let obs = observation(&robot, &cfg.local, Goal { x: target.x, y: target.y, heading_rad: target.heading_rad });
         let action: Vec<f64> = policy.act(&obs).iter().map(|&a| a as f64).collect();
+        outcome.decisions.push((robot.sim.state.time_s - t0, CpgParams::from_action(&action)));
         let frame_kind = cfg.local.frame;
         let mut trace = Vec::new();
         let mut moved = 0.0;
