@@ -185,6 +185,7 @@ pub fn parse_size(s: &str) -> Result<(usize, usize)> {
 }
 
 /// `slither plan`.
+#[allow(clippy::too_many_arguments)]
 pub fn plan(
     maze: Option<&str>,
     map: Option<&Path>,
@@ -193,14 +194,16 @@ pub fn plan(
     seed: u64,
     out: &Path,
     json_out: bool,
+    params: Option<&Path>,
 ) -> Result<()> {
-    let cfg = PlanConfig::default();
+    let (nav, wall_height_m) = slither_nav::load_params(params, &slither_nav::load_policy(None)?, None)?;
+    let cfg = nav.plan;
     let world = match (maze, map) {
         (Some(size), _) => {
             let (w, h) = parse_size(size)?;
-            World::maze(w, h, seed, MazeConfig::default().wall_height_m)
+            World::maze(w, h, seed, wall_height_m)
         }
-        (None, Some(path)) => World::map(path, MazeConfig::default().wall_height_m)?,
+        (None, Some(path)) => World::map(path, wall_height_m)?,
         (None, None) => bail!("give --maze WxH or --map FILE.yaml"),
     };
     // The rule navigate uses too: a maze corner to corner, a map's random pair.

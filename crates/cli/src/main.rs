@@ -36,6 +36,9 @@ enum Command {
         /// Print the run's summary as one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
+        #[arg(long)]
+        params: Option<PathBuf>,
     },
     /// Open-loop gaits: CoM trajectory and joint plots.
     Gait {
@@ -66,9 +69,12 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "slither-out/plan")]
         out: PathBuf,
-        /// Print one JSON object as the last line.
+        /// Print the plan's summary as one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Planner and world settings (TOML; see crates/nav/src/params.rs).
+        #[arg(long)]
+        params: Option<PathBuf>,
     },
     /// Train the local-navigation policy (SPEC §4).
     Train {
@@ -100,9 +106,12 @@ enum Command {
         out: PathBuf,
         #[arg(long)]
         json: bool,
-        /// Height of the simulated walls, m (SPEC §5: 1.0; a body that gets on top of a wall fails `over_wall`).
-        #[arg(long, default_value_t = 1.0, value_parser = parse_height, allow_hyphen_values = true)]
-        wall_height: f64,
+        /// Height of the simulated walls, m (default 1.0, SPEC §5; a body that gets on top of a wall fails `over_wall`).
+        #[arg(long, value_parser = parse_height, allow_hyphen_values = true)]
+        wall_height: Option<f64>,
+        /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
+        #[arg(long)]
+        params: Option<PathBuf>,
         /// Also write run.gif (an animation of the run).
         #[arg(long)]
         gif: bool,
@@ -131,9 +140,12 @@ enum Command {
         policy: Option<PathBuf>,
         #[arg(long)]
         json: bool,
-        /// Height of the simulated walls, m (SPEC §5: 1.0).
-        #[arg(long, default_value_t = 1.0, value_parser = parse_height, allow_hyphen_values = true)]
-        wall_height: f64,
+        /// Height of the simulated walls, m (default 1.0, SPEC §5).
+        #[arg(long, value_parser = parse_height, allow_hyphen_values = true)]
+        wall_height: Option<f64>,
+        /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
+        #[arg(long)]
+        params: Option<PathBuf>,
     },
     /// RL over CPG parameters vs RL in joint space, same algorithm and budget (paper Fig. 22).
     Compare {
@@ -253,14 +265,16 @@ fn main() {
         }
     };
     let result = match cli.command {
-        Command::Demo { seed, out, policy, json } => navigation::demo(seed, &out, policy.as_deref(), json),
+        Command::Demo { seed, out, policy, json, params } => navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref()),
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
         Command::Gait { preset, params, seconds, out, json, .. } => commands::gait(&preset, params, seconds, &out, json),
-        Command::Plan { target: t, out, json } => commands::plan(t.maze.as_deref(), t.map.as_deref(), t.start, t.goal, t.seed, &out, json),
+        Command::Plan { target: t, out, json, params } => {
+            commands::plan(t.maze.as_deref(), t.map.as_deref(), t.start, t.goal, t.seed, &out, json, params.as_deref())
+        }
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Navigate { target: t, policy, out, json, wall_height, gif, plots } => navigation::navigate_cmd(
+        Command::Navigate { target: t, policy, out, json, wall_height, params, gif, plots } => navigation::navigate_cmd(
             t.maze.as_deref(),
             t.map.as_deref(),
             t.start,
@@ -269,16 +283,23 @@ fn main() {
             policy.as_deref(),
             &out,
             json,
-            wall_height,
+            (params.as_deref(), wall_height),
             gif,
             plots,
         ),
         Command::Eval { local: true, episodes, seed, policy, json, .. } => {
             navigation::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))
         }
-        Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, .. } => {
-            navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json, wall_height)
-        }
+        Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, params, .. } => navigation::eval_cmd(
+            episodes,
+            size.as_deref(),
+            sizes.as_deref(),
+            map.as_deref(),
+            seed,
+            policy.as_deref(),
+            json,
+            (params.as_deref(), wall_height),
+        ),
         Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step } => {
             learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step)
         }

@@ -8,9 +8,8 @@ use anyhow::{Result, bail};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use slither_nav::{
-    EvalWorlds, NavOutcome, Provenance, Sample, World, evaluate, load_policy_with_source, nav_config_for, navigate, round_floats,
+    EvalWorlds, NavOutcome, Provenance, Sample, World, evaluate, load_params, load_policy_with_source, navigate, round_floats,
 };
-use slither_plan::MazeConfig;
 use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
 
 use crate::commands::{create_dir, parse_size};
@@ -176,12 +175,12 @@ pub fn navigate_cmd(
     policy: Option<&Path>,
     out: &Path,
     json_out: bool,
-    wall_height_m: f64,
+    (params, wall_height): (Option<&Path>, Option<f64>),
     gif: bool,
     plots: bool,
 ) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
-    let cfg = nav_config_for(&policy)?;
+    let (cfg, wall_height_m) = load_params(params, &policy, wall_height)?;
     let world = world(maze, map, seed, wall_height_m)?;
     // A maze's default route is corner to corner, a map's random (World::endpoints).
     let ends = world.endpoints(seed, &cfg.plan, start, goal, true)?;
@@ -198,13 +197,13 @@ pub fn navigate_cmd(
 
 /// `slither demo`: a random maze, random start and goal, the shipped policy
 /// (or `policy`).
-pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool) -> Result<()> {
+pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params: Option<&Path>) -> Result<()> {
     let name = policy.map(|p| format!("policy {}", p.display())).unwrap_or_else(|| "the shipped policy".into());
     let (policy, source) = load_policy_with_source(policy)?;
-    let cfg = nav_config_for(&policy)?;
+    let (cfg, wall_height_m) = load_params(params, &policy, None)?;
     let mut rng = StdRng::seed_from_u64(seed);
     let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
-    let world = World::maze(w, h, seed, MazeConfig::default().wall_height_m);
+    let world = World::maze(w, h, seed, wall_height_m);
     let ends = world.random_endpoints(seed, &cfg.plan)?;
     let (start, goal) = (ends.start, ends.goal);
     crate::say!(
@@ -234,10 +233,10 @@ pub fn eval_cmd(
     seed: u64,
     policy: Option<&Path>,
     json_out: bool,
-    wall_height_m: f64,
+    (params, wall_height): (Option<&Path>, Option<f64>),
 ) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
-    let cfg = nav_config_for(&policy)?;
+    let (cfg, wall_height_m) = load_params(params, &policy, wall_height)?;
     if episodes == 0 {
         bail!("--episodes must be ≥ 1");
     }

@@ -11,6 +11,7 @@
 //!   overall and per maze size;
 //! - [`navigator`]: the hierarchical navigator (plan → waypoints → policy →
 //!   CPG → PID → physics) with replanning and failure reasons;
+//! - [`params`]: `--params FILE.toml`, the planner/navigator/world settings;
 //! - [`provenance`]: what produced an output (version, commit, seed, world,
 //!   policy hash, parameters);
 //! - [`world`]: mazes and map files as worlds (planner grid + simulator
@@ -22,6 +23,7 @@ pub mod joint_space;
 pub mod local;
 pub mod navigator;
 pub mod open_loop;
+pub mod params;
 pub mod provenance;
 pub mod robot;
 pub mod shipped;
@@ -35,6 +37,7 @@ pub use eval::{EvalReport, EvalWorlds, evaluate};
 pub use joint_space::JointSpaceEnv;
 pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval, local_eval_in};
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
+pub use params::load_params;
 pub use provenance::{PolicySource, Provenance, round_floats, sha256_hex};
 pub use robot::{Frame, FrameKind, Robot};
 pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source, nav_config_for};

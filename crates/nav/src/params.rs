@@ -1,0 +1,109 @@
+//! `--params FILE.toml`: the planner, navigator and world settings in one
+//! file (like a Nav2 params file), over the defaults and the local task the
+//! policy was trained on. A setting that contradicts the policy or an
+//! explicit command-line flag is refused, never silently overridden.
+//!
+//! ```toml
+//! switch_m = 0.6          # the navigator's fields (NavConfig) at the top level
+//! max_replans = 8
+//! [plan]                  # the planner (PlanConfig): inflation, cost, search, waypoints
+//! margin_m = 0.25
+//! waypoint_max_m = 2.0
+//! [world]
+//! wall_height_m = 1.0
+//! ```
+
+use std::path::Path;
+
+use slither_learn::checkpoint::Policy;
+
+use crate::navigator::NavConfig;
+use crate::shipped::nav_config_for;
+
+/// Overlays `over` on `base`, table by table.
+fn merge(base: &mut toml::Table, over: &toml::Table) {
+    for (key, value) in over {
+        match (base.get_mut(key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            _ => {
+                base.insert(key.clone(), value.clone());
+            }
+        }
+    }
+}
+
+/// The first key (dotted path) at which `over` sets a value other than `base`'s.
+fn first_difference(prefix: &str, base: &toml::Table, over: &toml::Table) -> Option<(String, String, String)> {
+    for (key, value) in over {
+        let path = format!("{prefix}{key}");
+        match (base.get(key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => {
+                if let Some(d) = first_difference(&format!("{path}."), b, o) {
+                    return Some(d);
+                }
+            }
+            (Some(b), o) if b != o => return Some((path, o.to_string(), b.to_string())),
+            (None, o) => return Some((path, o.to_string(), "nothing".into())),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// The navigator settings and wall height for a run with `policy`: the
+/// defaults, the policy's local task, then the params file at `path`, then
+/// an explicit `--wall-height`. Errors are one line naming the file and key.
+pub fn load_params(path: Option<&Path>, policy: &Policy, wall_height_flag: Option<f64>) -> anyhow::Result<(NavConfig, f64)> {
+    let base = nav_config_for(policy)?;
+    let Some(path) = path else {
+        return Ok((base, wall_height_flag.unwrap_or(slither_plan::MazeConfig::default().wall_height_m)));
+    };
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("--params {name}: {e}"))?;
+    let mut file: toml::Table = toml::from_str(&text).map_err(|e| anyhow::anyhow!("--params {name}: {}", e.message()))?;
+    let mut wall_height_m = None;
+    if let Some(world) = file.remove("world") {
+        let toml::Value::Table(world) = world else { anyhow::bail!("--params {name}: [world] must be a table") };
+        for (key, value) in world {
+            match (key.as_str(), value.as_float().or_else(|| value.as_integer().map(|i| i as f64))) {
+                ("wall_height_m", Some(h)) if h.is_finite() && h > 0.0 => wall_height_m = Some(h),
+                ("wall_height_m", _) => anyhow::bail!("--params {name}: world.wall_height_m must be a number > 0, got {value}"),
+                (other, _) => anyhow::bail!("--params {name}: unknown key world.{other} (known: wall_height_m)"),
+            }
+        }
+    }
+    let mut table = toml::Table::try_from(&base).map_err(|e| anyhow::anyhow!("serialising the navigator config: {e}"))?;
+    if let (Some(toml::Value::Table(local)), Some(toml::Value::Table(trained))) = (file.get("local"), table.get("local"))
+        && let Some((key, set, had)) = first_difference("local.", trained, local)
+    {
+        anyhow::bail!(
+            "--params {name}: {key} = {set}, but the policy was trained with {had}; the local task comes from the policy (remove it, or retrain)"
+        );
+    }
+    merge(&mut table, &file);
+    let cfg: NavConfig = table.try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("--params {name}: {}", e.message()))?;
+    cfg.plan.validate().map_err(|e| anyhow::anyhow!("--params {name}: {e}"))?;
+    let positive = [
+        ("switch_m", cfg.switch_m),
+        ("goal_m", cfg.goal_m),
+        ("stall_progress_m", cfg.stall_progress_m),
+        ("stall_s", cfg.stall_s),
+        ("time_base_s", cfg.time_base_s),
+        ("sample_s", cfg.sample_s),
+    ];
+    for (key, v) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            anyhow::bail!("--params {name}: {key} must be a finite number > 0, got {v}");
+        }
+    }
+    if !(cfg.time_per_m_s.is_finite() && cfg.time_per_m_s >= 0.0) {
+        anyhow::bail!("--params {name}: time_per_m_s must be a finite number ≥ 0, got {}", cfg.time_per_m_s);
+    }
+    let wall_height_m = match (wall_height_flag, wall_height_m) {
+        (Some(flag), Some(file)) if flag != file => {
+            anyhow::bail!("--wall-height {flag} contradicts world.wall_height_m = {file} in --params {name}; give one")
+        }
+        (flag, file) => flag.or(file).unwrap_or(slither_plan::MazeConfig::default().wall_height_m),
+    };
+    Ok((cfg, wall_height_m))
+}

@@ -1,0 +1,42 @@
+//! `--params FILE.toml` over the defaults and the policy's own local task.
+
+use slither_nav::{NavConfig, load_params, load_policy};
+
+fn file(name: &str, text: &str) -> std::path::PathBuf {
+    let p = std::env::temp_dir().join(format!("slither-params-{name}-{}.toml", std::process::id()));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn a_params_file_sets_planner_navigator_and_world() {
+    let policy = load_policy(None).unwrap();
+    let (cfg, h) = load_params(None, &policy, None).unwrap();
+    assert_eq!((cfg, h), (NavConfig::default(), 1.0), "no file: the defaults and SPEC §5's walls");
+    let p = file("ok", "switch_m = 0.6\nmax_replans = 8\n[plan]\nmargin_m = 0.25\n[world]\nwall_height_m = 0.8\n");
+    let (cfg, h) = load_params(Some(&p), &policy, None).unwrap();
+    assert_eq!((cfg.switch_m, cfg.max_replans, cfg.plan.margin_m, h), (0.6, 8, 0.25, 0.8));
+    assert_eq!(cfg.goal_m, NavConfig::default().goal_m, "unset keys keep their defaults");
+    // The same height given twice is fine; two different ones are refused.
+    assert_eq!(load_params(Some(&p), &policy, Some(0.8)).unwrap().1, 0.8);
+    let e = load_params(Some(&p), &policy, Some(1.0)).unwrap_err().to_string();
+    assert!(e.contains("contradicts") && e.lines().count() == 1, "{e}");
+}
+
+#[test]
+fn a_params_file_that_contradicts_the_policy_or_misspells_a_key_is_refused() {
+    let policy = load_policy(None).unwrap();
+    for (name, text, expect) in [
+        ("local", "[local]\ndecision_s = 1.0\n", "the policy was trained with 2.0"),
+        ("typo", "swich_m = 0.6\n", "unknown field `swich_m`"),
+        ("world", "[world]\nheight = 1.0\n", "unknown key world.height"),
+        ("negative", "stall_s = -1.0\n", "stall_s must be a finite number > 0"),
+        ("plan", "[plan]\nwaypoint_min_m = 3.0\nwaypoint_max_m = 2.0\n", "waypoint"),
+    ] {
+        let e = load_params(Some(&file(name, text)), &policy, None).unwrap_err().to_string();
+        assert!(e.contains(expect), "{name}: {e}");
+        assert_eq!(e.lines().count(), 1, "{name}: {e}");
+    }
+    // Restating the policy's own value is no contradiction.
+    load_params(Some(&file("same", "[local]\ndecision_s = 2.0\n")), &policy, None).unwrap();
+}
