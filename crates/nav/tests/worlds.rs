@@ -155,3 +155,22 @@ fn navigation_runs_the_task_the_policy_was_trained_on() {
     let e = slither_nav::nav_config_for(&changed).unwrap_err().to_string();
     assert!(e.contains("environment config") && e.lines().count() == 1, "{e}");
 }
+
+#[test]
+fn time_limit_recovery_and_replan_paths_with_a_stub_policy() {
+    let grid = OccupancyGrid::new(100, 60, 0.1, [0.0, 0.0]);
+    // Time limit: 20 s plus nothing per metre, stalls never declared.
+    let cfg = NavConfig { time_base_s: 20.0, time_per_m_s: 0.0, stall_s: 1e6, ..NavConfig::default() };
+    let o = navigate(&cfg, &grid, vec![], (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
+    assert_eq!(o.reason, Reason::TimeLimit, "{}", o.detail);
+    assert!((o.sim_time_s - 20.0).abs() <= 2.0 + 1e-9, "stops at the first decision past the limit: {}", o.sim_time_s);
+    assert_eq!(o.replans, 0);
+    // Recovery and replan: each stall drives the body with a fixed sidewinding
+    // gait for one decision (the stub itself never moves it), then plans again.
+    let cfg = NavConfig { max_replans: 2, ..NavConfig::default() };
+    let o = navigate(&cfg, &grid, vec![], (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
+    assert_eq!(o.replans, 2);
+    assert_eq!(o.plans.len(), 3, "the first plan and one per replan");
+    assert!(o.travelled_m > 0.5, "the recoveries moved the body: {} m", o.travelled_m);
+    assert_eq!(o.reason, Reason::Stuck);
+}
