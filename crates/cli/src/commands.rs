@@ -225,6 +225,7 @@ pub fn plan(
         ..Default::default()
     };
     save_map(&out.join("plan.png"), &grid, &fig)?;
+    save_map(&out.join("plan.svg"), &grid, &fig)?;
     let summary = json!({
         "start": p.start, "goal": p.goal, "path_length_m": p.length_m,
         "waypoints": p.waypoints, "plan_ms": plan_ms,

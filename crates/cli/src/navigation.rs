@@ -69,6 +69,7 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome, summary: &serde_json
         ..Default::default()
     };
     save_map(&out.join("maze.png"), &world.grid, &fig)?;
+    save_map(&out.join("maze.svg"), &world.grid, &fig)?;
     let replay = Replay {
         title: format!("{} — {}", world.label, o.reason.name()),
         grid: &world.grid,
