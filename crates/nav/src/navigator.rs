@@ -58,6 +58,31 @@ impl Default for NavConfig {
     }
 }
 
+impl NavConfig {
+    /// Checks the planner and navigator fields (the local task validates
+    /// itself), naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        self.plan.validate().map_err(|e| e.to_string())?;
+        let positive = [
+            ("switch_m", self.switch_m),
+            ("goal_m", self.goal_m),
+            ("stall_progress_m", self.stall_progress_m),
+            ("stall_s", self.stall_s),
+            ("time_base_s", self.time_base_s),
+            ("sample_s", self.sample_s),
+        ];
+        for (key, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{key} must be a finite number > 0, got {v}"));
+            }
+        }
+        if !(self.time_per_m_s.is_finite() && self.time_per_m_s >= 0.0) {
+            return Err(format!("time_per_m_s must be a finite number ≥ 0, got {}", self.time_per_m_s));
+        }
+        Ok(())
+    }
+}
+
 /// Why a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

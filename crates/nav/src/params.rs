@@ -82,23 +82,7 @@ pub fn load_params(path: Option<&Path>, policy: &Policy, wall_height_flag: Optio
     }
     merge(&mut table, &file);
     let cfg: NavConfig = table.try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("--params {name}: {}", e.message()))?;
-    cfg.plan.validate().map_err(|e| anyhow::anyhow!("--params {name}: {e}"))?;
-    let positive = [
-        ("switch_m", cfg.switch_m),
-        ("goal_m", cfg.goal_m),
-        ("stall_progress_m", cfg.stall_progress_m),
-        ("stall_s", cfg.stall_s),
-        ("time_base_s", cfg.time_base_s),
-        ("sample_s", cfg.sample_s),
-    ];
-    for (key, v) in positive {
-        if !(v.is_finite() && v > 0.0) {
-            anyhow::bail!("--params {name}: {key} must be a finite number > 0, got {v}");
-        }
-    }
-    if !(cfg.time_per_m_s.is_finite() && cfg.time_per_m_s >= 0.0) {
-        anyhow::bail!("--params {name}: time_per_m_s must be a finite number ≥ 0, got {}", cfg.time_per_m_s);
-    }
+    cfg.validate().map_err(|e| anyhow::anyhow!("--params {name}: {e}"))?;
     let wall_height_m = match (wall_height_flag, wall_height_m) {
         (Some(flag), Some(file)) if flag != file => {
             anyhow::bail!("--wall-height {flag} contradicts world.wall_height_m = {file} in --params {name}; give one")
