@@ -155,7 +155,7 @@ fn report(o: &NavOutcome, summary: &serde_json::Value, out: &Path, json_out: boo
         o.waypoints,
         o.replans
     );
-    crate::say!(json_out, "  wrote {}/{{summary.json, trajectory.csv, maze.png, replay.html}}", out.display());
+    crate::say!(json_out, "  wrote {}/{{summary.json, trajectory.csv, maze.png, maze.svg, replay.html}}", out.display());
     if json_out {
         println!("{summary}");
     }
