@@ -238,9 +238,6 @@ pub fn eval_cmd(
 ) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
     let (cfg, wall_height_m) = load_params(params, &policy, wall_height)?;
-    if episodes == 0 {
-        bail!("--episodes must be ≥ 1");
-    }
     let (min, max) = match (size, sizes) {
         (Some(s), _) => {
             let (w, h) = parse_size(s)?;

@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::Context;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use slither_plan::{Cell, FreeComponents, Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, load_map, plan_on};
+use slither_plan::{Cell, FreeComponents, Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, plan_on, read_map};
 use slither_sim::WallBox;
 
 /// A map to navigate: its occupancy grid, the simulator's walls, and for a
@@ -51,12 +51,8 @@ impl World {
 
     /// A ROS map file (YAML + image); occupied and unknown cells become walls.
     pub fn map(yaml_path: &Path, wall_height_m: f64) -> anyhow::Result<World> {
-        let grid = load_map(yaml_path)?;
+        let (grid, yaml, image) = read_map(yaml_path)?;
         let mut world = World::from_grid(grid, wall_height_m, yaml_path.display().to_string());
-        // load_map has read both files; hash what it read.
-        let yaml = std::fs::read(yaml_path).with_context(|| format!("cannot read {}", yaml_path.display()))?;
-        let meta = slither_plan::mapfile::parse_yaml(yaml_path, &String::from_utf8_lossy(&yaml))?;
-        let image = std::fs::read(&meta.image).with_context(|| format!("cannot read {}", meta.image.display()))?;
         world.source = serde_json::json!({
             "kind": "map", "path": yaml_path.display().to_string(),
             "yaml_sha256": crate::provenance::sha256_hex(&yaml), "image_sha256": crate::provenance::sha256_hex(&image),
@@ -77,11 +73,6 @@ impl World {
     /// them (`rejected` counts the draws it could not).
     pub fn random_endpoints(&self, seed: u64, plan: &PlanConfig) -> anyhow::Result<Endpoints> {
         self.endpoints(seed, plan, None, None, false)
-    }
-
-    /// The default route: a maze's corner cells, a map's random endpoints.
-    pub fn default_endpoints(&self, seed: u64, plan: &PlanConfig) -> anyhow::Result<Endpoints> {
-        self.endpoints(seed, plan, None, None, true)
     }
 
     /// The one rule for start and goal that plan, navigate, eval, demo and

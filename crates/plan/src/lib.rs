@@ -18,7 +18,7 @@ pub mod maze;
 pub mod planner;
 
 pub use grid::{Cell, OccupancyGrid};
-pub use mapfile::{load_map, map_from_bytes, save_map};
+pub use mapfile::{load_map, map_from_bytes, read_map, save_map};
 pub use maze::{Maze, MazeConfig, Rect};
 pub use planner::{CostMap, FreeComponents, Plan, PlanConfig, Waypoint, inflate, plan, plan_on};
 

@@ -210,11 +210,18 @@ fn read_png(path: &Path, bytes: &[u8]) -> Result<Image, PlanError> {
 
 /// Loads a map: the YAML, then its image.
 pub fn load_map(yaml_path: &Path) -> Result<OccupancyGrid, PlanError> {
+    Ok(read_map(yaml_path)?.0)
+}
+
+/// [`load_map`], also returning the bytes it read (YAML, image), so a
+/// caller can identify the map (hash it) without reading the files again.
+pub fn read_map(yaml_path: &Path) -> Result<(OccupancyGrid, Vec<u8>, Vec<u8>), PlanError> {
     let text = std::fs::read_to_string(yaml_path).map_err(|e| bad(yaml_path, format!("cannot read map file: {e}")))?;
     let meta = parse_yaml(yaml_path, &text)?;
     let bytes = std::fs::read(&meta.image)
         .map_err(|e| bad(&meta.image, format!("cannot read the map image named in {}: {e}", yaml_path.display())))?;
-    grid_from_bytes(&meta, &bytes)
+    let grid = grid_from_bytes(&meta, &bytes)?;
+    Ok((grid, text.into_bytes(), bytes))
 }
 
 /// A map from its YAML text and image bytes already in memory (`path` only

@@ -418,19 +418,6 @@ impl FreeComponents {
     }
 }
 
-/// A uniformly random passable point (a cell centre) drawn from `seed`, or
-/// `None` when nothing is passable.
-pub fn random_free_point(grid: &OccupancyGrid, costs: &CostMap, seed: u64) -> Option<(f64, f64)> {
-    use rand::{RngExt, SeedableRng};
-    let free: Vec<usize> = (0..costs.cost.len()).filter(|&k| costs.passable(k)).collect();
-    if free.is_empty() {
-        return None;
-    }
-    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
-    let k = free[rng.random_range(0..free.len())];
-    Some(grid.cell_centre(k % grid.width, k / grid.width))
-}
-
 fn dist(a: (f64, f64), b: (f64, f64)) -> f64 {
     ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt()
 }
