@@ -9,7 +9,7 @@ use slither_gait::{CpgParams, GaitConfig};
 use slither_nav::{GaitRun, World, maze_walls, run_open_loop, sweep, time_gait_layer};
 use slither_plan::{Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, plan_on};
 use slither_sim::SimConfig;
-use slither_viz::{LinePlot, MapFigure, Series, save_map, write_atomic};
+use slither_viz::{MapFigure, save_map, write_atomic};
 
 pub fn create_dir(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out)
@@ -43,18 +43,13 @@ fn write_gait_outputs(run: &GaitRun, out: &Path, title: &str) -> Result<()> {
     write_atomic(&out.join("joints.csv"), joints.as_bytes())?;
 
     let path: Vec<(f64, f64)> = run.com.iter().map(|c| (c.x, c.y)).collect();
-    let mut top = LinePlot::new(format!("CoM trajectory, top view — {title}"), "x (m)", "y (m)").with(Series::new("CoM", path));
-    top.equal_aspect = true;
-    top.save(&out.join("com_trajectory.png"))?;
+    slither_viz::runs::com_path(&format!("CoM trajectory, top view — {title}"), &[], &path).save(&out.join("com_trajectory.png"))?;
+    let samples: Vec<(f64, &[f64], &[f64])> =
+        run.times.iter().zip(&run.joint_pos).zip(&run.joint_target).map(|((&t, q), target)| (t, q.as_slice(), target.as_slice())).collect();
     // Joint j (1-based) is yaw when odd, pitch when even; plot three of each.
-    for (kind, first) in [("yaw", 1usize), ("pitch", 2usize)] {
-        let mut plot = LinePlot::new(format!("{kind} joints — {title}"), "time (s)", "angle (rad)");
-        for (k, j) in [first, first + 4, first + 8].into_iter().filter(|&j| j <= nj).enumerate() {
-            let series = |f: &dyn Fn(usize) -> f64| run.times.iter().enumerate().map(|(i, &t)| (t, f(i))).collect::<Vec<_>>();
-            plot.series.push(Series::thin(format!("joint {j} target"), series(&|i| run.joint_target[i][j - 1])).colored(k));
-            plot.series.push(Series::new(format!("joint {j} measured"), series(&|i| run.joint_pos[i][j - 1])).colored(k));
-        }
-        plot.save(&out.join(format!("joints_{kind}.png")))?;
+    for (kind, joints) in [("yaw", [1, 5, 9]), ("pitch", [2, 6, 10])] {
+        slither_viz::runs::joint_tracks(&format!("{kind} joints — {title}"), &samples, &joints)
+            .save(&out.join(format!("joints_{kind}.png")))?;
     }
     Ok(())
 }

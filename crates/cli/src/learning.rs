@@ -312,26 +312,16 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
         )?
         .as_bytes(),
     )?;
-    let mut by_time = LinePlot::new(
-        format!("RL-CPG vs joint-space RL (TD3, {n_step}-step): local success vs wall time"),
-        "training wall time, min",
-        "success rate",
-    );
-    let mut by_steps = LinePlot::new(
-        format!("RL-CPG vs joint-space RL (TD3, {n_step}-step): local success vs env steps"),
-        "env steps (log10)",
-        "success rate",
-    );
-    for (i, name) in ["rl-cpg", "joint-space"].into_iter().enumerate() {
-        let mine: Vec<&CompareRow> = rows.iter().filter(|r| r.agent == name).collect();
-        by_time.series.push(Series::new(name, mine.iter().map(|r| (r.wall_s / 60.0, r.success_rate)).collect()).colored(i));
-        by_steps
-            .series
-            .push(Series::new(name, mine.iter().map(|r| ((r.env_steps.max(1) as f64).log10(), r.success_rate)).collect()).colored(i));
-    }
-    by_time.size = (800, 500);
-    by_steps.size = (800, 500);
-    save_grid(&out.join("compare.png"), &[by_time, by_steps], 2)?;
+    let points: Vec<slither_viz::runs::ComparePoint> = rows
+        .iter()
+        .map(|r| slither_viz::runs::ComparePoint {
+            agent: r.agent.into(),
+            env_steps: r.env_steps,
+            wall_s: r.wall_s,
+            success_rate: r.success_rate,
+        })
+        .collect();
+    save_grid(&out.join("compare.png"), &slither_viz::runs::compare(&points, &format!("TD3, {n_step}-step")), 2)?;
     let minutes = |v: &serde_json::Value| v.as_f64().map(|s| format!("{:.1} min", s / 60.0)).unwrap_or_else(|| "not reached".into());
     for s in &summaries {
         println!(

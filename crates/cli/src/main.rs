@@ -1,6 +1,7 @@
 //! `slither`: argument parsing and wiring only; the work lives in the crates.
 
 mod commands;
+mod figures;
 mod learning;
 mod navigation;
 
@@ -177,6 +178,20 @@ enum Command {
         #[arg(long, default_value = "local navigation")]
         title: String,
     },
+    /// Every figure group of the paper, remade with the policy: PNG + SVG + figures.json.
+    Figures {
+        #[arg(long, default_value = "docs/figures")]
+        out: PathBuf,
+        /// Policy file (default: the shipped policy).
+        #[arg(long)]
+        policy: Option<PathBuf>,
+        /// The RL-CPG vs joint-space run to redraw (written by `slither compare`).
+        #[arg(long, default_value = "docs/compare/compare.csv")]
+        compare: PathBuf,
+        /// Seed of the mazes.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Benchmarks (SPEC §7).
     Bench {
         /// What to time.
@@ -303,6 +318,7 @@ fn main() {
         Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step } => {
             learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step)
         }
+        Command::Figures { out, policy, compare, seed } => figures::figures(&out, policy.as_deref(), &compare, seed),
         Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),
         Command::Bench { what: BenchWhat::Plan, json } => commands::bench_plan(json),

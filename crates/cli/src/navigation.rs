@@ -92,47 +92,16 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome, summary: &serde_json
 /// (`com_trajectory.png`, `joints_yaw.png`, `joints_pitch.png`,
 /// `cpg_params.png`, `decisions.csv`).
 fn write_plots(out: &Path, o: &NavOutcome) -> Result<()> {
-    use slither_viz::{LinePlot, Series, save_grid};
-    let mut top = LinePlot::new("CoM path, top view", "x (m)", "y (m)")
-        .with(Series::thin("A* plan", o.path.clone()))
-        .with(Series::new("CoM", o.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect()));
-    top.equal_aspect = true;
-    top.save(&out.join("com_trajectory.png"))?;
-    let nj = o.trajectory.first().map_or(0, |s| s.joints.len());
-    for (kind, first) in [("yaw", 1usize), ("pitch", 2usize)] {
-        let mut plot = LinePlot::new(format!("{kind} joints (measured)"), "time (s)", "angle (rad)");
-        for (k, j) in [first, first + 4, first + 8].into_iter().filter(|&j| j <= nj).enumerate() {
-            plot.series.push(Series::new(format!("joint {j}"), o.trajectory.iter().map(|s| (s.t, s.joints[j - 1])).collect()).colored(k));
-        }
-        plot.save(&out.join(format!("joints_{kind}.png")))?;
+    use slither_viz::runs::{com_path, cpg_params, joint_tracks};
+    let t0 = o.trajectory.first().map_or(0.0, |s| s.t);
+    let com: Vec<(f64, f64)> = o.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect();
+    com_path("CoM path, top view", &o.path, &com).save(&out.join("com_trajectory.png"))?;
+    let samples: Vec<(f64, &[f64], &[f64])> = o.trajectory.iter().map(|s| (s.t - t0, s.joints.as_slice(), s.targets.as_slice())).collect();
+    for (kind, joints) in [("yaw", [1, 5, 9]), ("pitch", [2, 6, 10])] {
+        joint_tracks(&format!("{kind} joints: target (wide) and measured"), &samples, &joints)
+            .save(&out.join(format!("joints_{kind}.png")))?;
     }
-    // Held values as steps: each decision's value from its start to the next.
-    let end = o.trajectory.last().map_or(0.0, |s| s.t);
-    let steps = |f: &dyn Fn(&slither_gait::CpgParams) -> f64| -> Vec<(f64, f64)> {
-        o.decisions
-            .iter()
-            .enumerate()
-            .flat_map(|(k, (t, p))| {
-                let next = o.decisions.get(k + 1).map_or(end, |d| d.0);
-                [(*t, f(p)), (next, f(p))]
-            })
-            .collect()
-    };
-    let panel = |title: &str, unit: &str, series: Vec<(&str, Vec<(f64, f64)>)>| {
-        let mut plot = LinePlot::new(title, "time (s)", unit);
-        for (k, (name, pts)) in series.into_iter().enumerate() {
-            plot.series.push(Series::new(name, pts).colored(k));
-        }
-        plot.size = (700, 380);
-        plot
-    };
-    let panels = [
-        panel("amplitudes R", "rad", vec![("R_yaw", steps(&|p| p.amplitude_yaw)), ("R_pitch", steps(&|p| p.amplitude_pitch))]),
-        panel("frequency ω", "rad per CPG tick", vec![("ω", steps(&|p| p.omega_rad_per_tick))]),
-        panel("phase lags θ", "rad", vec![("θ_yaw", steps(&|p| p.lag_yaw)), ("θ_pitch", steps(&|p| p.lag_pitch))]),
-        panel("offsets δ", "rad", vec![("δ_yaw", steps(&|p| p.offset_yaw)), ("δ_pitch", steps(&|p| p.offset_pitch))]),
-    ];
-    save_grid(&out.join("cpg_params.png"), &panels, 2)?;
+    slither_viz::save_grid(&out.join("cpg_params.png"), &cpg_params(&o.decisions, o.sim_time_s), 2)?;
     let mut csv = String::from("t_s,R_yaw_rad,R_pitch_rad,omega_rad_per_tick,lag_yaw_rad,lag_pitch_rad,offset_yaw_rad,offset_pitch_rad\n");
     for (t, p) in &o.decisions {
         let v = [p.amplitude_yaw, p.amplitude_pitch, p.omega_rad_per_tick, p.lag_yaw, p.lag_pitch, p.offset_yaw, p.offset_pitch];

@@ -79,7 +79,14 @@ fn shipped_policy_crosses_a_3x3_maze_corner_to_corner_visiting_waypoints_in_orde
     // The waypoint column only moves forward between replans, and ends at the last waypoint.
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    assert_eq!(header.len(), 1 + 3 + 3 + 3 + 11 + 1, "time, CoM, head position, head angles, 11 joints, waypoint");
+    assert_eq!(header.len(), 1 + 3 + 3 + 3 + 11 + 11 + 1, "time, CoM, head position, head angles, 11 joints, their 11 targets, waypoint");
+    assert_eq!((header[10], header[21], header[31]), ("q1", "q1_target", "q11_target"));
+    // The PID tracks the targets: measured and target angles stay close on average.
+    let rows: Vec<Vec<f64>> = csv.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    let tracking = rows.iter().map(|r| (0..11).map(|j| (r[10 + j] - r[21 + j]).abs()).sum::<f64>() / 11.0).sum::<f64>() / rows.len() as f64;
+    assert!(tracking < 0.3, "mean |target − measured| {tracking:.3} rad");
+    let moving = rows.iter().map(|r| r[21..32].iter().map(|v| v.abs()).sum::<f64>()).sum::<f64>();
+    assert!(moving > 0.0, "targets are recorded, not zeros");
     let wps: Vec<usize> = csv.lines().skip(1).map(|l| l.rsplit(',').next().unwrap().parse().unwrap()).collect();
     if s["replans"] == 0 {
         assert!(wps.windows(2).all(|w| w[1] == w[0] || w[1] == w[0] + 1), "waypoints out of order");

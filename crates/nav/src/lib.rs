@@ -19,6 +19,7 @@
 
 pub mod compare;
 pub mod eval;
+pub mod figures;
 pub mod joint_space;
 pub mod local;
 pub mod navigator;

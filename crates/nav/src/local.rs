@@ -272,8 +272,8 @@ impl LocalNavEnv {
 
     fn advance(&mut self, action: &[f32]) -> (bool, bool) {
         let a: Vec<f64> = action.iter().map(|&v| v as f64).collect();
-        let close = self.reach_test();
-        match self.robot.hold(CpgParams::from_action(&a), self.cfg.decision_s, close) {
+        let mut close = self.reach_test();
+        match self.robot.hold(CpgParams::from_action(&a), self.cfg.decision_s, |sim, _| close(sim)) {
             Ok(reached) => (reached, false),
             Err(_) => (false, true),
         }

@@ -132,6 +132,8 @@ pub struct Sample {
     pub head_ypr: [f64; 3],
     /// Joint angles, rad.
     pub joints: Vec<f64>,
+    /// The gait's joint targets (what the PID tracks), rad.
+    pub targets: Vec<f64>,
     /// Index of the waypoint being driven to.
     pub waypoint: usize,
     /// Link origins (head first), m: what the replay draws.
@@ -144,13 +146,14 @@ impl Sample {
     pub fn columns(joints: usize) -> Vec<String> {
         let pose = ["t_s", "com_x", "com_y", "com_z", "head_x", "head_y", "head_z", "head_yaw", "head_pitch", "head_roll"];
         let q = (1..=joints).map(|j| format!("q{j}"));
-        pose.iter().map(|c| c.to_string()).chain(q).chain(["waypoint".to_string()]).collect()
+        let target = (1..=joints).map(|j| format!("q{j}_target"));
+        pose.iter().map(|c| c.to_string()).chain(q).chain(target).chain(["waypoint".to_string()]).collect()
     }
 
     /// The sample as one row of numbers, in [`Sample::columns`] order.
     pub fn row(&self) -> Vec<f64> {
         let mut row = vec![self.t];
-        row.extend(self.com.iter().chain(&self.head).chain(&self.head_ypr).chain(&self.joints));
+        row.extend(self.com.iter().chain(&self.head).chain(&self.head_ypr).chain(&self.joints).chain(&self.targets));
         row.push(self.waypoint as f64);
         row
     }
@@ -235,7 +238,7 @@ impl LocalPolicy for slither_learn::checkpoint::Policy {
     }
 }
 
-fn sample(sim: &Sim, waypoint: usize) -> Sample {
+fn sample(sim: &Sim, targets: &[f64], waypoint: usize) -> Sample {
     let com = sim.com();
     let s = &sim.state;
     let (roll, pitch, yaw) = s.head_rot.euler_angles();
@@ -245,6 +248,7 @@ fn sample(sim: &Sim, waypoint: usize) -> Sample {
         head: [s.head_pos.x, s.head_pos.y, s.head_pos.z],
         head_ypr: [yaw, pitch, roll],
         joints: s.joint_pos.clone(),
+        targets: targets.to_vec(),
         waypoint,
         links: sim.link_frames().iter().map(|f| [f.pos.x as f32, f.pos.y as f32, f.pos.z as f32]).collect(),
     }
@@ -352,7 +356,7 @@ pub fn navigate(
     let sample_every = ((cfg.sample_s / robot.gait_tick_s()).round() as usize).max(1);
     let mut ticks = 0usize;
     let mut replans_since_waypoint = 0u32;
-    outcome.trajectory.push(sample(&robot.sim, 0));
+    outcome.trajectory.push(sample(&robot.sim, robot.gait.targets(), 0));
     loop {
         let now = robot.sim.state.time_s - t0;
         if now >= time_limit {
@@ -374,7 +378,7 @@ pub fn navigate(
         let ahead = &waypoints[wp..];
         let mut over_wall = false;
         let max_penetration = &mut outcome.max_wall_penetration_m;
-        let held = robot.hold(CpgParams::from_action(&action), cfg.local.decision_s, |sim| {
+        let held = robot.hold(CpgParams::from_action(&action), cfg.local.decision_s, |sim, targets| {
             ticks += 1;
             let c = sim.com();
             moved += dist(prev, (c.x, c.y));
@@ -382,7 +386,7 @@ pub fn navigate(
             let walls = sim.wall_report();
             *max_penetration = max_penetration.max(walls.max_penetration_m);
             if ticks.is_multiple_of(sample_every) || walls.over_wall {
-                trace.push(sample(sim, wp));
+                trace.push(sample(sim, targets, wp));
             }
             if walls.over_wall {
                 over_wall = true;
@@ -453,7 +457,7 @@ pub fn navigate(
                 CpgParams { omega_rad_per_tick: -0.1, lag_yaw: -1.0, lag_pitch: -1.0, ..CpgParams::SIDEWIND }
             };
             let mut ok = true;
-            if let Err(e) = robot.hold(escape, cfg.local.decision_s, |_| false) {
+            if let Err(e) = robot.hold(escape, cfg.local.decision_s, |_, _| false) {
                 outcome.reason = Reason::Diverged;
                 outcome.detail = e.to_string();
                 ok = false;
@@ -477,7 +481,7 @@ pub fn navigate(
             best_t = robot.sim.state.time_s;
         }
     }
-    outcome.trajectory.push(sample(&robot.sim, wp));
+    outcome.trajectory.push(sample(&robot.sim, robot.gait.targets(), wp));
     outcome.sim_time_s = robot.sim.state.time_s - t0;
     outcome.wall_time_s = wall_clock.elapsed().as_secs_f64();
     Ok(outcome)

@@ -67,17 +67,20 @@ impl Robot {
         Ok(())
     }
 
-    /// Runs `params` for up to `seconds`, calling `stop` after each CPG tick
-    /// (every 20 ms); returns early with `true` when it says so. The IMU mean
+    /// Runs `params` for up to `seconds`, calling `stop` with the simulator
+    /// and the gait's current joint targets (rad) after each CPG tick (every
+    /// 20 ms); returns early with `true` when it says so. The IMU mean
     /// restarts with each call.
-    pub fn hold(&mut self, params: CpgParams, seconds: f64, stop: impl FnMut(&Sim) -> bool) -> Result<bool, SimError> {
+    pub fn hold(&mut self, params: CpgParams, seconds: f64, mut stop: impl FnMut(&Sim, &[f64]) -> bool) -> Result<bool, SimError> {
         self.gait.set_params(params);
         let tick = self.gait.config().cpg.dt_s;
-        let gait = &mut self.gait;
+        // Both closures need the gait: control steps it, stop reads its targets.
+        let gait = std::cell::RefCell::new(&mut self.gait);
         let control = |state: &slither_sim::State, dt: f64, torques: &mut Vec<f64>| {
             torques.clear();
-            torques.extend_from_slice(gait.torques(&state.joint_pos, &state.joint_vel, dt));
+            torques.extend_from_slice(gait.borrow_mut().torques(&state.joint_pos, &state.joint_vel, dt));
         };
+        let stop = |sim: &Sim| stop(sim, gait.borrow().targets());
         drive(&mut self.sim, &mut self.imu_sum, &mut self.imu_samples, seconds, tick, control, stop)
     }
 

@@ -2,13 +2,13 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use plotters::prelude::*;
 use slither_plan::planner::{INSCRIBED, LETHAL};
 use slither_plan::{Cell, CostMap, OccupancyGrid, Waypoint};
 
-use crate::plot::{palette, register_font};
-use crate::temp_path;
+use crate::plot::palette;
+use crate::{Figure, drawing_failed, save_panels};
 
 /// What to draw over the map.
 #[derive(Clone, Debug, Default)]
@@ -27,6 +27,20 @@ pub struct MapFigure<'a> {
     pub start: Option<(f64, f64)>,
     /// Goal marker, m.
     pub goal: Option<(f64, f64)>,
+    /// Draw only this window, [(x_min, y_min), (x_max, y_max)] in m
+    /// (default: the whole grid).
+    pub view: Option<[(f64, f64); 2]>,
+    /// A labelled rectangle to point at (a junction, a region), m.
+    pub highlight: Option<(String, [(f64, f64); 2])>,
+}
+
+impl MapFigure<'_> {
+    /// The drawn window: `view`, or the grid's extent.
+    fn window(&self, grid: &OccupancyGrid) -> [(f64, f64); 2] {
+        let (ex, ey) = grid.extent_m();
+        let (x0, y0) = (grid.origin[0], grid.origin[1]);
+        self.view.unwrap_or([(x0, y0), (x0 + ex, y0 + ey)])
+    }
 }
 
 /// Colour of one map cell for the figure.
@@ -36,7 +50,8 @@ fn cell_colour(cell: Cell, cost: Option<u8>) -> RGBColor {
         (Cell::Unknown, _) => RGBColor(150, 150, 150),
         (Cell::Free, Some(LETHAL | INSCRIBED)) => RGBColor(240, 170, 170),
         (Cell::Free, Some(c)) if c > 0 => {
-            let t = c as f64 / 252.0;
+            // Eight shades: enough to read the gradient, few enough to merge.
+            let t = (c as f64 / 252.0 * 8.0).ceil() / 8.0;
             RGBColor((255.0 - 60.0 * t) as u8, (255.0 - 30.0 * t) as u8, 255)
         }
         _ => WHITE,
@@ -47,56 +62,101 @@ fn cell_colour(cell: Cell, cost: Option<u8>) -> RGBColor {
 /// `.svg`, PNG otherwise. A legend names each mark; the colours are the
 /// palette's, as in the GIF and the replay page.
 pub fn save_map(path: &Path, grid: &OccupancyGrid, fig: &MapFigure) -> Result<()> {
-    register_font();
-    let (ex, ey) = grid.extent_m();
-    let scale = 900.0 / ex.max(ey);
-    let size = ((ex * scale) as u32 + 100, (ey * scale) as u32 + 90);
-    let tmp = temp_path(path);
-    if path.extension().is_some_and(|e| e == "svg") {
-        draw_map(SVGBackend::new(&tmp, size).into_drawing_area(), grid, fig, scale)?;
-    } else {
-        draw_map(BitMapBackend::new(&tmp, size).into_drawing_area(), grid, fig, scale)?;
-    }
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+    let [(x0, y0), (x1, y1)] = fig.window(grid);
+    let scale = 900.0 / (x1 - x0).max(y1 - y0);
+    let size = (((x1 - x0) * scale) as u32 + 100, ((y1 - y0) * scale) as u32 + 90);
+    save_maps(path, &[(grid, fig.clone())], 1, size)
 }
 
-fn draw_map<DB: DrawingBackend>(
-    root: DrawingArea<DB, plotters::coord::Shift>,
-    grid: &OccupancyGrid,
-    fig: &MapFigure,
-    scale: f64,
-) -> Result<()>
+/// Writes several maps as panels of one figure, `columns` per row, each
+/// panel `panel_px` pixels; `.svg` gives SVG.
+pub fn save_maps(path: &Path, panels: &[(&OccupancyGrid, MapFigure)], columns: usize, panel_px: (u32, u32)) -> Result<()> {
+    save_panels(path, panels, columns, panel_px)
+}
+
+impl Figure for (&OccupancyGrid, MapFigure<'_>) {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_map(root, self.0, &self.1)
+    }
+}
+
+fn draw_map<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, grid: &OccupancyGrid, fig: &MapFigure) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
-    let (ex, ey) = grid.extent_m();
-    let (x0, y0) = (grid.origin[0], grid.origin[1]);
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("drawing failed: {e:?}");
+    let [(x0, y0), (x1, y1)] = fig.window(grid);
+    let (gx, gy) = (grid.origin[0], grid.origin[1]);
+    let (w_px, h_px) = root.dim_in_pixel();
+    let scale = ((w_px as f64 - 70.0) / (x1 - x0)).min((h_px as f64 - 80.0) / (y1 - y0)).max(1e-3);
+    let err = drawing_failed;
     root.fill(&WHITE).map_err(err)?;
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(root)
         .caption(&fig.title, ("sans-serif", 20))
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(45)
-        .build_cartesian_2d(x0..x0 + ex, y0..y0 + ey)
+        .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
     chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").label_style(("sans-serif", 13)).draw().map_err(err)?;
-    // One rectangle per block of cells about a pixel wide.
+    // One rectangle per block of cells about a pixel wide, inside the window.
     let block = ((1.0 / (scale * grid.resolution_m)).ceil() as usize).max(1);
     let res = grid.resolution_m;
+    let cell_range = |lo: f64, hi: f64, origin: f64, n: usize| {
+        let a = ((lo - origin) / res).floor().max(0.0) as usize;
+        let b = (((hi - origin) / res).ceil().max(0.0) as usize).min(n);
+        a..b
+    };
+    // Runs of equal colour along a row, merged with the same run in the rows
+    // below, become one rectangle (an SVG of a large grid stays small).
+    let b = block as f64 * res;
     let mut rects = Vec::new();
-    for j in (0..grid.height).step_by(block) {
-        for i in (0..grid.width).step_by(block) {
+    // Open rectangles: (x from, x to, colour bits) → y from.
+    let mut open: std::collections::BTreeMap<(u64, u64, u32), f64> = std::collections::BTreeMap::new();
+    let key = |from: f64, to: f64, c: RGBColor| (from.to_bits(), to.to_bits(), (c.0 as u32) << 16 | (c.1 as u32) << 8 | c.2 as u32);
+    let colour_of = |k: (u64, u64, u32)| RGBColor((k.2 >> 16) as u8, (k.2 >> 8) as u8, k.2 as u8);
+    let mut ay = y0;
+    for j in cell_range(y0, y1, gy, grid.height).step_by(block) {
+        ay = gy + j as f64 * res;
+        let mut row: Vec<(f64, f64, RGBColor)> = Vec::new();
+        for i in cell_range(x0, x1, gx, grid.width).step_by(block) {
             let k = j * grid.width + i;
             let colour = cell_colour(grid.cells[k], fig.costs.map(|c| c.cost[k]));
-            if colour != WHITE {
-                let (ax, ay) = (x0 + i as f64 * res, y0 + j as f64 * res);
-                let b = block as f64 * res;
-                rects.push(Rectangle::new([(ax, ay), (ax + b, ay + b)], colour.filled()));
+            let ax = (gx + i as f64 * res).max(x0);
+            match row.last_mut() {
+                Some(r) if r.2 == colour => r.1 = (ax + b).min(x1),
+                _ => row.push((ax, (ax + b).min(x1), colour)),
             }
         }
+        let keys: Vec<(u64, u64, u32)> = row.iter().filter(|r| r.2 != WHITE).map(|r| key(r.0, r.1, r.2)).collect();
+        open.retain(|k, from_y| {
+            let keep = keys.contains(k);
+            if !keep {
+                rects.push(Rectangle::new(
+                    [(f64::from_bits(k.0), from_y.max(y0)), (f64::from_bits(k.1), ay.min(y1))],
+                    colour_of(*k).filled(),
+                ));
+            }
+            keep
+        });
+        for k in keys {
+            open.entry(k).or_insert(ay);
+        }
+    }
+    for (k, from_y) in open {
+        rects.push(Rectangle::new([(f64::from_bits(k.0), from_y.max(y0)), (f64::from_bits(k.1), (ay + b).min(y1))], colour_of(k).filled()));
     }
     chart.draw_series(rects).map_err(err)?;
+    if let Some((label, [a, b])) = &fig.highlight {
+        let c = palette(4);
+        chart
+            .draw_series([Rectangle::new([*a, *b], c.stroke_width(3))])
+            .map_err(err)?
+            .label(label.as_str())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], c.stroke_width(2)));
+    }
     let line_legend = |c: RGBColor| move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2));
     if !fig.trace.is_empty() {
         chart
@@ -112,15 +172,18 @@ where
             .label("A* plan")
             .legend(line_legend(palette(1)));
     }
-    for (n, w) in fig.waypoints.iter().enumerate() {
+    let inside = |(x, y): (f64, f64)| x >= x0 && x <= x1 && y >= y0 && y <= y1;
+    let mut labelled = false;
+    for (n, w) in fig.waypoints.iter().enumerate().filter(|(_, w)| inside((w.x, w.y))) {
         let marks = chart.draw_series([Circle::new((w.x, w.y), 5, palette(2).filled())]).map_err(err)?;
-        if n == 0 {
+        if !labelled {
+            labelled = true;
             marks.label("waypoints").legend(|(x, y)| Circle::new((x + 10, y), 5, palette(2).filled()));
         }
         chart.draw_series([Text::new(format!("{}", n + 1), (w.x, w.y), ("sans-serif", 12).into_font().color(&BLACK))]).map_err(err)?;
     }
     for (p, c, name) in [(fig.start, palette(3), "start"), (fig.goal, palette(1), "goal")] {
-        if let Some(p) = p {
+        if let Some(p) = p.filter(|&p| inside(p)) {
             chart
                 .draw_series([TriangleMarker::new(p, 9, c.filled())])
                 .map_err(err)?
@@ -131,15 +194,28 @@ where
     if !(fig.trace.is_empty() && fig.path.is_empty() && fig.waypoints.is_empty() && fig.start.is_none() && fig.goal.is_none()) {
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend_corner([(x0, y0), (x1, y1)], &[fig.start, fig.goal]))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 13))
             .draw()
             .map_err(err)?;
     }
-    root.present().map_err(err)?;
     Ok(())
+}
+
+/// The corner of `window` farthest from the start and goal markers, where
+/// the legend hides neither.
+fn legend_corner(window: [(f64, f64); 2], marks: &[Option<(f64, f64)>]) -> SeriesLabelPosition {
+    let [(x0, y0), (x1, y1)] = window;
+    let corners = [
+        ((x1, y1), SeriesLabelPosition::UpperRight),
+        ((x0, y1), SeriesLabelPosition::UpperLeft),
+        ((x1, y0), SeriesLabelPosition::LowerRight),
+        ((x0, y0), SeriesLabelPosition::LowerLeft),
+    ];
+    let clearance = |c: (f64, f64)| marks.iter().flatten().map(|m| (m.0 - c.0).hypot(m.1 - c.1)).fold(f64::INFINITY, f64::min);
+    corners.into_iter().max_by(|a, b| clearance(a.0).total_cmp(&clearance(b.0))).map(|c| c.1).unwrap_or(SeriesLabelPosition::UpperRight)
 }
 
 #[cfg(test)]

@@ -3,10 +3,10 @@
 use std::path::Path;
 use std::sync::Once;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use plotters::prelude::*;
 
-use crate::temp_path;
+use crate::{Figure, drawing_failed, save_panels};
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -134,15 +134,17 @@ impl LinePlot {
     pub fn save(&self, path: &Path) -> Result<()> {
         save_grid(path, std::slice::from_ref(self), 1)
     }
+}
 
-    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, plotters::coord::Shift>) -> Result<()>
+impl Figure for LinePlot {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<()>
     where
         DB::ErrorType: 'static,
     {
-        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("drawing failed: {e:?}");
+        let err = drawing_failed;
         root.fill(&WHITE).map_err(err)?;
         let ((x0, x1), (y0, y1)) = self.bounds();
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(&self.title, ("sans-serif", 22))
             .margin(15)
             .x_label_area_size(45)
@@ -160,6 +162,8 @@ impl LinePlot {
         for (i, s) in self.series.iter().enumerate() {
             let color = palette(s.color.unwrap_or(i));
             let style = if s.thin { color.mix(0.45).stroke_width(4) } else { color.stroke_width(1) };
+            // Wider than the line itself so a faded target reads as such in the key.
+            let legend_style = if s.thin { color.mix(0.45).stroke_width(6) } else { color.stroke_width(2) };
             let band: Vec<(f64, f64, f64)> =
                 s.band.iter().copied().filter(|b| b.0.is_finite() && b.1.is_finite() && b.2.is_finite()).collect();
             if band.len() >= 2 {
@@ -170,7 +174,7 @@ impl LinePlot {
                 .draw_series(LineSeries::new(s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()), style))
                 .map_err(err)?
                 .label(&s.name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], legend_style));
         }
         if self.series.iter().any(|s| !s.name.is_empty()) {
             chart
@@ -188,35 +192,7 @@ impl LinePlot {
 /// Writes several plots as panels of one figure, `columns` per row, each
 /// panel the size of its plot (the first plot's size); `.svg` gives SVG.
 pub fn save_grid(path: &Path, plots: &[LinePlot], columns: usize) -> Result<()> {
-    register_font();
-    let columns = columns.clamp(1, plots.len().max(1));
-    let rows = plots.len().div_ceil(columns).max(1);
-    let panel = plots.first().map(|p| p.size).unwrap_or((900, 600));
-    let size = (panel.0 * columns as u32, panel.1 * rows as u32);
-    let tmp = temp_path(path);
-    fn draw_all<DB: DrawingBackend>(
-        root: DrawingArea<DB, plotters::coord::Shift>,
-        plots: &[LinePlot],
-        rows: usize,
-        columns: usize,
-    ) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
-        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("drawing failed: {e:?}");
-        root.fill(&WHITE).map_err(err)?;
-        for (area, plot) in root.split_evenly((rows, columns)).into_iter().zip(plots) {
-            plot.draw(area)?;
-        }
-        root.present().map_err(err)?;
-        Ok(())
-    }
-    if path.extension().is_some_and(|e| e == "svg") {
-        draw_all(SVGBackend::new(&tmp, size).into_drawing_area(), plots, rows, columns)?;
-    } else {
-        draw_all(BitMapBackend::new(&tmp, size).into_drawing_area(), plots, rows, columns)?;
-    }
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+    save_panels(path, plots, columns, plots.first().map(|p| p.size).unwrap_or((900, 600)))
 }
 
 #[cfg(test)]

@@ -185,7 +185,7 @@ def navigate(world, start=None, goal=None, *, seed=0, policy=None, wall_height_m
     random pair drawn from `seed`. `policy` is a .safetensors file from
     `slither train` (default: the shipped policy). Returns the summary that
     `slither navigate --json` prints (reached, reason, sim_time_s, …); with
-    `trajectory=True` also a (samples, 22) array with `TRAJECTORY_COLUMNS`.
+    `trajectory=True` also a (samples, 33) array with `TRAJECTORY_COLUMNS`.
     A run that fails is a result (`reached` False with its `reason`), not an error.
     """
     if not isinstance(world, (Maze, OccupancyGrid)):
