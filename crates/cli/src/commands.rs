@@ -244,6 +244,21 @@ pub fn plan(
     Ok(())
 }
 
+/// `slither export mjcf|urdf`: the robot a policy runs on (the shipped
+/// policy's by default) for MuJoCo or any URDF consumer.
+pub fn export(mjcf: bool, out: Option<&Path>, policy: Option<&Path>) -> Result<()> {
+    let cfg = slither_nav::nav_config_for(&slither_nav::load_policy(policy)?)?.local.sim;
+    let text = if mjcf { slither_sim::export::mjcf(&cfg)? } else { slither_sim::export::urdf(&cfg)? };
+    match out {
+        Some(path) => {
+            write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))?;
+            eprintln!("wrote {}", path.display());
+        }
+        None => print!("{text}"),
+    }
+    Ok(())
+}
+
 /// `slither bench plan`: median of 9 runs each.
 pub fn bench_plan(json_out: bool) -> Result<()> {
     let median = |mut v: Vec<f64>| {

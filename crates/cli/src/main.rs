@@ -192,6 +192,17 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// The robot model for other engines: MJCF (MuJoCo) or URDF, from the simulator config in use.
+    Export {
+        /// mjcf or urdf.
+        format: ExportFormat,
+        /// Write here instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Export the robot this policy was trained on (default: the shipped policy's).
+        #[arg(long)]
+        policy: Option<PathBuf>,
+    },
     /// Benchmarks (SPEC §7).
     Bench {
         /// What to time.
@@ -220,6 +231,14 @@ struct Target {
     /// Random seed (maze layout, random start/goal).
     #[arg(long, default_value_t = 0)]
     seed: u64,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ExportFormat {
+    /// MuJoCo's MJCF: bodies, free joint, hinges, motors, IMU site, ground plane.
+    Mjcf,
+    /// URDF: links, revolute joints, an IMU link (no free joint or ground in URDF).
+    Urdf,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -319,6 +338,9 @@ fn main() {
             learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step)
         }
         Command::Figures { out, policy, compare, seed } => figures::figures(&out, policy.as_deref(), &compare, seed),
+        Command::Export { format, out, policy } => {
+            commands::export(matches!(format, ExportFormat::Mjcf), out.as_deref(), policy.as_deref())
+        }
         Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
         Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),
         Command::Bench { what: BenchWhat::Plan, json } => commands::bench_plan(json),

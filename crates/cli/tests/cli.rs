@@ -149,3 +149,19 @@ fn bad_configs_policies_and_outputs_are_refused_with_one_line_each() {
     assert_all_refused(cases);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn export_writes_mjcf_and_urdf_of_the_model_in_use() {
+    let (ok, mjcf, err) = slither(&["export", "mjcf"]);
+    assert!(ok, "{err}");
+    assert!(mjcf.starts_with("<mujoco model=\"cobra\">") && mjcf.trim_end().ends_with("</mujoco>"));
+    assert_eq!(mjcf.matches("<joint name=\"joint").count(), 11);
+    let dir = temp("export");
+    let path = dir.join("cobra.urdf");
+    let (ok, stdout, err) = slither(&["export", "urdf", "--out", path.to_str().unwrap()]);
+    assert!(ok && stdout.is_empty(), "{err}");
+    let urdf = std::fs::read_to_string(&path).unwrap();
+    assert!(urdf.contains("<robot name=\"cobra\">") && urdf.matches("type=\"revolute\"").count() == 11);
+    assert_all_refused(vec![(vec!["export".into(), "sdf".into()], "invalid value")]);
+    std::fs::remove_dir_all(&dir).ok();
+}

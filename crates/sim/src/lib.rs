@@ -23,6 +23,8 @@
 pub mod bench;
 pub mod config;
 pub mod contact;
+pub mod export;
+pub mod inverse;
 pub mod model;
 pub mod sensors;
 pub mod sim;

@@ -135,6 +135,13 @@ impl Sim {
     /// Advances one time step `dt_s` with the given joint torques (N·m, one
     /// per joint, clamped to the motor limit).
     pub fn step(&mut self, torques: &[f64]) -> Result<(), SimError> {
+        self.forward(torques)?;
+        self.integrate()
+    }
+
+    /// Every stage but integration: torques → kinematics → contact →
+    /// articulated-body accelerations (in `scratch`).
+    fn forward(&mut self, torques: &[f64]) -> Result<(), SimError> {
         let nj = self.model.n_joints();
         if torques.len() != nj {
             return Err(SimError::Input(format!("expected {nj} joint torques, got {}", torques.len())));
@@ -142,8 +149,24 @@ impl Sim {
         self.joint_torques(torques);
         self.kinematics();
         self.contact_and_gravity();
-        self.articulated_body()?;
-        self.integrate()
+        self.articulated_body()
+    }
+
+    /// What [`Sim::step`] would integrate, without integrating: the head's
+    /// spatial acceleration (head coordinates: rad/s², and m/s² of the body
+    /// point at the head origin — add ω × v for the classical acceleration)
+    /// and the joint accelerations (rad/s²), under `torques` (clamped),
+    /// joint friction, the limit stops, gravity and contact.
+    pub fn accelerations(&mut self, torques: &[f64]) -> Result<(Motion, Vec<f64>), SimError> {
+        self.forward(torques)?;
+        Ok((self.scratch.acc[0], self.scratch.joint_acc[1..].to_vec()))
+    }
+
+    /// Link orientations (link → world) and the parent → child transforms
+    /// at the current joint angles, for [`crate::inverse`].
+    pub(crate) fn link_frames_for_dynamics(&mut self) -> (&[Mat3], &[Transform]) {
+        self.kinematics();
+        (&self.scratch.rot, &self.scratch.xform)
     }
 
     /// Motor torque (clamped), joint friction and the joint-limit stop.

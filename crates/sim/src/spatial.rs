@@ -8,6 +8,10 @@ use nalgebra::{Matrix3, Vector3};
 pub type Vec3 = Vector3<f64>;
 /// 3×3 matrix (rotations and inertia blocks).
 pub type Mat3 = Matrix3<f64>;
+/// A quaternion (w, i, j, k), not necessarily unit.
+pub type Quat = nalgebra::Quaternion<f64>;
+/// A rotation as a unit quaternion (the head's orientation).
+pub type UnitQuat = nalgebra::UnitQuaternion<f64>;
 
 /// A motion vector: angular velocity (rad/s) and the velocity of the body
 /// point at the frame origin (m/s), or their time derivatives.
