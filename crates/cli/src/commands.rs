@@ -55,7 +55,7 @@ fn write_gait_outputs(run: &GaitRun, out: &Path, title: &str) -> Result<()> {
 }
 
 /// `slither gait`.
-pub fn gait(preset: &str, params: Option<Vec<f64>>, seconds: f64, out: &Path, json_out: bool) -> Result<()> {
+pub fn gait(preset: &str, params: Option<Vec<f64>>, seconds: f64, out: &Path, json_out: bool, terrain: Option<&str>) -> Result<()> {
     if !(seconds.is_finite() && seconds > 0.0 && seconds <= 3600.0) {
         bail!("--seconds must be in (0, 3600], got {seconds}");
     }
@@ -75,7 +75,9 @@ pub fn gait(preset: &str, params: Option<Vec<f64>>, seconds: f64, out: &Path, js
             (preset.to_string(), p)
         }
     };
-    let run = run_open_loop(&SimConfig::default(), &GaitConfig::default(), p, seconds, 0.02)?;
+    let sim = SimConfig { terrain: terrain.unwrap_or("flat").into(), ..SimConfig::default() };
+    sim.validate()?;
+    let run = run_open_loop(&sim, &GaitConfig::default(), p, seconds, 0.02)?;
     write_gait_outputs(&run, out, &name)?;
     let s = run.summary;
     crate::say!(
@@ -154,6 +156,25 @@ pub fn bench_sim(json_out: bool) -> Result<()> {
     let gait_us = time_gait_layer(20_000)?;
     let gait_overhead_pct = 100.0 * gait_us / flat.median_step_us;
     crate::say!(json_out, "gait layer (CPG + 11 PIDs): {gait_us:.3} µs per physics step = {gait_overhead_pct:.1}% of a step");
+    // Terrain against flat ground, interleaved in rounds so drift in the
+    // machine's speed hits both alike; medians of the rounds.
+    let mut ratios: std::collections::BTreeMap<&str, Vec<f64>> = Default::default();
+    for _ in 0..5 {
+        let base = slither_sim::bench::time_steps(vec![], 0.0, 0.0, 11, steps)?.median_step_us;
+        for spec in ["slope:0", "rough:0.05", "slope:10", "patches:0.3-1.0"] {
+            let t = slither_sim::bench::time_steps_on(spec, vec![], 0.0, 0.0, 11, steps)?.median_step_us;
+            ratios.entry(spec).or_default().push(t / base);
+        }
+    }
+    let terrain: serde_json::Map<String, serde_json::Value> = ratios
+        .into_iter()
+        .map(|(spec, mut r)| {
+            r.sort_by(f64::total_cmp);
+            let median = r[r.len() / 2];
+            crate::say!(json_out, "terrain {spec}: {median:.3} × the flat-ground step time");
+            (spec.to_string(), json!(median))
+        })
+        .collect();
     if json_out {
         let j = json!({
             "step_us": flat.median_step_us,
@@ -163,6 +184,7 @@ pub fn bench_sim(json_out: bool) -> Result<()> {
             "realtime_factor": flat.realtime_factor,
             "gait_us": gait_us,
             "gait_overhead_pct": gait_overhead_pct,
+            "terrain_vs_flat": terrain,
         });
         println!("{j}");
     }
@@ -191,7 +213,7 @@ pub fn plan(
     json_out: bool,
     params: Option<&Path>,
 ) -> Result<()> {
-    let (nav, wall_height_m) = slither_nav::load_params(params, &slither_nav::load_policy(None)?, None)?;
+    let (nav, wall_height_m) = slither_nav::load_params(params, &slither_nav::load_policy(None)?, &slither_nav::WorldFlags::default())?;
     let cfg = nav.plan;
     let world = match (maze, map) {
         (Some(size), _) => {

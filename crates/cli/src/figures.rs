@@ -104,7 +104,7 @@ fn read_compare(path: &Path) -> Result<Vec<ComparePoint>> {
 /// `slither figures`.
 pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
-    let (cfg, wall_height_m) = load_params(None, &policy, None)?;
+    let (cfg, wall_height_m) = load_params(None, &policy, &slither_nav::WorldFlags::default())?;
     create_dir(out)?;
     let mut written = Vec::new();
     let mut numbers = serde_json::Map::new();

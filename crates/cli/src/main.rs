@@ -8,6 +8,8 @@ mod navigation;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
+use slither_nav::WorldFlags;
+
 /// Hierarchical RL navigation of a simulated COBRA snake robot.
 #[derive(Parser)]
 #[command(
@@ -40,6 +42,8 @@ enum Command {
         /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
         #[arg(long)]
         params: Option<PathBuf>,
+        #[command(flatten)]
+        terrain: TerrainArg,
     },
     /// Open-loop gaits: CoM trajectory and joint plots.
     Gait {
@@ -62,6 +66,8 @@ enum Command {
         /// Instead: sweep amplitudes and lags at full ω and report the fastest gaits.
         #[arg(long)]
         sweep: bool,
+        #[command(flatten)]
+        terrain: TerrainArg,
     },
     /// The global plan alone: plan.png and plan.json.
     Plan {
@@ -119,6 +125,8 @@ enum Command {
         /// Also plot the CoM path, joint angles and the CPG parameters the policy chose.
         #[arg(long)]
         plots: bool,
+        #[command(flatten)]
+        terrain: TerrainArg,
     },
     /// Zero-shot evaluation over random mazes or map start/goal pairs; `--local` runs SPEC §4's local evaluation.
     Eval {
@@ -147,6 +155,8 @@ enum Command {
         /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
         #[arg(long)]
         params: Option<PathBuf>,
+        #[command(flatten)]
+        terrain: TerrainArg,
     },
     /// RL over CPG parameters vs RL in joint space, same algorithm and budget (paper Fig. 22).
     Compare {
@@ -211,6 +221,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// The ground (SPEC §8).
+#[derive(Args)]
+struct TerrainArg {
+    /// Ground shape and friction: flat, slope:DEG[:AZIMUTH_DEG], rough:SIGMA_M[:WAVELENGTH_M],
+    /// patches:MU_MIN-MU_MAX, joined by + (e.g. rough:0.03+patches:0.3-1.0); seeded by --seed.
+    #[arg(long)]
+    terrain: Option<String>,
 }
 
 /// Where to plan or navigate: a maze or a map, start, goal, seed.
@@ -299,16 +318,20 @@ fn main() {
         }
     };
     let result = match cli.command {
-        Command::Demo { seed, out, policy, json, params } => navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref()),
+        Command::Demo { seed, out, policy, json, params, terrain } => {
+            navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref(), terrain.terrain)
+        }
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
-        Command::Gait { preset, params, seconds, out, json, .. } => commands::gait(&preset, params, seconds, &out, json),
+        Command::Gait { preset, params, seconds, out, json, terrain, .. } => {
+            commands::gait(&preset, params, seconds, &out, json, terrain.terrain.as_deref())
+        }
         Command::Plan { target: t, out, json, params } => {
             commands::plan(t.maze.as_deref(), t.map.as_deref(), t.start, t.goal, t.seed, &out, json, params.as_deref())
         }
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Navigate { target: t, policy, out, json, wall_height, params, gif, plots } => navigation::navigate_cmd(
+        Command::Navigate { target: t, policy, out, json, wall_height, params, gif, plots, terrain } => navigation::navigate_cmd(
             t.maze.as_deref(),
             t.map.as_deref(),
             t.start,
@@ -317,14 +340,14 @@ fn main() {
             policy.as_deref(),
             &out,
             json,
-            (params.as_deref(), wall_height),
+            (params.as_deref(), WorldFlags { wall_height_m: wall_height, terrain: terrain.terrain }),
             gif,
             plots,
         ),
         Command::Eval { local: true, episodes, seed, policy, json, .. } => {
             navigation::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))
         }
-        Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, params, .. } => navigation::eval_cmd(
+        Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, params, terrain, .. } => navigation::eval_cmd(
             episodes,
             size.as_deref(),
             sizes.as_deref(),
@@ -332,7 +355,7 @@ fn main() {
             seed,
             policy.as_deref(),
             json,
-            (params.as_deref(), wall_height),
+            (params.as_deref(), WorldFlags { wall_height_m: wall_height, terrain: terrain.terrain }),
         ),
         Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step } => {
             learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step)

@@ -8,7 +8,7 @@ use anyhow::{Result, bail};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use slither_nav::{
-    EvalWorlds, NavOutcome, Provenance, Sample, World, evaluate, load_params, load_policy_with_source, navigate, round_floats,
+    EvalWorlds, NavOutcome, Provenance, Sample, World, WorldFlags, evaluate, load_params, load_policy_with_source, navigate, round_floats,
 };
 use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
 
@@ -36,8 +36,18 @@ fn summary(o: &NavOutcome, provenance: &Provenance) -> Result<serde_json::Value>
     Ok(s)
 }
 
-fn write_outputs(out: &Path, world: &World, o: &NavOutcome, summary: &serde_json::Value, gif: bool) -> Result<()> {
+fn write_outputs(
+    out: &Path,
+    world: &World,
+    sim: &slither_sim::SimConfig,
+    o: &NavOutcome,
+    summary: &serde_json::Value,
+    gif: bool,
+) -> Result<()> {
     create_dir(out)?;
+    // The terrain the run had, shaded under the map (none on flat ground).
+    let ground = slither_sim::Terrain::new(&sim.terrain, sim.terrain_seed)?
+        .map(|t| slither_viz::ground::ground_codes(&world.grid, &t, sim.ground.mu_coulomb));
     write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(summary)?.as_bytes())?;
     let joints = o.trajectory.first().map(|s| s.joints.len()).unwrap_or(0);
     let mut csv = Sample::columns(joints).join(",") + "\n";
@@ -66,6 +76,7 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome, summary: &serde_json
         trace: o.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect(),
         start: Some(o.start),
         goal: Some(o.goal),
+        ground: ground.as_deref(),
         ..Default::default()
     };
     save_map(&out.join("maze.png"), &world.grid, &fig)?;
@@ -78,6 +89,7 @@ fn write_outputs(out: &Path, world: &World, o: &NavOutcome, summary: &serde_json
         start: o.start,
         goal: o.goal,
         frames: o.trajectory.iter().map(|s| ReplayFrame { t: s.t, links: s.links.clone(), waypoint: s.waypoint }).collect(),
+        ground: ground.as_deref(),
     };
     save_replay(&out.join("replay.html"), &replay)?;
     if gif {
@@ -145,19 +157,20 @@ pub fn navigate_cmd(
     policy: Option<&Path>,
     out: &Path,
     json_out: bool,
-    (params, wall_height): (Option<&Path>, Option<f64>),
+    (params, flags): (Option<&Path>, WorldFlags),
     gif: bool,
     plots: bool,
 ) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
-    let (cfg, wall_height_m) = load_params(params, &policy, wall_height)?;
+    let (mut cfg, wall_height_m) = load_params(params, &policy, &flags)?;
+    cfg.local.sim.terrain_seed = seed;
     let world = world(maze, map, seed, wall_height_m)?;
     // A maze's default route is corner to corner, a map's random (World::endpoints).
     let ends = world.endpoints(seed, &cfg.plan, start, goal, true)?;
     let (start, goal) = (ends.start, ends.goal);
     let o = navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)?;
     let summary = summary(&o, &Provenance::of_world(seed, &world, source, &cfg))?;
-    write_outputs(out, &world, &o, &summary, gif)?;
+    write_outputs(out, &world, &cfg.local.sim, &o, &summary, gif)?;
     if plots {
         write_plots(out, &o)?;
         crate::say!(json_out, "  and {}/{{com_trajectory, joints_yaw, joints_pitch, cpg_params}}.png, decisions.csv", out.display());
@@ -167,10 +180,11 @@ pub fn navigate_cmd(
 
 /// `slither demo`: a random maze, random start and goal, the shipped policy
 /// (or `policy`).
-pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params: Option<&Path>) -> Result<()> {
+pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params: Option<&Path>, terrain: Option<String>) -> Result<()> {
     let name = policy.map(|p| format!("policy {}", p.display())).unwrap_or_else(|| "the shipped policy".into());
     let (policy, source) = load_policy_with_source(policy)?;
-    let (cfg, wall_height_m) = load_params(params, &policy, None)?;
+    let (mut cfg, wall_height_m) = load_params(params, &policy, &WorldFlags { wall_height_m: None, terrain })?;
+    cfg.local.sim.terrain_seed = seed;
     let mut rng = StdRng::seed_from_u64(seed);
     let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
     let world = World::maze(w, h, seed, wall_height_m);
@@ -188,7 +202,7 @@ pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params
     );
     let o = navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)?;
     let summary = summary(&o, &Provenance::of_world(seed, &world, source, &cfg))?;
-    write_outputs(out, &world, &o, &summary, true)?;
+    write_outputs(out, &world, &cfg.local.sim, &o, &summary, true)?;
     crate::say!(json_out, "  and {}/run.gif; open replay.html in a browser to watch the run", out.display());
     report(&o, &summary, out, json_out)
 }
@@ -203,10 +217,11 @@ pub fn eval_cmd(
     seed: u64,
     policy: Option<&Path>,
     json_out: bool,
-    (params, wall_height): (Option<&Path>, Option<f64>),
+    (params, flags): (Option<&Path>, WorldFlags),
 ) -> Result<()> {
     let (policy, source) = load_policy_with_source(policy)?;
-    let (cfg, wall_height_m) = load_params(params, &policy, wall_height)?;
+    let (mut cfg, wall_height_m) = load_params(params, &policy, &flags)?;
+    cfg.local.sim.terrain_seed = seed;
     let (min, max) = match (size, sizes) {
         (Some(s), _) => {
             let (w, h) = parse_size(s)?;

@@ -117,8 +117,9 @@ pub fn episode_world(worlds: &EvalWorlds, seed: u64) -> (World, Option<usize>) {
     }
 }
 
-/// Runs `episodes` navigation episodes (episode k has seed `seed + k`, so
-/// the result does not depend on the thread count) and summarises them.
+/// Runs `episodes` navigation episodes (episode k has seed `seed + k` for
+/// its world, endpoints and terrain, so the result does not depend on the
+/// thread count) and summarises them.
 /// `on_episode` is called after each (progress bars).
 pub fn evaluate(
     cfg: &NavConfig,
@@ -135,7 +136,10 @@ pub fn evaluate(
             let ep_seed = seed.wrapping_add(k);
             let (world, size) = episode_world(worlds, ep_seed);
             let ends = world.random_endpoints(ep_seed, &cfg.plan)?;
-            let o: NavOutcome = navigate(cfg, &world.grid, world.walls, ends.start, ends.goal, policy)?;
+            // Each episode on its own draw of the terrain.
+            let mut cfg = cfg.clone();
+            cfg.local.sim.terrain_seed = ep_seed;
+            let o: NavOutcome = navigate(&cfg, &world.grid, world.walls, ends.start, ends.goal, policy)?;
             on_episode();
             Ok(EvalEpisode {
                 seed: ep_seed,

@@ -36,9 +36,12 @@ pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, time_gait_layer}
 pub use compare::{AgentSummary, CompareConfig, CompareRow, compare};
 pub use eval::{EvalReport, EvalWorlds, evaluate};
 pub use joint_space::JointSpaceEnv;
-pub use local::{LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval, local_eval_in};
+pub use local::{
+    DomainRandomization, LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval,
+    local_eval_in,
+};
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
-pub use params::load_params;
+pub use params::{WorldFlags, load_params};
 pub use provenance::{PolicySource, Provenance, round_floats, sha256_hex};
 pub use robot::{Frame, FrameKind, Robot};
 pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source, nav_config_for};

@@ -72,6 +72,76 @@ pub struct LocalNavConfig {
     pub settle_s: f64,
     /// Displacements are multiplied by this in the observation, 1/m.
     pub displacement_scale: f64,
+    /// Domain randomisation of training episodes (off by default).
+    pub randomize: DomainRandomization,
+}
+
+/// Domain randomisation (SPEC §8): each training episode draws its robot
+/// and its ground from these ranges, with the episode's seed. Everything
+/// off (no range, no terrains) by default; evaluations always run the
+/// nominal task.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DomainRandomization {
+    /// Multiplies the ground's static and Coulomb friction: [min, max].
+    pub friction_scale: Option<[f64; 2]>,
+    /// Multiplies every link's mass (one factor per episode): [min, max].
+    pub mass_scale: Option<[f64; 2]>,
+    /// Motor torque limit, N·m (the simulator's clamp and the PID's): [min, max].
+    pub torque_limit_nm: Option<[f64; 2]>,
+    /// Terrain specs (SPEC §8); each episode takes one, uniformly, with its
+    /// own seed. Empty: the task's own `sim.terrain`.
+    pub terrains: Vec<String>,
+}
+
+impl DomainRandomization {
+    /// Whether anything is randomised.
+    pub fn is_off(&self) -> bool {
+        self.friction_scale.is_none() && self.mass_scale.is_none() && self.torque_limit_nm.is_none() && self.terrains.is_empty()
+    }
+
+    /// Checks the ranges and specs, naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, range, low) in [
+            ("friction_scale", self.friction_scale, 0.0),
+            ("mass_scale", self.mass_scale, 0.0),
+            ("torque_limit_nm", self.torque_limit_nm, 0.0),
+        ] {
+            if let Some([a, b]) = range
+                && !(a.is_finite() && b.is_finite() && a > low && a <= b)
+            {
+                return Err(format!("env.randomize.{name} must be [min, max] with 0 < min ≤ max, got [{a}, {b}]"));
+            }
+        }
+        for spec in &self.terrains {
+            slither_sim::terrain::parse(spec).map_err(|e| format!("env.randomize.terrains: {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// The robot and gait layer of the episode with `seed`.
+    pub fn draw(&self, sim: &SimConfig, gait: &GaitConfig, seed: u64) -> (SimConfig, GaitConfig) {
+        let mut rng = StdRng::seed_from_u64(seed ^ 0xD0_4A1D);
+        let mut pick = |r: Option<[f64; 2]>| r.map(|[a, b]| if b > a { rng.random_range(a..=b) } else { a });
+        let (mut sim, mut gait) = (sim.clone(), gait.clone());
+        if let Some(f) = pick(self.friction_scale) {
+            sim.ground.mu_static *= f;
+            sim.ground.mu_coulomb *= f;
+        }
+        if let Some(m) = pick(self.mass_scale) {
+            sim.robot.link_mass_kg *= m;
+            sim.robot.end_mass_kg *= m;
+        }
+        if let Some(t) = pick(self.torque_limit_nm) {
+            sim.robot.torque_limit_nm = t;
+            gait.pid.torque_limit_nm = t;
+        }
+        if !self.terrains.is_empty() {
+            sim.terrain = self.terrains[rng.random_range(0..self.terrains.len())].clone();
+            sim.terrain_seed = seed;
+        }
+        (sim, gait)
+    }
 }
 
 impl Default for LocalNavConfig {
@@ -87,6 +157,7 @@ impl Default for LocalNavConfig {
             reward: RewardWeights::default(),
             settle_s: 0.5,
             displacement_scale: 0.25,
+            randomize: DomainRandomization::default(),
         }
     }
 }
@@ -122,7 +193,7 @@ impl LocalNavConfig {
         if self.episode_decisions == 0 {
             return Err("env.episode_decisions must be ≥ 1".into());
         }
-        Ok(())
+        self.randomize.validate()
     }
 }
 
@@ -350,6 +421,15 @@ impl Env for LocalNavEnv {
     }
 
     fn reset(&mut self, seed: u64) -> Vec<f32> {
+        if !self.cfg.randomize.is_off() {
+            // This episode's robot and ground, settled like the nominal one.
+            let (sim, gait) = self.cfg.randomize.draw(&self.cfg.sim, &self.cfg.gait, seed);
+            if let Ok(mut start) = Robot::new(&sim, &gait, vec![])
+                && start.settle(self.cfg.settle_s).is_ok()
+            {
+                self.start = start;
+            }
+        }
         self.robot = self.start.clone();
         self.prev_action.fill(0.0);
         self.decisions = 0;
@@ -507,7 +587,9 @@ pub fn local_eval(
     seed: u64,
     seconds: f64,
 ) -> anyhow::Result<LocalEval> {
-    Ok(local_eval_in(&LocalNavEnv::new(cfg.clone())?, policy, episodes, seed, seconds))
+    // The nominal task: training's randomisation is not part of the test.
+    let nominal = LocalNavConfig { randomize: DomainRandomization::default(), ..cfg.clone() };
+    Ok(local_eval_in(&LocalNavEnv::new(nominal)?, policy, episodes, seed, seconds))
 }
 
 /// [`local_eval`] in copies of `template` (any env with the local task).

@@ -11,6 +11,7 @@
 //! waypoint_max_m = 2.0
 //! [world]
 //! wall_height_m = 1.0
+//! terrain = "rough:0.03"  # SPEC §8 (the policy copes with it; the planner ignores it)
 //! ```
 
 use std::path::Path;
@@ -50,25 +51,59 @@ fn first_difference(prefix: &str, base: &toml::Table, over: &toml::Table) -> Opt
     None
 }
 
+/// World settings given on the command line (`--wall-height`, `--terrain`).
+#[derive(Clone, Debug, Default)]
+pub struct WorldFlags {
+    /// Wall height, m.
+    pub wall_height_m: Option<f64>,
+    /// Terrain spec (SPEC §8).
+    pub terrain: Option<String>,
+}
+
 /// The navigator settings and wall height for a run with `policy`: the
 /// defaults, the policy's local task, then the params file at `path`, then
-/// an explicit `--wall-height`. Errors are one line naming the file and key.
-pub fn load_params(path: Option<&Path>, policy: &Policy, wall_height_flag: Option<f64>) -> anyhow::Result<(NavConfig, f64)> {
+/// explicit flags (a flag that contradicts the file is refused). The
+/// terrain ends up in `local.sim.terrain` (its seed is the run's). Errors
+/// are one line naming the file and key.
+pub fn load_params(path: Option<&Path>, policy: &Policy, flags: &WorldFlags) -> anyhow::Result<(NavConfig, f64)> {
+    let (mut cfg, wall_height_m, terrain) = load_file(path, policy, flags.wall_height_m)?;
+    let terrain = match (&flags.terrain, terrain) {
+        (Some(flag), Some(file)) if *flag != file => {
+            anyhow::bail!("--terrain {flag} contradicts world.terrain = \"{file}\" in the params file; give one")
+        }
+        (flag, file) => flag.clone().or(file),
+    };
+    if let Some(spec) = terrain {
+        slither_sim::terrain::parse(&spec)?;
+        cfg.local.sim.terrain = spec;
+    }
+    Ok((cfg, wall_height_m))
+}
+
+fn load_file(path: Option<&Path>, policy: &Policy, wall_height_flag: Option<f64>) -> anyhow::Result<(NavConfig, f64, Option<String>)> {
     let base = nav_config_for(policy)?;
     let Some(path) = path else {
-        return Ok((base, wall_height_flag.unwrap_or(slither_plan::MazeConfig::default().wall_height_m)));
+        return Ok((base, wall_height_flag.unwrap_or(slither_plan::MazeConfig::default().wall_height_m), None));
     };
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("--params {name}: {e}"))?;
     let mut file: toml::Table = toml::from_str(&text).map_err(|e| anyhow::anyhow!("--params {name}: {}", e.message()))?;
     let mut wall_height_m = None;
+    let mut terrain = None;
     if let Some(world) = file.remove("world") {
         let toml::Value::Table(world) = world else { anyhow::bail!("--params {name}: [world] must be a table") };
         for (key, value) in world {
             match (key.as_str(), value.as_float().or_else(|| value.as_integer().map(|i| i as f64))) {
                 ("wall_height_m", Some(h)) if h.is_finite() && h > 0.0 => wall_height_m = Some(h),
                 ("wall_height_m", _) => anyhow::bail!("--params {name}: world.wall_height_m must be a number > 0, got {value}"),
-                (other, _) => anyhow::bail!("--params {name}: unknown key world.{other} (known: wall_height_m)"),
+                ("terrain", _) => match value.as_str() {
+                    Some(spec) => {
+                        slither_sim::terrain::parse(spec).map_err(|e| anyhow::anyhow!("--params {name}: world.{e}"))?;
+                        terrain = Some(spec.to_string());
+                    }
+                    None => anyhow::bail!("--params {name}: world.terrain must be a string such as \"rough:0.03\", got {value}"),
+                },
+                (other, _) => anyhow::bail!("--params {name}: unknown key world.{other} (known: wall_height_m, terrain)"),
             }
         }
     }
@@ -89,5 +124,5 @@ pub fn load_params(path: Option<&Path>, policy: &Policy, wall_height_flag: Optio
         }
         (flag, file) => flag.or(file).unwrap_or(slither_plan::MazeConfig::default().wall_height_m),
     };
-    Ok((cfg, wall_height_m))
+    Ok((cfg, wall_height_m, terrain))
 }

@@ -19,9 +19,33 @@ fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// One of the core's envs, chosen by name.
-fn make_env(kind: &str) -> PyResult<Box<dyn Env + Send + Sync>> {
-    let cfg = LocalNavConfig::default();
+/// Overlays the JSON object `over` on `base`, object by object.
+fn merge_json(base: &mut serde_json::Value, over: &serde_json::Value) {
+    match (base, over) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
+            for (k, v) in o {
+                merge_json(b.entry(k.clone()).or_insert(serde_json::Value::Null), v);
+            }
+        }
+        (b, o) => *b = o.clone(),
+    }
+}
+
+/// The local task with `overrides` (JSON of LocalNavConfig fields, e.g.
+/// `{"sim": {"terrain": "rough:0.03"}, "frame": "head"}`) over the defaults.
+fn local_config(overrides: Option<&str>) -> PyResult<LocalNavConfig> {
+    let Some(text) = overrides else { return Ok(LocalNavConfig::default()) };
+    let over: serde_json::Value = serde_json::from_str(text).map_err(value_error)?;
+    let mut cfg = serde_json::to_value(LocalNavConfig::default()).map_err(value_error)?;
+    merge_json(&mut cfg, &over);
+    let cfg: LocalNavConfig = serde_json::from_value(cfg).map_err(|e| PyValueError::new_err(format!("bad env keyword: {e}")))?;
+    cfg.validate().map_err(PyValueError::new_err)?;
+    Ok(cfg)
+}
+
+/// One of the core's envs, chosen by name, on the local task with `overrides`.
+fn make_env(kind: &str, overrides: Option<&str>) -> PyResult<Box<dyn Env + Send + Sync>> {
+    let cfg = local_config(overrides)?;
     match kind {
         "local-nav" => Ok(Box::new(LocalNavEnv::new(cfg).map_err(value_error)?)),
         "joint-space" => Ok(Box::new(JointSpaceEnv::new(cfg).map_err(value_error)?)),
@@ -56,8 +80,9 @@ struct CoreEnv {
 #[pymethods]
 impl CoreEnv {
     #[new]
-    fn new(kind: &str) -> PyResult<Self> {
-        Ok(CoreEnv { env: make_env(kind)? })
+    #[pyo3(signature = (kind, overrides=None))]
+    fn new(kind: &str, overrides: Option<&str>) -> PyResult<Self> {
+        Ok(CoreEnv { env: make_env(kind, overrides)? })
     }
 
     #[getter]
@@ -80,8 +105,15 @@ impl CoreEnv {
 /// with the next of `seeds`. Returns every observation (the reset ones
 /// included) and every reward.
 #[pyfunction]
-fn reference_trace(py: Python<'_>, kind: &str, seeds: Vec<u64>, actions: Vec<Vec<f32>>) -> PyResult<(Vec<Vec<f32>>, Vec<f32>)> {
-    let mut env = make_env(kind)?;
+#[pyo3(signature = (kind, seeds, actions, overrides=None))]
+fn reference_trace(
+    py: Python<'_>,
+    kind: &str,
+    seeds: Vec<u64>,
+    actions: Vec<Vec<f32>>,
+    overrides: Option<&str>,
+) -> PyResult<(Vec<Vec<f32>>, Vec<f32>)> {
+    let mut env = make_env(kind, overrides)?;
     for a in &actions {
         check_action(a, env.act_dim())?;
     }
@@ -121,11 +153,12 @@ type VecStepOut = (Vec<f32>, f32, bool, bool, u32, Option<Vec<f32>>);
 #[pymethods]
 impl CoreVecEnv {
     #[new]
-    fn new(kind: &str, n: usize) -> PyResult<Self> {
+    #[pyo3(signature = (kind, n, overrides=None))]
+    fn new(kind: &str, n: usize, overrides: Option<&str>) -> PyResult<Self> {
         if n == 0 || n > 4096 {
             return Err(PyValueError::new_err(format!("n must be in 1..=4096, got {n}")));
         }
-        let envs = (0..n).map(|_| make_env(kind)).collect::<PyResult<Vec<_>>>()?;
+        let envs = (0..n).map(|_| make_env(kind, overrides)).collect::<PyResult<Vec<_>>>()?;
         Ok(CoreVecEnv { envs, seed: 0, episodes: vec![0; n] })
     }
 

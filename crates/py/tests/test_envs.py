@@ -179,3 +179,29 @@ def test_evaluate_returns_the_cli_eval_fields():
     assert slither.evaluate(3, sizes=(2, 3), seed=4)["success_rate"] == r["success_rate"]
     with pytest.raises(ValueError, match="sizes"):
         slither.evaluate(1, sizes=(5, 3))
+
+
+def test_env_keywords_set_terrain_reward_and_frame_and_match_the_rust_env():
+    env = gym.make("slither/LocalNav-v0", terrain="rough:0.05", terrain_seed=3, reward={"progress": 5.0}, frame="head")
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, (40, 7)).astype(np.float32)
+    obs, _ = env.reset(seed=11)
+    rewards = []
+    for a in actions:
+        obs, r, term, trunc, _ = env.step(a)
+        rewards.append(r)
+    overrides = slither.env_overrides(terrain="rough:0.05", terrain_seed=3, reward={"progress": 5.0}, frame="head")
+    _, ref_rewards = slither._core.reference_trace("local-nav", [11], actions.tolist(), overrides)
+    assert np.array_equal(np.asarray(rewards, dtype=np.float32), np.asarray(ref_rewards, dtype=np.float32))
+    # The keywords change the task: flat ground and default rewards differ.
+    _, flat_rewards = slither._core.reference_trace("local-nav", [11], actions.tolist())
+    assert not np.array_equal(np.asarray(ref_rewards), np.asarray(flat_rewards))
+
+
+@pytest.mark.parametrize(
+    "kwargs,expect",
+    [({"terrain": "hills:1"}, "hills:1"), ({"reward": {"speed": 1.0}}, "speed"), ({"frame": "tail"}, "tail")],
+)
+def test_bad_env_keywords_raise_value_error(kwargs, expect):
+    with pytest.raises(ValueError, match=expect):
+        slither.LocalNavEnv(**kwargs)

@@ -20,7 +20,19 @@ pub struct StepTiming {
 /// Times `batches` batches of `batch_steps` steps with the robot placed at
 /// (x, y) among `walls`; reports the median batch.
 pub fn time_steps(walls: Vec<WallBox>, x: f64, y: f64, batches: usize, batch_steps: usize) -> Result<StepTiming, SimError> {
-    let config = SimConfig::default();
+    time_steps_on("flat", walls, x, y, batches, batch_steps)
+}
+
+/// [`time_steps`] on the ground of a terrain spec (`crate::terrain`).
+pub fn time_steps_on(
+    terrain: &str,
+    walls: Vec<WallBox>,
+    x: f64,
+    y: f64,
+    batches: usize,
+    batch_steps: usize,
+) -> Result<StepTiming, SimError> {
+    let config = SimConfig { terrain: terrain.into(), ..SimConfig::default() };
     let dt = config.dt_s;
     let mut sim = Sim::new(config, walls)?;
     sim.place_lying(x, y, 0.0);

@@ -104,6 +104,11 @@ pub struct SimConfig {
     pub wall_grid_cell_m: f64,
     /// Any generalised speed above this (rad/s or m/s) is reported as divergence.
     pub max_speed: f64,
+    /// The ground's shape and friction (SPEC §8; `crate::terrain`): `flat`,
+    /// `slope:DEG[:AZ]`, `rough:SIGMA[:WAVELENGTH]`, `patches:MU-MU`, joined by `+`.
+    pub terrain: String,
+    /// Seed of the terrain's random layers.
+    pub terrain_seed: u64,
 }
 
 impl Default for SimConfig {
@@ -122,6 +127,8 @@ impl Default for SimConfig {
             wall: ContactConfig { stiffness_n_per_m: 1.0e5, damping_ns_per_m: 300.0, ..ContactConfig::default() },
             wall_grid_cell_m: 0.5,
             max_speed: 200.0,
+            terrain: "flat".into(),
+            terrain_seed: 0,
         }
     }
 }
@@ -189,7 +196,8 @@ impl SimConfig {
         self.ground.validate("ground")?;
         self.wall.validate("wall")?;
         positive("wall_grid_cell_m", self.wall_grid_cell_m)?;
-        positive("max_speed", self.max_speed)
+        positive("max_speed", self.max_speed)?;
+        crate::terrain::parse(&self.terrain).map(|_| ())
     }
 
     /// Parses TOML (missing fields take defaults) and validates it.

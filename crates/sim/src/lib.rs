@@ -29,6 +29,7 @@ pub mod model;
 pub mod sensors;
 pub mod sim;
 pub mod spatial;
+pub mod terrain;
 pub mod walls;
 
 pub use config::{ContactConfig, RobotConfig, SimConfig};
@@ -36,6 +37,7 @@ pub use model::{JointAxis, Model};
 pub use sensors::{LinkFrame, Sensors, WallReport};
 pub use sim::{Sim, State};
 pub use spatial::{Mat3, Motion, Vec3};
+pub use terrain::Terrain;
 pub use walls::{WallBox, WallGrid};
 
 /// Everything that can go wrong in the simulator.

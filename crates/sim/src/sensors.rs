@@ -73,6 +73,8 @@ impl Sim {
         for (frame, link) in self.link_frames().iter().zip(&self.model().links) {
             for centre_local in &link.spheres {
                 let c = frame.pos + frame.rot * centre_local;
+                // Walls stand on the ground: judge heights above it.
+                let c = Vec3::new(c.x, c.y, c.z - self.ground_height(c.x, c.y));
                 for &b in self.wall_grid().near(c.x, c.y) {
                     let wall = &self.walls()[b as usize];
                     let above_footprint = (wall.min[0]..=wall.max[0]).contains(&c.x) && (wall.min[1]..=wall.max[1]).contains(&c.y);

@@ -8,6 +8,7 @@ use crate::config::SimConfig;
 use crate::contact::{friction_force, normal_force};
 use crate::model::Model;
 use crate::spatial::{ArtInertia, Force, Mat3, Motion, Transform, Vec3};
+use crate::terrain::Terrain;
 use crate::walls::{WallBox, WallGrid};
 
 /// Generalised coordinates and speeds (17 + 17 for COBRA).
@@ -60,6 +61,8 @@ struct LastStep {
 pub struct Sim {
     model: Model,
     walls: WallGrid,
+    /// Non-flat ground, shared by clones (its height tile is 2 MB).
+    terrain: Option<std::sync::Arc<Terrain>>,
     /// The current state; may be replaced wholesale (snapshots, resets).
     pub state: State,
     scratch: Scratch,
@@ -99,22 +102,58 @@ impl Sim {
             joint_vel: vec![0.0; n - 1],
             time_s: 0.0,
         };
-        let mut sim = Sim { model, walls, state, scratch, last: LastStep::default() };
+        let terrain = Terrain::new(&cfg.terrain, cfg.terrain_seed)?.map(std::sync::Arc::new);
+        let mut sim = Sim { model, walls, terrain, state, scratch, last: LastStep::default() };
         sim.place_lying(0.0, 0.0, 0.0);
         Ok(sim)
     }
 
     /// Puts the robot at rest, straight, lying on the ground with its head
-    /// centre at (x, y) and its head facing `heading_rad` (CCW from +x).
+    /// centre at (x, y) and its head facing `heading_rad` (CCW from +x). On
+    /// terrain the body is pitched along the ground between its ends and
+    /// lifted until no sphere is below the ground; it settles from there.
     pub fn place_lying(&mut self, x: f64, y: f64, heading_rad: f64) {
         let r = self.model.config.robot.link_radius_m;
+        let yaw = UnitQuaternion::from_axis_angle(&Vec3::z_axis(), heading_rad);
         self.state.head_pos = Vec3::new(x, y, r);
-        self.state.head_rot = UnitQuaternion::from_axis_angle(&Vec3::z_axis(), heading_rad);
+        self.state.head_rot = yaw;
+        if let Some(t) = &self.terrain {
+            // Sphere centres of the straight body, head frame (x toward the head).
+            let model = &self.model;
+            let mut along = Vec::new();
+            let mut origin = 0.0;
+            for link in &model.links {
+                for s in &link.spheres {
+                    along.push(origin + s.x);
+                }
+                origin += link.child_joint.x;
+            }
+            let (c, sn) = (heading_rad.cos(), heading_rad.sin());
+            let ground = |a: f64| t.height(x + a * c, y + a * sn);
+            let tail = along.iter().cloned().fold(0.0, f64::min);
+            let pitch = ((ground(0.0) - ground(tail)) / -tail).atan();
+            // Each sphere centre a (along the body) sits a·sin(pitch) above the
+            // head and must clear the ground at a·cos(pitch) by r/cos(pitch).
+            let lift = along.iter().map(|&a| ground(a * pitch.cos()) + r / pitch.cos() - a * pitch.sin()).fold(f64::NEG_INFINITY, f64::max);
+            self.state.head_pos.z = lift;
+            self.state.head_rot = yaw * UnitQuaternion::from_axis_angle(&Vec3::y_axis(), -pitch);
+        }
         self.state.head_vel = Motion::zero();
         self.state.joint_pos.fill(0.0);
         self.state.joint_vel.fill(0.0);
         self.last = LastStep::default();
         self.last.head_rot = self.state.head_rot.to_rotation_matrix().into_inner();
+    }
+
+    /// The ground's shape and friction, when it is not the flat plane z = 0.
+    pub fn terrain(&self) -> Option<&Terrain> {
+        self.terrain.as_deref()
+    }
+
+    /// Ground height at (x, y), m (0 on flat ground).
+    #[inline]
+    pub fn ground_height(&self, x: f64, y: f64) -> f64 {
+        self.terrain.as_ref().map_or(0.0, |t| t.height(x, y))
     }
 
     /// The robot model.
@@ -213,6 +252,7 @@ impl Sim {
         let dt = cfg.dt_s;
         let radius = cfg.robot.link_radius_m;
         let gravity = Vec3::from(cfg.gravity_mps2);
+        let terrain = self.terrain.as_deref();
         let s = &mut self.scratch;
         let mut contacts = 0;
         for (i, link) in self.model.links.iter().enumerate() {
@@ -232,9 +272,32 @@ impl Sim {
                     let p_local = centre_local + rot.tr_mul(&offset);
                     rot * (vel.lin + vel.ang.cross(&p_local))
                 };
-                // Ground plane z = 0.
-                let depth = radius - centre.z;
-                if depth > 0.0 {
+                // The ground under the sphere centre: height and gradient.
+                let (ground_h, grad) = terrain.map_or((0.0, [0.0; 2]), |t| t.height_and_gradient(centre.x, centre.y));
+                if let Some(t) = terrain {
+                    // Heightfield: the tangent plane under the sphere centre.
+                    let h = ground_h;
+                    let normal = Vec3::new(-grad[0], -grad[1], 1.0).normalize();
+                    let depth = radius - (centre.z - h) * normal.z;
+                    if depth > 0.0 {
+                        contacts += 1;
+                        let offset = -normal * radius;
+                        let v = point_vel(offset);
+                        let g = t.contact_at(&cfg.ground, centre.x, centre.y);
+                        let fz = normal_force(&g, depth, v.dot(&normal));
+                        // Friction along two tangents, as on the plane (x, y there).
+                        let t1 = (Vec3::x() - normal * normal.x).normalize();
+                        let t2 = normal.cross(&t1);
+                        let p_local = centre_local + rot.tr_mul(&offset);
+                        let m1 = link.contact_mass(&p_local, &rot.tr_mul(&t1));
+                        let m2 = link.contact_mass(&p_local, &rot.tr_mul(&t2));
+                        let f1 = friction_force(&g, v.dot(&t1), fz, m1, dt);
+                        let f2 = friction_force(&g, v.dot(&t2), fz, m2, dt);
+                        apply(offset, normal * fz + t1 * f1 + t2 * f2);
+                    }
+                } else if radius - centre.z > 0.0 {
+                    // Ground plane z = 0.
+                    let depth = radius - centre.z;
                     contacts += 1;
                     let offset = Vec3::new(0.0, 0.0, -radius);
                     let v = point_vel(offset);
@@ -247,10 +310,12 @@ impl Sim {
                     let fy = friction_force(g, v.y, fz, my, dt);
                     apply(offset, Vec3::new(fx, fy, fz));
                 }
-                // Walls near the sphere.
+                // Walls near the sphere; they stand on the ground, so on
+                // terrain they are tested at the height above it.
+                let above_ground = Vec3::new(centre.x, centre.y, centre.z - ground_h);
                 for &b in self.walls.near(centre.x, centre.y) {
                     let wall = &self.walls.boxes[b as usize];
-                    let Some((normal, depth)) = sphere_box(&centre, radius, wall) else { continue };
+                    let Some((normal, depth)) = sphere_box(&above_ground, radius, wall) else { continue };
                     contacts += 1;
                     let offset = -normal * radius;
                     let v = point_vel(offset);

@@ -20,7 +20,9 @@ const BODY_LOW: u8 = 6;
 const BODY_HIGH: u8 = 7;
 const HEAD: u8 = 8;
 const GOAL: u8 = 9;
-const PALETTE: [u8; 30] = [
+/// Ground code c (crate::ground) is palette entry GROUND + c.
+const GROUND: u8 = 10;
+const FIXED: [u8; 30] = [
     255, 255, 255, // white
     40, 40, 40, // wall
     160, 160, 160, // unknown
@@ -86,7 +88,7 @@ pub fn save_gif(path: &Path, replay: &Replay, size_px: usize, every: usize, fram
             let (x, y) = (g.origin[0] + (px as f64 + 0.5) / scale, g.origin[1] + (h as f64 - py as f64 - 0.5) / scale);
             if let Some((i, j)) = g.world_to_cell(x, y) {
                 base.px[py * w + px] = match g.get(i, j) {
-                    Cell::Free => WHITE,
+                    Cell::Free => replay.ground.map_or(WHITE, |codes| GROUND + codes[j * g.width + i]),
                     Cell::Occupied => WALL,
                     Cell::Unknown => UNKNOWN,
                 };
@@ -114,7 +116,8 @@ pub fn save_gif(path: &Path, replay: &Replay, size_px: usize, every: usize, fram
     base.disc(gx, gy, 3.5, GOAL);
 
     let file = std::fs::File::create(crate::temp_path(path)).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut enc = gif::Encoder::new(std::io::BufWriter::new(file), w as u16, h as u16, &PALETTE).context("gif encoder")?;
+    let palette: Vec<u8> = FIXED.iter().copied().chain(crate::ground::ground_palette().into_iter().flatten()).collect();
+    let mut enc = gif::Encoder::new(std::io::BufWriter::new(file), w as u16, h as u16, &palette).context("gif encoder")?;
     enc.set_repeat(gif::Repeat::Infinite).context("gif encoder")?;
     let body_r = (0.04 * scale).max(1.5);
     let mut trace = base.px.clone();
@@ -176,6 +179,7 @@ mod tests {
             start: (1.5, 1.5),
             goal: (7.5, 7.5),
             frames,
+            ground: None,
         };
         let dir = std::env::temp_dir().join(format!("slither-gif-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

@@ -8,6 +8,7 @@
 //! renamed, so an interrupted run never leaves a half-written figure.
 
 pub mod anim;
+pub mod ground;
 pub mod map;
 pub mod plot;
 pub mod replay;

@@ -32,6 +32,8 @@ pub struct MapFigure<'a> {
     pub view: Option<[(f64, f64); 2]>,
     /// A labelled rectangle to point at (a junction, a region), m.
     pub highlight: Option<(String, [(f64, f64); 2])>,
+    /// Per-cell ground codes (`crate::ground`) to shade free cells with.
+    pub ground: Option<&'a [u8]>,
 }
 
 impl MapFigure<'_> {
@@ -123,7 +125,13 @@ where
         let mut row: Vec<(f64, f64, RGBColor)> = Vec::new();
         for i in cell_range(x0, x1, gx, grid.width).step_by(block) {
             let k = j * grid.width + i;
-            let colour = cell_colour(grid.cells[k], fig.costs.map(|c| c.cost[k]));
+            let colour = match (grid.cells[k], fig.ground) {
+                (Cell::Free, Some(codes)) if fig.costs.is_none() => {
+                    let [r, g, b] = crate::ground::ground_rgb(codes[k]);
+                    RGBColor(r, g, b)
+                }
+                (cell, _) => cell_colour(cell, fig.costs.map(|c| c.cost[k])),
+            };
             let ax = (gx + i as f64 * res).max(x0);
             match row.last_mut() {
                 Some(r) if r.2 == colour => r.1 = (ax + b).min(x1),

@@ -43,6 +43,8 @@ pub struct Replay<'a> {
     pub goal: (f64, f64),
     /// Frames in time order.
     pub frames: Vec<ReplayFrame>,
+    /// Per-cell ground codes (`crate::ground`) on terrain; `None` on flat ground.
+    pub ground: Option<&'a [u8]>,
 }
 
 #[derive(Serialize)]
@@ -60,6 +62,9 @@ struct Data<'a> {
     start: [f64; 2],
     goal: [f64; 2],
     frames: Vec<ReplayFrameOut>,
+    /// Run-length ground codes (empty on flat ground) and their colours.
+    ground: Vec<u32>,
+    ground_colours: Vec<[u8; 3]>,
 }
 
 #[derive(Serialize)]
@@ -70,17 +75,11 @@ struct ReplayFrameOut {
     p: Vec<i32>,
 }
 
-fn run_length(grid: &OccupancyGrid) -> Vec<u32> {
+fn run_length(codes: impl Iterator<Item = u32>) -> Vec<u32> {
     let mut out = Vec::new();
-    let code = |c: Cell| match c {
-        Cell::Free => 0u32,
-        Cell::Occupied => 1,
-        Cell::Unknown => 2,
-    };
     let mut cur = None;
     let mut count = 0u32;
-    for &c in &grid.cells {
-        let v = code(c);
+    for v in codes {
         if Some(v) == cur {
             count += 1;
         } else {
@@ -108,7 +107,13 @@ pub fn save_replay(path: &Path, replay: &Replay) -> Result<()> {
         height: g.height,
         resolution: g.resolution_m,
         origin: [g.origin[0], g.origin[1]],
-        cells: run_length(g),
+        cells: run_length(g.cells.iter().map(|c| match c {
+            Cell::Free => 0u32,
+            Cell::Occupied => 1,
+            Cell::Unknown => 2,
+        })),
+        ground: replay.ground.map_or_else(Vec::new, |codes| run_length(codes.iter().map(|&c| c as u32))),
+        ground_colours: crate::ground::ground_palette(),
         path: replay.path.iter().map(|p| [p.0 as f32, p.1 as f32]).collect(),
         waypoints: replay.waypoints.iter().map(|w| [w.x as f32, w.y as f32]).collect(),
         start: [replay.start.0, replay.start.1],

@@ -29,6 +29,7 @@ __all__ = [
     "LocalNavEnv",
     "JointSpaceEnv",
     "VectorLocalNavEnv",
+    "env_overrides",
     "VectorJointSpaceEnv",
     "Maze",
     "OccupancyGrid",
@@ -59,13 +60,40 @@ def _check_seed(seed):
     return int(seed)
 
 
+def env_overrides(terrain=None, terrain_seed=None, reward=None, frame=None, randomize=None):
+    """The JSON the core takes for an env's keywords (None: the defaults).
+
+    terrain: a SPEC §8 spec such as "rough:0.03+patches:0.3-1.0";
+    terrain_seed: its seed; reward: a dict of RewardWeights fields
+    (proximity, progress, smoothness, reach_bonus); frame: "robot" or
+    "head"; randomize: a dict of DomainRandomization fields
+    (friction_scale, mass_scale, torque_limit_nm as [min, max], terrains).
+    Unknown or bad values raise ValueError when the env is made.
+    """
+    over = {}
+    sim = {}
+    if terrain is not None:
+        sim["terrain"] = str(terrain)
+    if terrain_seed is not None:
+        sim["terrain_seed"] = int(terrain_seed)
+    if sim:
+        over["sim"] = sim
+    if reward is not None:
+        over["reward"] = dict(reward)
+    if frame is not None:
+        over["frame"] = str(frame)
+    if randomize is not None:
+        over["randomize"] = dict(randomize)
+    return json.dumps(over) if over else None
+
+
 class _CoreEnv(gym.Env):
     """A Gymnasium face on one of the core's envs (actions in [-1, 1])."""
 
     metadata = {"render_modes": []}
 
-    def __init__(self, kind):
-        self._env = _core.CoreEnv(kind)
+    def __init__(self, kind, **kwargs):
+        self._env = _core.CoreEnv(kind, env_overrides(**kwargs))
         self.observation_space = _OBS_SPACE
         self.action_space = spaces.Box(-1.0, 1.0, shape=(_ACT_DIM[kind],), dtype=np.float32)
 
@@ -86,18 +114,19 @@ class _CoreEnv(gym.Env):
 
 class LocalNavEnv(_CoreEnv):
     """SPEC §4: 21 observations, 7 CPG parameters in [-1, 1] held for 2 s,
-    80 decisions per episode (the limit is `truncated`)."""
+    80 decisions per episode (the limit is `truncated`). Keywords: those of
+    `env_overrides` (terrain, terrain_seed, reward, frame, randomize)."""
 
-    def __init__(self):
-        super().__init__("local-nav")
+    def __init__(self, **kwargs):
+        super().__init__("local-nav", **kwargs)
 
 
 class JointSpaceEnv(_CoreEnv):
     """The joint-space baseline: 11 joint targets in [-1, 1] (× π/2) at 50 Hz,
     8,000 steps per episode."""
 
-    def __init__(self):
-        super().__init__("joint-space")
+    def __init__(self, **kwargs):
+        super().__init__("joint-space", **kwargs)
 
 
 class _CoreVectorEnv(VectorEnv):
@@ -112,10 +141,10 @@ class _CoreVectorEnv(VectorEnv):
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.SAME_STEP}
 
-    def __init__(self, kind, num_envs):
+    def __init__(self, kind, num_envs, **kwargs):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
             raise ValueError(f"num_envs must be an integer, got {num_envs!r}")
-        self._env = _core.CoreVecEnv(kind, int(num_envs))
+        self._env = _core.CoreVecEnv(kind, int(num_envs), env_overrides(**kwargs))
         self.num_envs = int(num_envs)
         self.single_observation_space = _OBS_SPACE
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(_ACT_DIM[kind],), dtype=np.float32)
@@ -155,15 +184,15 @@ class _CoreVectorEnv(VectorEnv):
 class VectorLocalNavEnv(_CoreVectorEnv):
     """`num_envs` LocalNav envs stepped together in Rust threads."""
 
-    def __init__(self, num_envs):
-        super().__init__("local-nav", num_envs)
+    def __init__(self, num_envs, **kwargs):
+        super().__init__("local-nav", num_envs, **kwargs)
 
 
 class VectorJointSpaceEnv(_CoreVectorEnv):
     """`num_envs` joint-space envs stepped together in Rust threads."""
 
-    def __init__(self, num_envs):
-        super().__init__("joint-space", num_envs)
+    def __init__(self, num_envs, **kwargs):
+        super().__init__("joint-space", num_envs, **kwargs)
 
 
 def load_map(path):
