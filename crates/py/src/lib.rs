@@ -43,12 +43,56 @@ fn local_config(overrides: Option<&str>) -> PyResult<LocalNavConfig> {
     Ok(cfg)
 }
 
+/// One of the core's envs: both share the local task (robot, goal).
+#[derive(Clone)]
+enum AnyEnv {
+    Local(LocalNavEnv),
+    Joint(JointSpaceEnv),
+}
+
+impl AnyEnv {
+    fn env(&mut self) -> &mut dyn Env {
+        match self {
+            AnyEnv::Local(e) => e,
+            AnyEnv::Joint(e) => e,
+        }
+    }
+
+    fn task(&self) -> &LocalNavEnv {
+        match self {
+            AnyEnv::Local(e) => e,
+            AnyEnv::Joint(e) => &e.task,
+        }
+    }
+}
+
+impl Env for AnyEnv {
+    fn obs_dim(&self) -> usize {
+        match self {
+            AnyEnv::Local(e) => e.obs_dim(),
+            AnyEnv::Joint(e) => e.obs_dim(),
+        }
+    }
+    fn act_dim(&self) -> usize {
+        match self {
+            AnyEnv::Local(e) => e.act_dim(),
+            AnyEnv::Joint(e) => e.act_dim(),
+        }
+    }
+    fn reset(&mut self, seed: u64) -> Vec<f32> {
+        self.env().reset(seed)
+    }
+    fn step(&mut self, action: &[f32]) -> slither_learn::Step {
+        self.env().step(action)
+    }
+}
+
 /// One of the core's envs, chosen by name, on the local task with `overrides`.
-fn make_env(kind: &str, overrides: Option<&str>) -> PyResult<Box<dyn Env + Send + Sync>> {
+fn make_env(kind: &str, overrides: Option<&str>) -> PyResult<AnyEnv> {
     let cfg = local_config(overrides)?;
     match kind {
-        "local-nav" => Ok(Box::new(LocalNavEnv::new(cfg).map_err(value_error)?)),
-        "joint-space" => Ok(Box::new(JointSpaceEnv::new(cfg).map_err(value_error)?)),
+        "local-nav" => Ok(AnyEnv::Local(LocalNavEnv::new(cfg).map_err(value_error)?)),
+        "joint-space" => Ok(AnyEnv::Joint(JointSpaceEnv::new(cfg).map_err(value_error)?)),
         other => Err(PyValueError::new_err(format!("unknown env '{other}': use 'local-nav' or 'joint-space'"))),
     }
 }
@@ -74,7 +118,7 @@ fn step_out(s: slither_learn::Step) -> StepOut {
 /// 11 joint targets at 50 Hz).
 #[pyclass(module = "slither._core")]
 struct CoreEnv {
-    env: Box<dyn Env + Send + Sync>,
+    env: AnyEnv,
 }
 
 #[pymethods]
@@ -97,6 +141,17 @@ impl CoreEnv {
     fn step(&mut self, action: Vec<f32>) -> PyResult<StepOut> {
         check_action(&action, self.env.act_dim())?;
         Ok(step_out(self.env.step(&action)))
+    }
+
+    /// What a top view draws: the link origins (head first), m, the goal
+    /// (x, y), m, and the ground height under each link origin, m.
+    #[allow(clippy::type_complexity)]
+    fn scene(&self) -> (Vec<[f64; 3]>, (f64, f64), Vec<f64>) {
+        let task = self.env.task();
+        let sim = &task.robot.sim;
+        let links: Vec<[f64; 3]> = sim.link_frames().iter().map(|f| [f.pos.x, f.pos.y, f.pos.z]).collect();
+        let ground = links.iter().map(|l| sim.ground_height(l[0], l[1])).collect();
+        (links, (task.goal.x, task.goal.y), ground)
     }
 }
 
@@ -141,7 +196,7 @@ fn reference_trace(
 /// `seed + k` and its e-th automatic reset uses `seed + k + e·n`.
 #[pyclass(module = "slither._core")]
 struct CoreVecEnv {
-    envs: Vec<Box<dyn Env + Send + Sync>>,
+    envs: Vec<AnyEnv>,
     seed: u64,
     episodes: Vec<u64>,
 }

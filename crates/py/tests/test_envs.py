@@ -205,3 +205,25 @@ def test_env_keywords_set_terrain_reward_and_frame_and_match_the_rust_env():
 def test_bad_env_keywords_raise_value_error(kwargs, expect):
     with pytest.raises(ValueError, match=expect):
         slither.LocalNavEnv(**kwargs)
+
+
+def test_rgb_array_render_draws_the_robot_and_record_video_writes_a_file(tmp_path):
+    env = gym.make("slither/LocalNav-v0", render_mode="rgb_array")
+    env.reset(seed=3)
+    first = env.render()
+    assert first.shape == (256, 256, 3) and first.dtype == np.uint8
+    body = np.all(first == (43, 108, 176), axis=-1).sum()
+    assert body > 50, "the links lying on the ground are drawn in blue"
+    env.step(np.array([0.33, 0.33, 1.0, 0.32, 0.32, 0.0, 0.0], dtype=np.float32))
+    assert not np.array_equal(first, env.render()), "the view follows the moving body"
+    with pytest.raises(ValueError, match="render_mode"):
+        slither.LocalNavEnv(render_mode="human")
+    from gymnasium.wrappers import RecordVideo
+
+    video = RecordVideo(gym.make("slither/LocalNav-v0", render_mode="rgb_array"), str(tmp_path), episode_trigger=lambda e: True, disable_logger=True)
+    video.reset(seed=1)
+    for _ in range(5):
+        video.step(video.action_space.sample())
+    video.close()
+    files = list(tmp_path.glob("*.mp4"))
+    assert files and files[0].stat().st_size > 1000, files

@@ -30,6 +30,7 @@ __all__ = [
     "JointSpaceEnv",
     "VectorLocalNavEnv",
     "env_overrides",
+    "top_view",
     "VectorJointSpaceEnv",
     "Maze",
     "OccupancyGrid",
@@ -87,12 +88,50 @@ def env_overrides(terrain=None, terrain_seed=None, reward=None, frame=None, rand
     return json.dumps(over) if over else None
 
 
+def top_view(links, goal, size_px=256, window_m=4.0):
+    """An H×W×3 uint8 top view centred on the body: a 1 m grid, the goal
+    (red), the links coloured by height above the ground (blue on it, red
+    lifted, the palette of the GIF and the replay page), the head dark."""
+    img = np.full((size_px, size_px, 3), 255, dtype=np.uint8)
+    pts = np.asarray([l[0] for l in links], dtype=np.float64)
+    lift = np.asarray([l[1] for l in links], dtype=np.float64)
+    centre = pts[:, :2].mean(axis=0)
+    scale = size_px / window_m
+
+    def to_px(xy):
+        return np.stack([(xy[..., 0] - centre[0]) * scale + size_px / 2, size_px / 2 - (xy[..., 1] - centre[1]) * scale], -1)
+
+    yy, xx = np.mgrid[0:size_px, 0:size_px]
+    wx = (xx - size_px / 2) / scale + centre[0]
+    wy = (size_px / 2 - yy) / scale + centre[1]
+    on_grid = (np.abs(wx - np.round(wx)) < 0.5 / scale) | (np.abs(wy - np.round(wy)) < 0.5 / scale)
+    img[on_grid] = (225, 225, 225)
+
+    def disc(p, r, colour):
+        img[(xx - p[0]) ** 2 + (yy - p[1]) ** 2 <= r * r] = colour
+
+    disc(to_px(np.asarray(goal, dtype=np.float64)), 0.1 * scale, (197, 48, 48))
+    px = to_px(pts[:, :2])
+    low, high = np.array([43, 108, 176]), np.array([229, 62, 62])
+    for k in range(len(px) - 1):
+        t = np.clip((0.5 * (lift[k] + lift[k + 1]) - 0.04) / 0.08, 0.0, 1.0)
+        colour = tuple(int(v) for v in np.round(low + t * (high - low)))
+        for f in np.linspace(0.0, 1.0, 8):
+            disc(px[k] + f * (px[k + 1] - px[k]), 0.04 * scale, colour)
+    disc(px[0], 0.05 * scale, (15, 15, 15))
+    return img
+
+
 class _CoreEnv(gym.Env):
-    """A Gymnasium face on one of the core's envs (actions in [-1, 1])."""
+    """A Gymnasium face on one of the core's envs (actions in [-1, 1]).
+    `render_mode="rgb_array"`: `render()` returns a top view (`top_view`)."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, kind, **kwargs):
+    def __init__(self, kind, render_mode=None, **kwargs):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
         self._env = _core.CoreEnv(kind, env_overrides(**kwargs))
         self.observation_space = _OBS_SPACE
         self.action_space = spaces.Box(-1.0, 1.0, shape=(_ACT_DIM[kind],), dtype=np.float32)
@@ -111,22 +150,29 @@ class _CoreEnv(gym.Env):
         obs, reward, terminated, truncated, reached = self._env.step(a.tolist())
         return np.asarray(obs, dtype=np.float32), float(reward), bool(terminated), bool(truncated), {"goals_reached": reached}
 
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        links, goal, ground = self._env.scene()
+        return top_view([(l, l[2] - g) for l, g in zip(links, ground)], goal)
+
 
 class LocalNavEnv(_CoreEnv):
     """SPEC §4: 21 observations, 7 CPG parameters in [-1, 1] held for 2 s,
-    80 decisions per episode (the limit is `truncated`). Keywords: those of
-    `env_overrides` (terrain, terrain_seed, reward, frame, randomize)."""
+    80 decisions per episode (the limit is `truncated`). Keywords:
+    `render_mode` ("rgb_array") and those of `env_overrides` (terrain,
+    terrain_seed, reward, frame, randomize)."""
 
-    def __init__(self, **kwargs):
-        super().__init__("local-nav", **kwargs)
+    def __init__(self, render_mode=None, **kwargs):
+        super().__init__("local-nav", render_mode=render_mode, **kwargs)
 
 
 class JointSpaceEnv(_CoreEnv):
     """The joint-space baseline: 11 joint targets in [-1, 1] (× π/2) at 50 Hz,
     8,000 steps per episode."""
 
-    def __init__(self, **kwargs):
-        super().__init__("joint-space", **kwargs)
+    def __init__(self, render_mode=None, **kwargs):
+        super().__init__("joint-space", render_mode=render_mode, **kwargs)
 
 
 class _CoreVectorEnv(VectorEnv):
