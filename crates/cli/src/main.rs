@@ -226,8 +226,8 @@ enum Command {
 /// The ground (SPEC §8).
 #[derive(Args)]
 struct TerrainArg {
-    /// Ground shape and friction: flat, slope:DEG[:AZIMUTH_DEG], rough:SIGMA_M[:WAVELENGTH_M],
-    /// patches:MU_MIN-MU_MAX, joined by + (e.g. rough:0.03+patches:0.3-1.0); seeded by --seed.
+    /// Ground shape and friction: `flat`, `slope:DEG[:AZIMUTH_DEG]`, `rough:SIGMA_M[:WAVELENGTH_M]`,
+    /// `patches:MU_MIN-MU_MAX`, joined by + (e.g. rough:0.03+patches:0.3-1.0); seeded by --seed.
     #[arg(long)]
     terrain: Option<String>,
 }

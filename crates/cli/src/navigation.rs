@@ -168,7 +168,7 @@ pub fn navigate_cmd(
     // A maze's default route is corner to corner, a map's random (World::endpoints).
     let ends = world.endpoints(seed, &cfg.plan, start, goal, true)?;
     let (start, goal) = (ends.start, ends.goal);
-    let o = navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)?;
+    let o = navigate(&cfg, &world, start, goal, &policy)?;
     let summary = summary(&o, &Provenance::of_world(seed, &world, source, &cfg))?;
     write_outputs(out, &world, &cfg.local.sim, &o, &summary, gif)?;
     if plots {
@@ -200,7 +200,7 @@ pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params
         goal.1,
         policy.header.kind
     );
-    let o = navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)?;
+    let o = navigate(&cfg, &world, start, goal, &policy)?;
     let summary = summary(&o, &Provenance::of_world(seed, &world, source, &cfg))?;
     write_outputs(out, &world, &cfg.local.sim, &o, &summary, true)?;
     crate::say!(json_out, "  and {}/run.gif; open replay.html in a browser to watch the run", out.display());

@@ -1,6 +1,6 @@
 //! slither-learn: the learning layer, with no robot knowledge.
 //!
-//! - [`env`]: the environment and teacher traits (Gymnasium semantics).
+//! - [`mod@env`]: the environment and teacher traits (Gymnasium semantics).
 //! - [`mlp`], [`adam`]: an f32 MLP with hand-written backprop, and Adam.
 //! - [`replay`], [`noise`], [`normalizer`]: replay memory (n-step), exploration
 //!   noise, observation statistics.

@@ -130,6 +130,10 @@ pub fn evaluate(
     on_episode: &(dyn Fn() + Sync),
 ) -> anyhow::Result<EvalReport> {
     anyhow::ensure!(episodes >= 1, "--episodes must be ≥ 1");
+    if let EvalWorlds::Map(w) = worlds {
+        // Inflated once here; every episode's copy of the map shares it.
+        w.costs(&cfg.plan);
+    }
     let runs: Vec<anyhow::Result<EvalEpisode>> = (0..episodes as u64)
         .into_par_iter()
         .map(|k| {
@@ -139,7 +143,7 @@ pub fn evaluate(
             // Each episode on its own draw of the terrain.
             let mut cfg = cfg.clone();
             cfg.local.sim.terrain_seed = ep_seed;
-            let o: NavOutcome = navigate(&cfg, &world.grid, world.walls, ends.start, ends.goal, policy)?;
+            let o: NavOutcome = navigate(&cfg, &world, ends.start, ends.goal, policy)?;
             on_episode();
             Ok(EvalEpisode {
                 seed: ep_seed,

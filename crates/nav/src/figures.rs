@@ -101,7 +101,7 @@ pub fn layouts(cfg: &NavConfig, wall_height_m: f64, seed: u64) -> anyhow::Result
 fn run(cfg: &NavConfig, world: &World, start: (f64, f64), goal: (f64, f64), policy: &dyn LocalPolicy) -> anyhow::Result<FigureRun> {
     let mut cfg = cfg.clone();
     cfg.sample_s = cfg.local.gait.cpg.dt_s;
-    let outcome = navigate(&cfg, &world.grid, world.walls.clone(), start, goal, policy)?;
+    let outcome = navigate(&cfg, world, start, goal, policy)?;
     let mean_speed_mps = outcome.travelled_m / outcome.sim_time_s.max(1e-9);
     let end = outcome.sim_time_s;
     Ok(FigureRun { world: world.clone(), label: world.label.clone(), window_s: (0.0, end), mean_speed_mps, primitives: vec![], outcome })

@@ -5,10 +5,11 @@
 //! - [`open_loop`]: fixed-parameter gait runs and the speed sweep;
 //! - [`local`]: the SPEC §4 local-navigation env, the look-ahead teacher and
 //!   the local evaluation; [`joint_space`]: the joint-space baseline env;
-//! - [`train`]: `slither train` (DDPG, TD3, BC, DAgger, DAgger + TD3+BC);
-//!   [`compare`]: RL-CPG vs joint-space RL;
+//! - [`mod@train`]: `slither train` (RLPD — TD3 with the teacher's prior
+//!   data —, TD3, DDPG, BC, DAgger, DAgger + TD3+BC);
+//!   [`mod@compare`]: RL-CPG vs joint-space RL;
 //! - [`eval`]: zero-shot evaluation over random mazes or map endpoints,
-//!   overall and per maze size;
+//!   overall and per maze size; [`figures`]: the runs behind `slither figures`;
 //! - [`navigator`]: the hierarchical navigator (plan → waypoints → policy →
 //!   CPG → PID → physics) with replanning and failure reasons;
 //! - [`params`]: `--params FILE.toml`, the planner/navigator/world settings;

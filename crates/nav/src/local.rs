@@ -227,7 +227,7 @@ pub fn observation(robot: &Robot, cfg: &LocalNavConfig, goal: Goal) -> Vec<f32> 
 }
 
 /// The SPEC §4 environment. Goals re-spawn when reached (training); in
-/// [`LocalNavEnv::evaluate`] each episode has one fixed goal.
+/// [`evaluate`] each episode has one fixed goal.
 #[derive(Clone, Debug)]
 pub struct LocalNavEnv {
     cfg: LocalNavConfig,

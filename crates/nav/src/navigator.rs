@@ -7,11 +7,12 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 use slither_gait::CpgParams;
-use slither_plan::{CostMap, OccupancyGrid, PlanConfig, PlanError, Waypoint, inflate, plan_on};
-use slither_sim::{Sim, WallBox};
+use slither_plan::{PlanConfig, PlanError, Waypoint, plan_on};
+use slither_sim::Sim;
 
 use crate::local::{Goal, LocalNavConfig, observation};
 use crate::robot::Robot;
+use crate::world::World;
 
 /// Navigator settings (SPEC §6 defaults).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -258,17 +259,18 @@ fn dist(a: (f64, f64), b: (f64, f64)) -> f64 {
     ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt()
 }
 
-/// Drives from `start` to `goal` on `grid` among `walls` with `policy`.
+/// Drives from `start` to `goal` in `world` with `policy` (the planner on
+/// the world's grid and cached cost map, the robot among its walls).
 pub fn navigate(
     cfg: &NavConfig,
-    grid: &OccupancyGrid,
-    walls: Vec<WallBox>,
+    world: &World,
     start: (f64, f64),
     goal: (f64, f64),
     policy: &dyn LocalPolicy,
 ) -> anyhow::Result<NavOutcome> {
     let wall_clock = Instant::now();
-    let costs: CostMap = inflate(grid, &cfg.plan);
+    let (grid, walls) = (&world.grid, world.walls.clone());
+    let costs = world.costs(&cfg.plan);
     let mut outcome = NavOutcome {
         reached: false,
         reason: Reason::Unreachable,

@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::Context;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use slither_plan::{Cell, FreeComponents, Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, plan_on, read_map};
+use slither_plan::{Cell, CostMap, FreeComponents, Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, plan_on, read_map};
 use slither_sim::WallBox;
 
 /// A map to navigate: its occupancy grid, the simulator's walls, and for a
@@ -24,6 +24,8 @@ pub struct World {
     /// Where it came from, for provenance: a maze's size and seed, or a map
     /// file's path and SHA-256 hashes (`crate::provenance`).
     pub source: serde_json::Value,
+    /// The inflated cost map for the planner settings it was made with.
+    costs: std::sync::OnceLock<(PlanConfig, std::sync::Arc<CostMap>)>,
 }
 
 impl World {
@@ -46,7 +48,14 @@ impl World {
             "kind": "maze", "width": maze.width, "height": maze.height, "label": label,
             "cell_m": maze.config.cell_m, "wall_height_m": maze.config.wall_height_m,
         });
-        World { grid: OccupancyGrid::from_maze(&maze, 0.1), walls: maze_walls(&maze), label, maze: Some(maze), source }
+        World {
+            grid: OccupancyGrid::from_maze(&maze, 0.1),
+            walls: maze_walls(&maze),
+            label,
+            maze: Some(maze),
+            source,
+            costs: Default::default(),
+        }
     }
 
     /// A ROS map file (YAML + image); occupied and unknown cells become walls.
@@ -64,7 +73,27 @@ impl World {
     /// A world made of an occupancy grid.
     pub fn from_grid(grid: OccupancyGrid, wall_height_m: f64, label: String) -> World {
         let source = serde_json::json!({"kind": "grid", "label": label, "wall_height_m": wall_height_m});
-        World { walls: grid_walls(&grid, wall_height_m), grid, maze: None, label, source }
+        World { walls: grid_walls(&grid, wall_height_m), grid, maze: None, label, source, costs: Default::default() }
+    }
+
+    /// The same world with other simulator walls (the planner's grid stays).
+    pub fn with_walls(mut self, walls: Vec<WallBox>) -> World {
+        self.walls = walls;
+        self
+    }
+
+    /// The planner's inflated cost map for `plan`: computed on first use
+    /// and kept, so endpoints, the first plan and every replan share one
+    /// (other settings than the first compute a fresh one).
+    pub fn costs(&self, plan: &PlanConfig) -> std::sync::Arc<CostMap> {
+        if let Some((kept, costs)) = self.costs.get()
+            && kept == plan
+        {
+            return costs.clone();
+        }
+        let costs = std::sync::Arc::new(inflate(&self.grid, plan));
+        let _ = self.costs.set((plan.clone(), costs.clone()));
+        costs
     }
 
     /// Random distinct start and goal for `seed`: maze cell centres, or cell
@@ -104,7 +133,7 @@ impl World {
             let centre = |k: usize| m.cell_centre(k % m.width, k / m.width);
             return Ok(Endpoints { start: start.unwrap_or(centre(s)), goal: goal.unwrap_or(centre(g)), rejected: 0 });
         }
-        let costs = inflate(&self.grid, plan);
+        let costs = self.costs(plan);
         let parts = FreeComponents::of(&costs);
         let largest = parts.largest().with_context(|| {
             format!(

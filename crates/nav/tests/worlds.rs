@@ -48,7 +48,7 @@ fn an_explicit_pair_across_rooms_fails_unreachable() {
     let world = two_rooms();
     let e = world.endpoints(0, &PlanConfig::default(), Some((1.5, 2.5)), Some((7.5, 2.5)), false).unwrap();
     let policy = load_policy(None).unwrap();
-    let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), e.start, e.goal, &policy).unwrap();
+    let o = navigate(&NavConfig::default(), &world, e.start, e.goal, &policy).unwrap();
     assert_eq!(o.reason, Reason::Unreachable);
     assert!(!o.reached);
 }
@@ -91,14 +91,14 @@ fn a_body_that_gets_over_a_low_wall_fails_over_wall() {
     let grid = OccupancyGrid::new(120, 60, 0.1, [0.0, 0.0]);
     let kerb = WallBox { min: [5.0, 0.0], max: [5.1, 6.0], height_m: 0.04 };
     let policy = load_policy(None).unwrap();
-    let o = navigate(&NavConfig::default(), &grid, vec![kerb], (2.0, 3.0), (9.0, 3.0), &policy).unwrap();
+    let o = navigate(&NavConfig::default(), &open_floor(grid.clone()).with_walls(vec![kerb]), (2.0, 3.0), (9.0, 3.0), &policy).unwrap();
     assert_eq!(o.reason, Reason::OverWall, "{}", o.detail);
     assert!(!o.reached);
     assert!(o.samples_over_walls >= 1);
     assert_eq!(o.wall_height_m, Some(0.04));
     assert_eq!(o.summary_json()["reason"], "over_wall");
     // The same route with a 1 m wall in the way of nothing: reached, no contact.
-    let o = navigate(&NavConfig::default(), &grid, vec![], (2.0, 3.0), (9.0, 3.0), &policy).unwrap();
+    let o = navigate(&NavConfig::default(), &open_floor(grid.clone()), (2.0, 3.0), (9.0, 3.0), &policy).unwrap();
     assert!(o.reached, "{}", o.detail);
     assert_eq!(o.max_wall_penetration_m, 0.0);
 }
@@ -112,7 +112,7 @@ fn a_body_longer_than_the_corridor_is_wide_spawns_clear_of_the_walls() {
     grid.fill_rect(&Rect { min: [0.0, 2.4], max: [12.0, 3.4] }, Cell::Occupied);
     let world = World::from_grid(grid, 1.0, "corridor".into());
     let policy = load_policy(None).unwrap();
-    let o = navigate(&NavConfig::default(), &world.grid, world.walls.clone(), (1.5, 1.7), (10.0, 1.7), &policy).unwrap();
+    let o = navigate(&NavConfig::default(), &world, (1.5, 1.7), (10.0, 1.7), &policy).unwrap();
     assert_ne!(o.reason, Reason::Diverged, "{}", o.detail);
     let first = &o.trajectory[0];
     let spread = first.links.iter().map(|p| (p[1] as f64 - 1.7).abs()).fold(0.0, f64::max);
@@ -133,7 +133,7 @@ impl slither_nav::LocalPolicy for Motionless {
 fn a_robot_that_never_moves_fails_stuck_after_max_replans_in_a_row() {
     let grid = OccupancyGrid::new(100, 60, 0.1, [0.0, 0.0]);
     let cfg = NavConfig { max_replans: 3, ..NavConfig::default() };
-    let o = navigate(&cfg, &grid, vec![], (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
+    let o = navigate(&cfg, &open_floor(grid.clone()), (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
     assert_eq!(o.reason, Reason::Stuck, "{}", o.detail);
     assert_eq!(o.replans, 3);
     assert!(o.detail.contains("3 replans"), "{}", o.detail);
@@ -161,16 +161,21 @@ fn time_limit_recovery_and_replan_paths_with_a_stub_policy() {
     let grid = OccupancyGrid::new(100, 60, 0.1, [0.0, 0.0]);
     // Time limit: 20 s plus nothing per metre, stalls never declared.
     let cfg = NavConfig { time_base_s: 20.0, time_per_m_s: 0.0, stall_s: 1e6, ..NavConfig::default() };
-    let o = navigate(&cfg, &grid, vec![], (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
+    let o = navigate(&cfg, &open_floor(grid.clone()), (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
     assert_eq!(o.reason, Reason::TimeLimit, "{}", o.detail);
     assert!((o.sim_time_s - 20.0).abs() <= 2.0 + 1e-9, "stops at the first decision past the limit: {}", o.sim_time_s);
     assert_eq!(o.replans, 0);
     // Recovery and replan: each stall drives the body with a fixed sidewinding
     // gait for one decision (the stub itself never moves it), then plans again.
     let cfg = NavConfig { max_replans: 2, ..NavConfig::default() };
-    let o = navigate(&cfg, &grid, vec![], (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
+    let o = navigate(&cfg, &open_floor(grid.clone()), (2.0, 3.0), (8.0, 3.0), &Motionless).unwrap();
     assert_eq!(o.replans, 2);
     assert_eq!(o.plans.len(), 3, "the first plan and one per replan");
     assert!(o.travelled_m > 0.5, "the recoveries moved the body: {} m", o.travelled_m);
     assert_eq!(o.reason, Reason::Stuck);
+}
+
+/// A world of `grid` with no simulator walls (an open floor).
+fn open_floor(grid: OccupancyGrid) -> World {
+    World::from_grid(grid, 1.0, "open floor".into()).with_walls(vec![])
 }

@@ -464,7 +464,7 @@ fn navigate(
     let cfg = nav_config_for(&policy).map_err(value_error)?;
     let ends = world.endpoints(seed, &cfg.plan, start, goal, true).map_err(value_error)?;
     let (start, goal) = (ends.start, ends.goal);
-    let outcome = py.allow_threads(|| nav_navigate(&cfg, &world.grid, world.walls.clone(), start, goal, &policy)).map_err(value_error)?;
+    let outcome = py.allow_threads(|| nav_navigate(&cfg, &world, start, goal, &policy)).map_err(value_error)?;
     let rows = trajectory.then(|| outcome.trajectory.iter().map(Sample::row).collect());
     Ok((outcome.summary_json().to_string(), rows))
 }
