@@ -261,6 +261,12 @@ fn dist(a: (f64, f64), b: (f64, f64)) -> f64 {
 
 /// Drives from `start` to `goal` in `world` with `policy` (the planner on
 /// the world's grid and cached cost map, the robot among its walls).
+///
+/// In the shape of `Sim::step`: a [`Run`] holds what stays fixed (settings,
+/// world, cost map, policy, limits), a [`Drive`] what changes (robot, plan,
+/// progress, the outcome so far), and each decision goes through named
+/// stages — decide, hold and switch, monitor, and when progress stalls,
+/// recover and replan.
 pub fn navigate(
     cfg: &NavConfig,
     world: &World,
@@ -269,32 +275,10 @@ pub fn navigate(
     policy: &dyn LocalPolicy,
 ) -> anyhow::Result<NavOutcome> {
     let wall_clock = Instant::now();
-    let (grid, walls) = (&world.grid, world.walls.clone());
     let costs = world.costs(&cfg.plan);
-    let mut outcome = NavOutcome {
-        reached: false,
-        reason: Reason::Unreachable,
-        detail: String::new(),
-        sim_time_s: 0.0,
-        wall_time_s: 0.0,
-        path_length_m: 0.0,
-        plan_ms: 0.0,
-        travelled_m: 0.0,
-        waypoints: 0,
-        replans: 0,
-        samples_over_walls: 0,
-        max_wall_penetration_m: 0.0,
-        wall_height_m: walls.iter().map(|w| w.height_m).reduce(f64::max),
-        visited: vec![],
-        start,
-        goal,
-        plans: vec![],
-        path: vec![],
-        trajectory: vec![],
-        decisions: vec![],
-    };
+    let mut outcome = NavOutcome::new(start, goal, world.walls.iter().map(|w| w.height_m).reduce(f64::max));
     let planning = Instant::now();
-    let first = plan_on(grid, &costs, start, goal, &cfg.plan);
+    let first = plan_on(&world.grid, &costs, start, goal, &cfg.plan);
     outcome.plan_ms = planning.elapsed().as_secs_f64() * 1e3;
     let first = match first {
         Ok(p) => p,
@@ -314,22 +298,75 @@ pub fn navigate(
     outcome.start = first.start;
     outcome.goal = first.goal;
     outcome.path = first.path.clone();
-    let goal = first.goal;
-    let mut waypoints = first.waypoints.clone();
-    outcome.plans.push(waypoints.clone());
+    outcome.plans.push(first.waypoints.clone());
+    let mut robot = Robot::new(&cfg.local.sim, &cfg.local.gait, world.walls.clone())?;
+    if let Err(e) = spawn(&mut robot, cfg, first.start, first.waypoints.first().map_or(0.0, |w| w.heading_rad)) {
+        outcome.reason = Reason::Diverged;
+        outcome.detail = e.to_string();
+        return Ok(outcome);
+    }
+    let run = Run {
+        cfg,
+        world,
+        costs,
+        policy,
+        goal: first.goal,
+        t0: robot.sim.state.time_s,
+        time_limit_s: cfg.time_base_s + cfg.time_per_m_s * first.length_m,
+        plan_length_m: first.length_m,
+        sample_every: ((cfg.sample_s / robot.gait_tick_s()).round() as usize).max(1),
+    };
+    let mut drive = Drive::new(robot, first.waypoints, outcome);
+    drive.outcome.trajectory.push(sample(&drive.robot.sim, drive.robot.gait.targets(), 0));
+    while drive.step(&run) {}
+    let mut outcome = drive.outcome;
+    outcome.trajectory.push(sample(&drive.robot.sim, drive.robot.gait.targets(), drive.wp));
+    outcome.sim_time_s = drive.robot.sim.state.time_s - run.t0;
+    outcome.wall_time_s = wall_clock.elapsed().as_secs_f64();
+    Ok(outcome)
+}
 
-    // Lie across the first leg, centred on the start: sidewinding moves the
-    // body sideways, so this way it sets off along the corridor. Where the
-    // 1.8 m body does not fit across (a corridor or door narrower than it),
-    // turn it toward the leg until no sphere touches a wall: a body spawned
-    // inside a wall is thrown out of it by the contact springs.
-    let lead = waypoints.first().map(|w| w.heading_rad).unwrap_or(0.0);
-    let mut robot = Robot::new(&cfg.local.sim, &cfg.local.gait, walls)?;
-    let half = 0.5 * robot.sim.model().config.robot.n_links as f64 * robot.sim.model().config.robot.link_length_m;
+impl NavOutcome {
+    /// A run that has not started: `unreachable` until the planner says otherwise.
+    fn new(start: (f64, f64), goal: (f64, f64), wall_height_m: Option<f64>) -> NavOutcome {
+        NavOutcome {
+            reached: false,
+            reason: Reason::Unreachable,
+            detail: String::new(),
+            sim_time_s: 0.0,
+            wall_time_s: 0.0,
+            path_length_m: 0.0,
+            plan_ms: 0.0,
+            travelled_m: 0.0,
+            waypoints: 0,
+            replans: 0,
+            samples_over_walls: 0,
+            max_wall_penetration_m: 0.0,
+            wall_height_m,
+            visited: vec![],
+            start,
+            goal,
+            plans: vec![],
+            path: vec![],
+            trajectory: vec![],
+            decisions: vec![],
+        }
+    }
+}
+
+/// Lays the robot across the first leg (heading `lead`), centred on
+/// `start`, and lets it settle: sidewinding moves the body sideways, so
+/// this way it sets off along the corridor. Where the 1.8 m body does not
+/// fit across (a corridor or door narrower than it), it is turned toward
+/// the leg until no sphere touches a wall: a body spawned inside a wall is
+/// thrown out of it by the contact springs.
+fn spawn(robot: &mut Robot, cfg: &NavConfig, start: (f64, f64), lead: f64) -> Result<(), slither_sim::SimError> {
+    let model = &robot.sim.model().config.robot;
+    let half = 0.5 * model.n_links as f64 * model.link_length_m;
     let turns = [0.5, 0.375, 0.625, 0.25, 0.75, 0.125, 0.875, 0.0].map(|f| lead + f * std::f64::consts::PI);
     let mut placement = (f64::INFINITY, turns[0]);
     for heading in turns {
-        robot.sim.place_lying(first.start.0 + half * heading.cos(), first.start.1 + half * heading.sin(), heading);
+        robot.sim.place_lying(start.0 + half * heading.cos(), start.1 + half * heading.sin(), heading);
         let depth = robot.sim.wall_report().max_penetration_m;
         if depth < placement.0 {
             placement = (depth, heading);
@@ -339,49 +376,128 @@ pub fn navigate(
         }
     }
     let heading = placement.1;
-    robot.sim.place_lying(first.start.0 + half * heading.cos(), first.start.1 + half * heading.sin(), heading);
-    if let Err(e) = robot.settle(cfg.local.settle_s) {
-        outcome.reason = Reason::Diverged;
-        outcome.detail = e.to_string();
-        return Ok(outcome);
-    }
-    let t0 = robot.sim.state.time_s;
-    let time_limit = cfg.time_base_s + cfg.time_per_m_s * first.length_m;
-    let mut wp = 0usize;
-    let com2 = |r: &Robot| {
-        let c = r.sim.com();
-        (c.x, c.y)
-    };
-    let mut last_pos = com2(&robot);
-    let mut best_d = f64::INFINITY;
-    let mut best_t = t0;
-    let sample_every = ((cfg.sample_s / robot.gait_tick_s()).round() as usize).max(1);
-    let mut ticks = 0usize;
-    let mut replans_since_waypoint = 0u32;
-    outcome.trajectory.push(sample(&robot.sim, robot.gait.targets(), 0));
-    loop {
-        let now = robot.sim.state.time_s - t0;
-        if now >= time_limit {
-            outcome.reason = Reason::TimeLimit;
-            outcome.detail = format!("not at the goal after {time_limit:.0} s (limit for a {:.1} m plan)", first.length_m);
-            break;
+    robot.sim.place_lying(start.0 + half * heading.cos(), start.1 + half * heading.sin(), heading);
+    robot.settle(cfg.local.settle_s)
+}
+
+/// What a navigation run keeps fixed.
+struct Run<'a> {
+    cfg: &'a NavConfig,
+    world: &'a World,
+    costs: std::sync::Arc<slither_plan::CostMap>,
+    policy: &'a dyn LocalPolicy,
+    /// The goal after snapping to the grid, m.
+    goal: (f64, f64),
+    /// Simulated time when the robot had settled, s.
+    t0: f64,
+    time_limit_s: f64,
+    plan_length_m: f64,
+    /// Trajectory samples every this many CPG ticks.
+    sample_every: usize,
+}
+
+/// What a navigation run changes as it goes.
+struct Drive {
+    robot: Robot,
+    waypoints: Vec<Waypoint>,
+    /// The waypoint being driven to.
+    wp: usize,
+    /// CoM at the end of the last decision, m.
+    last_pos: (f64, f64),
+    /// Closest approach to the current waypoint and when, for stall detection.
+    best_d: f64,
+    best_t: f64,
+    ticks: usize,
+    replans_since_waypoint: u32,
+    outcome: NavOutcome,
+}
+
+/// How holding one decision ended.
+enum Held {
+    /// Waypoint `wp + k` (or a later one) came within reach.
+    Arrived(usize),
+    /// The decision period ran out.
+    Elapsed,
+    /// Part of the body got on top of a wall.
+    OverWall,
+    /// The simulation diverged.
+    Diverged(slither_sim::SimError),
+}
+
+impl Drive {
+    fn new(robot: Robot, waypoints: Vec<Waypoint>, outcome: NavOutcome) -> Drive {
+        let c = robot.sim.com();
+        Drive {
+            robot,
+            waypoints,
+            wp: 0,
+            last_pos: (c.x, c.y),
+            best_d: f64::INFINITY,
+            best_t: 0.0,
+            ticks: 0,
+            replans_since_waypoint: 0,
+            outcome,
         }
-        let target = waypoints[wp];
-        let obs = observation(&robot, &cfg.local, Goal { x: target.x, y: target.y, heading_rad: target.heading_rad });
-        let action: Vec<f64> = policy.act(&obs).iter().map(|&a| a as f64).collect();
-        outcome.decisions.push((robot.sim.state.time_s - t0, CpgParams::from_action(&action)));
+    }
+
+    /// One decision through every stage; false once the run is over.
+    fn step(&mut self, run: &Run) -> bool {
+        let now = self.robot.sim.state.time_s - run.t0;
+        if now >= run.time_limit_s {
+            return self.fail(
+                Reason::TimeLimit,
+                format!("not at the goal after {:.0} s (limit for a {:.1} m plan)", run.time_limit_s, run.plan_length_m),
+            );
+        }
+        let action = self.decide(run);
+        match self.hold_and_switch(run, action) {
+            Held::OverWall => {
+                self.outcome.samples_over_walls += 1;
+                let h = self.outcome.wall_height_m.unwrap_or(0.0);
+                let t = self.robot.sim.state.time_s - run.t0;
+                self.fail(Reason::OverWall, format!("part of the body got on top of a {h:.2} m wall after {t:.1} s"))
+            }
+            Held::Diverged(e) => self.fail(Reason::Diverged, e.to_string()),
+            Held::Arrived(reached) => self.pass(run, reached),
+            Held::Elapsed => self.monitor(run),
+        }
+    }
+
+    /// Ends the run with `reason`.
+    fn fail(&mut self, reason: Reason, detail: String) -> bool {
+        self.outcome.reason = reason;
+        self.outcome.detail = detail;
+        false
+    }
+
+    /// Decide: the policy's action for the current waypoint.
+    fn decide(&mut self, run: &Run) -> CpgParams {
+        let target = self.waypoints[self.wp];
+        let obs = observation(&self.robot, &run.cfg.local, Goal { x: target.x, y: target.y, heading_rad: target.heading_rad });
+        let action: Vec<f64> = run.policy.act(&obs).iter().map(|&a| a as f64).collect();
+        let params = CpgParams::from_action(&action);
+        self.outcome.decisions.push((self.robot.sim.state.time_s - run.t0, params));
+        params
+    }
+
+    /// Hold and switch: the gait held for one decision period, sampled,
+    /// watched for walls, and cut short when a waypoint comes within reach
+    /// (the current one or a later one: those between are skipped).
+    fn hold_and_switch(&mut self, run: &Run, params: CpgParams) -> Held {
+        let cfg = run.cfg;
         let frame_kind = cfg.local.frame;
+        let (wp, sample_every) = (self.wp, run.sample_every);
+        let ahead = &self.waypoints[wp..];
+        let last = ahead.len() - 1;
         let mut trace = Vec::new();
         let mut moved = 0.0;
-        let mut prev = last_pos;
-        // Which waypoint the robot got close to: the current one, or a later
-        // one it reached first (then the ones between are skipped).
+        let mut prev = self.last_pos;
         let mut arrived: Option<usize> = None;
-        let ahead = &waypoints[wp..];
         let mut over_wall = false;
-        let max_penetration = &mut outcome.max_wall_penetration_m;
-        let held = robot.hold(CpgParams::from_action(&action), cfg.local.decision_s, |sim, targets| {
-            ticks += 1;
+        let ticks = &mut self.ticks;
+        let max_penetration = &mut self.outcome.max_wall_penetration_m;
+        let held = self.robot.hold(params, cfg.local.decision_s, |sim, targets| {
+            *ticks += 1;
             let c = sim.com();
             moved += dist(prev, (c.x, c.y));
             prev = (c.x, c.y);
@@ -395,96 +511,88 @@ pub fn navigate(
                 return true;
             }
             let o = if frame_kind == crate::robot::FrameKind::Head { sim.state.head_pos } else { c };
-            let last = ahead.len() - 1;
             arrived = (0..ahead.len()).rev().find(|&k| {
                 let r = if k == last { cfg.goal_m } else { cfg.switch_m };
                 dist((o.x, o.y), (ahead[k].x, ahead[k].y)) < r
             });
             arrived.is_some()
         });
-        outcome.trajectory.extend(trace);
-        outcome.travelled_m += moved;
-        last_pos = prev;
-        if over_wall {
-            outcome.samples_over_walls += 1;
-            outcome.reason = Reason::OverWall;
-            let h = outcome.wall_height_m.unwrap_or(0.0);
-            outcome.detail = format!("part of the body got on top of a {h:.2} m wall after {:.1} s", robot.sim.state.time_s - t0);
-            break;
-        }
-        match held {
-            Err(e) => {
-                outcome.reason = Reason::Diverged;
-                outcome.detail = e.to_string();
-                break;
-            }
-            Ok(_) => {
-                if let Some(k) = arrived {
-                    let reached = wp + k;
-                    outcome.visited.push((waypoints[reached].x, waypoints[reached].y));
-                    if reached + 1 == waypoints.len() {
-                        outcome.reached = true;
-                        outcome.reason = Reason::Reached;
-                        outcome.detail = format!("reached the goal in {:.1} s", robot.sim.state.time_s - t0);
-                        break;
-                    }
-                    wp = reached + 1;
-                    replans_since_waypoint = 0;
-                    best_d = f64::INFINITY;
-                    best_t = robot.sim.state.time_s;
-                    continue;
-                }
-            }
-        }
-        // Progress monitoring toward the current waypoint.
-        let here = com2(&robot);
-        let d = dist(here, (target.x, target.y));
-        if d < best_d - cfg.stall_progress_m || best_d.is_infinite() {
-            best_d = d;
-            best_t = robot.sim.state.time_s;
-        }
-        if robot.sim.state.time_s - best_t > cfg.stall_s {
-            if replans_since_waypoint >= cfg.max_replans {
-                outcome.reason = Reason::Stuck;
-                outcome.detail = format!("no waypoint passed in {replans_since_waypoint} replans and recoveries in a row");
-                break;
-            }
-            outcome.replans += 1;
-            replans_since_waypoint += 1;
-            // Recovery: back off with the opposite sidewinding direction for
-            // one decision, then plan again from wherever the robot ends up.
-            let escape = if replans_since_waypoint % 2 == 1 {
-                CpgParams::SIDEWIND
-            } else {
-                CpgParams { omega_rad_per_tick: -0.1, lag_yaw: -1.0, lag_pitch: -1.0, ..CpgParams::SIDEWIND }
-            };
-            let mut ok = true;
-            if let Err(e) = robot.hold(escape, cfg.local.decision_s, |_, _| false) {
-                outcome.reason = Reason::Diverged;
-                outcome.detail = e.to_string();
-                ok = false;
-            }
-            if !ok {
-                break;
-            }
-            let here = com2(&robot);
-            match plan_on(grid, &costs, here, goal, &cfg.plan) {
-                Ok(p) => {
-                    waypoints = p.waypoints;
-                    outcome.plans.push(waypoints.clone());
-                    wp = 0;
-                }
-                Err(_) => {
-                    // Too close to a wall to plan from: keep the old plan and
-                    // let the next stall try again.
-                }
-            }
-            best_d = f64::INFINITY;
-            best_t = robot.sim.state.time_s;
+        self.outcome.trajectory.extend(trace);
+        self.outcome.travelled_m += moved;
+        self.last_pos = prev;
+        match (over_wall, held, arrived) {
+            (true, _, _) => Held::OverWall,
+            (false, Err(e), _) => Held::Diverged(e),
+            (false, Ok(_), Some(k)) => Held::Arrived(wp + k),
+            (false, Ok(_), None) => Held::Elapsed,
         }
     }
-    outcome.trajectory.push(sample(&robot.sim, robot.gait.targets(), wp));
-    outcome.sim_time_s = robot.sim.state.time_s - t0;
-    outcome.wall_time_s = wall_clock.elapsed().as_secs_f64();
-    Ok(outcome)
+
+    /// A waypoint passed: on to the next, or done at the goal.
+    fn pass(&mut self, run: &Run, reached: usize) -> bool {
+        self.outcome.visited.push((self.waypoints[reached].x, self.waypoints[reached].y));
+        if reached + 1 == self.waypoints.len() {
+            self.outcome.reached = true;
+            self.outcome.reason = Reason::Reached;
+            self.outcome.detail = format!("reached the goal in {:.1} s", self.robot.sim.state.time_s - run.t0);
+            return false;
+        }
+        self.wp = reached + 1;
+        self.replans_since_waypoint = 0;
+        self.best_d = f64::INFINITY;
+        self.best_t = self.robot.sim.state.time_s;
+        true
+    }
+
+    /// Monitor: progress toward the current waypoint; a stall of `stall_s`
+    /// without `stall_progress_m` of progress recovers and replans, and
+    /// `max_replans` of those in a row without passing a waypoint is stuck.
+    fn monitor(&mut self, run: &Run) -> bool {
+        let cfg = run.cfg;
+        let target = self.waypoints[self.wp];
+        let c = self.robot.sim.com();
+        let d = dist((c.x, c.y), (target.x, target.y));
+        if d < self.best_d - cfg.stall_progress_m || self.best_d.is_infinite() {
+            self.best_d = d;
+            self.best_t = self.robot.sim.state.time_s;
+        }
+        if self.robot.sim.state.time_s - self.best_t <= cfg.stall_s {
+            return true;
+        }
+        if self.replans_since_waypoint >= cfg.max_replans {
+            let n = self.replans_since_waypoint;
+            return self.fail(Reason::Stuck, format!("no waypoint passed in {n} replans and recoveries in a row"));
+        }
+        self.outcome.replans += 1;
+        self.replans_since_waypoint += 1;
+        if let Err(e) = self.recover(run) {
+            return self.fail(Reason::Diverged, e.to_string());
+        }
+        self.replan(run);
+        true
+    }
+
+    /// Recover: back off with a sidewinding direction for one decision,
+    /// alternating between the two mirror gaits on successive stalls.
+    fn recover(&mut self, run: &Run) -> Result<bool, slither_sim::SimError> {
+        let escape = if self.replans_since_waypoint % 2 == 1 {
+            CpgParams::SIDEWIND
+        } else {
+            CpgParams { omega_rad_per_tick: -0.1, lag_yaw: -1.0, lag_pitch: -1.0, ..CpgParams::SIDEWIND }
+        };
+        self.robot.hold(escape, run.cfg.local.decision_s, |_, _| false)
+    }
+
+    /// Replan from wherever the robot is; too close to a wall to plan from,
+    /// it keeps the old plan and lets the next stall try again.
+    fn replan(&mut self, run: &Run) {
+        let c = self.robot.sim.com();
+        if let Ok(p) = plan_on(&run.world.grid, &run.costs, (c.x, c.y), run.goal, &run.cfg.plan) {
+            self.waypoints = p.waypoints;
+            self.outcome.plans.push(self.waypoints.clone());
+            self.wp = 0;
+        }
+        self.best_d = f64::INFINITY;
+        self.best_t = self.robot.sim.state.time_s;
+    }
 }
