@@ -330,6 +330,25 @@ struct Tally {
 }
 
 impl Tally {
+    /// The metrics row of an evaluation: the counters, this tally's
+    /// episodes since the last row, and the evaluation.
+    fn row(&self, c: &Counters, wall_s: f64, eval: &crate::local::LocalEval, divergences: u64) -> MetricsRow {
+        let per_episode = |v: f64| if self.episodes > 0 { v / self.episodes as f64 } else { f64::NAN };
+        MetricsRow {
+            env_steps: c.env_steps,
+            wall_s,
+            updates: c.updates,
+            labels: c.labels,
+            episodes: c.episodes,
+            episode_return: per_episode(self.returns),
+            goals_per_episode: per_episode(self.goals as f64),
+            success_rate: eval.success_rate,
+            median_time_s: eval.median_time_s.unwrap_or(f64::NAN),
+            loss: if self.loss_n > 0 { self.loss / self.loss_n as f64 } else { f64::NAN },
+            divergences,
+        }
+    }
+
     fn add(&mut self, p: &Progress) {
         for e in &p.episodes {
             self.returns += e.ret as f64;
@@ -385,82 +404,200 @@ struct Counters {
 
 const STATE_FORMAT: &str = "slither-train-state-1";
 
-/// Trains per `cfg`, writing into `out`: `metrics.csv` (a row per
-/// evaluation), `policy.safetensors` (+ `.json`: the best evaluation so far),
-/// `last.safetensors` and `state.safetensors` (everything needed to resume).
-/// With `resume`, continues from `out/state.safetensors`. `on_eval` sees the
-/// rows after each evaluation (for plots and progress lines).
-pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMut(&[MetricsRow])) -> anyhow::Result<TrainOutcome> {
-    cfg.validate()?;
-    std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out.display()))?;
-    let mut agent_cfg = cfg.agent.clone();
-    if cfg.method == Method::Ddpg {
-        agent_cfg.algo = Algo::Ddpg;
+/// Everything method-specific, in one place: adding a method means a
+/// variant of [`Method`] and its arms here.
+impl Method {
+    /// The learner: DDPG or TD3 for the RL methods (RLPD with its BC weight
+    /// on the prior half), the configured one for the imitation methods.
+    fn agent_config(self, cfg: &TrainConfig) -> AgentConfig {
+        let mut agent = cfg.agent.clone();
+        match self {
+            Method::Ddpg => agent.algo = Algo::Ddpg,
+            Method::Td3 | Method::DaggerTd3bc => agent.algo = Algo::Td3,
+            Method::Rlpd => {
+                agent.algo = Algo::Td3;
+                agent.bc_alpha = cfg.prior.bc_alpha;
+            }
+            Method::Bc | Method::Dagger => {}
+        }
+        agent
     }
-    if matches!(cfg.method, Method::Td3 | Method::DaggerTd3bc | Method::Rlpd) {
-        agent_cfg.algo = Algo::Td3;
+
+    /// Whether the policy scores the teacher's gaits instead of setting the
+    /// 7 values (imitation with `discrete_head`).
+    fn uses_head(self, cfg: &TrainConfig) -> bool {
+        cfg.discrete_head && matches!(self, Method::Bc | Method::Dagger)
     }
-    if cfg.method == Method::Rlpd {
-        agent_cfg.bc_alpha = cfg.prior.bc_alpha;
+
+    /// The phase a run starts in, or resumes into (`saved`: what the
+    /// checkpoint held).
+    fn first_phase(self, setup: &Setup, c: &Counters, saved: &mut Saved, agent: &mut Agent, seed: u64) -> anyhow::Result<Phase> {
+        let cfg = setup.cfg;
+        let fresh = || Replay::new(OBS_DIM, setup.act_dim, cfg.rollout.buffer_size);
+        Ok(match self {
+            Method::Ddpg | Method::Td3 => {
+                let mut o = OffPolicy::new(setup.envs()?, cfg.rollout.clone(), cfg.agent.gamma, seed, saved.replay.take());
+                o.env_steps = c.env_steps;
+                Phase::Rl(o)
+            }
+            Method::DaggerTd3bc if c.fine_tuning => setup.fine_tune(setup.envs()?, saved.replay.take().unwrap_or_else(fresh), agent, seed),
+            Method::Rlpd if c.fine_tuning => {
+                let prior = saved.prior.take().ok_or_else(|| anyhow::anyhow!("--resume: the training state lacks the prior data"))?;
+                let mut o = setup.with_prior(setup.envs()?, Some(saved.replay.take().unwrap_or_else(fresh)), prior, seed);
+                o.env_steps = c.env_steps;
+                Phase::Rl(o)
+            }
+            Method::Bc | Method::Dagger | Method::DaggerTd3bc | Method::Rlpd => {
+                let mut rollout = cfg.rollout.clone();
+                if self == Method::Bc {
+                    rollout.teacher_steps = u64::MAX;
+                }
+                if self == Method::Rlpd {
+                    rollout.teacher_steps = cfg.prior.teacher_acts;
+                    rollout.updates_per_step = cfg.prior.bc_updates_per_decision;
+                }
+                let mut d = Dagger::new(setup.envs()?, rollout, cfg.agent.gamma, seed);
+                d.labels = c.labels;
+                if let Some(r) = saved.replay.take() {
+                    d.replay = r;
+                }
+                Phase::Imitation(d)
+            }
+        })
     }
-    let imitation = matches!(cfg.method, Method::Bc | Method::Dagger);
-    let head = (cfg.discrete_head && imitation).then(|| LookaheadTeacher::default().candidates);
-    let act_dim = head.as_ref().map(|h| h.len()).unwrap_or(slither_gait::ACTION_DIM);
-    let mut agent = Agent::new(OBS_DIM, act_dim, agent_cfg, cfg.seed);
-    let make_envs = || -> anyhow::Result<Vec<LocalNavEnv>> {
-        (0..cfg.rollout.n_envs)
+
+    /// The phase that follows `phase` once its budget is spent, if any:
+    /// DAgger → TD3+BC fine-tuning on the labels, and RLPD's prior phase →
+    /// critic warm-up on the prior data, then TD3 with it in every batch.
+    fn next_phase(self, setup: &Setup, c: &mut Counters, phase: &mut Phase, agent: &mut Agent) -> Option<Phase> {
+        let cfg = setup.cfg;
+        let Phase::Imitation(d) = phase else { return None };
+        let data = |d: &mut Dagger<LocalNavEnv>| (std::mem::replace(&mut d.replay, Replay::new(1, 1, 1)), std::mem::take(&mut d.envs.envs));
+        match self {
+            Method::DaggerTd3bc if c.env_steps >= cfg.schedule.dagger_decisions => {
+                let (replay, envs) = data(d);
+                c.fine_tuning = true;
+                Some(setup.fine_tune(envs, replay, agent, cfg.seed))
+            }
+            Method::Rlpd if c.env_steps >= cfg.prior.decisions => {
+                // The teacher's decisions become prior data; the critics first
+                // learn the cloned actor's value on them, then RL takes over.
+                let (prior, envs) = data(d);
+                for _ in 0..cfg.prior.critic_warmup_updates {
+                    agent.update_from(&prior, None, false);
+                }
+                c.updates += cfg.prior.critic_warmup_updates;
+                c.fine_tuning = true;
+                Some(Phase::Rl(setup.with_prior(envs, None, prior, cfg.seed)))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// A run's fixed setup: the config, the discrete head (if any) and the
+/// builders every method shares.
+struct Setup<'a> {
+    cfg: &'a TrainConfig,
+    head: Option<Vec<[f32; slither_gait::ACTION_DIM]>>,
+    act_dim: usize,
+}
+
+impl Setup<'_> {
+    fn new(cfg: &TrainConfig) -> Setup<'_> {
+        let head = cfg.method.uses_head(cfg).then(|| LookaheadTeacher::default().candidates);
+        let act_dim = head.as_ref().map(|h| h.len()).unwrap_or(slither_gait::ACTION_DIM);
+        Setup { cfg, head, act_dim }
+    }
+
+    /// `rollout.n_envs` fresh envs of the task.
+    fn envs(&self) -> anyhow::Result<Vec<LocalNavEnv>> {
+        (0..self.cfg.rollout.n_envs)
             .map(|_| {
-                let env = LocalNavEnv::new(cfg.env.clone())?;
-                Ok(match &head {
+                let env = LocalNavEnv::new(self.cfg.env.clone())?;
+                Ok(match &self.head {
                     Some(h) => env.with_head(h.clone()),
                     None => env,
                 })
             })
             .collect()
-    };
-    let as_policy = |agent: &Agent, extra: serde_json::Value| {
+    }
+
+    /// The agent's actor as a policy file with header `extra`.
+    fn policy(&self, agent: &Agent, extra: serde_json::Value) -> Policy {
         let p = Policy::new(&agent.actor, &agent.normalizer, extra);
-        match &head {
+        match &self.head {
             Some(h) => p.with_action_table(h.iter().map(|r| r.to_vec()).collect()),
             None => p,
         }
-    };
-    let teacher = LookaheadTeacher {
-        tie_m: cfg.teacher_tie_m,
-        accept_student: cfg.teacher_accepts_student,
-        horizon: cfg.teacher_horizon,
-        ..LookaheadTeacher::default()
-    };
-    let gamma = cfg.agent.gamma;
-    let fine_tune = |envs: Vec<LocalNavEnv>, replay: Replay, agent: &mut Agent, seed: u64| {
-        let rollout = LoopConfig { warmup_steps: 0, ..cfg.rollout.clone() };
+    }
+
+    fn teacher(&self) -> LookaheadTeacher {
+        let cfg = self.cfg;
+        LookaheadTeacher {
+            tie_m: cfg.teacher_tie_m,
+            accept_student: cfg.teacher_accepts_student,
+            horizon: cfg.teacher_horizon,
+            ..LookaheadTeacher::default()
+        }
+    }
+
+    /// TD3+BC fine-tuning from `replay` (the labelled data).
+    fn fine_tune(&self, envs: Vec<LocalNavEnv>, replay: Replay, agent: &mut Agent, seed: u64) -> Phase {
+        let rollout = LoopConfig { warmup_steps: 0, ..self.cfg.rollout.clone() };
         if agent.cfg.bc_alpha == 0.0 {
             agent.cfg.bc_alpha = 2.5;
         }
-        Phase::Rl(OffPolicy::new(envs, rollout, gamma, seed ^ 0xF1E7, Some(replay)))
-    };
-    // rlpd's second phase: TD3 from the warm start, prior data in every batch.
-    let with_prior = |envs: Vec<LocalNavEnv>, replay: Option<Replay>, prior: Replay, seed: u64| {
-        let rollout = LoopConfig { warmup_steps: 0, ..cfg.rollout.clone() };
-        OffPolicy::new(envs, rollout, gamma, seed ^ 0x9_71D, replay).with_prior(prior, cfg.prior.fraction)
-    };
-    let metrics_path = out.join("metrics.csv");
-    let policy_path = out.join("policy.safetensors");
-    let state_path = out.join("state.safetensors");
-    let mut csv = format!("{}\n", MetricsRow::HEADER);
-    let mut c = Counters { format: STATE_FORMAT.into(), next_eval: cfg.schedule.eval_every, best: -1.0, ..Counters::default() };
-    let mut rows = Vec::new();
+        Phase::Rl(OffPolicy::new(envs, rollout, self.cfg.agent.gamma, seed ^ 0xF1E7, Some(replay)))
+    }
 
-    // Resuming: counters, networks and data from the last checkpoint; the
-    // envs start fresh episodes, seeded by the iteration reached.
-    let mut saved_replay = None;
-    let mut saved_prior = None;
-    if resume {
-        let name = state_path.display().to_string();
+    /// RLPD's second phase: TD3 from the warm start, prior data in every batch.
+    fn with_prior(&self, envs: Vec<LocalNavEnv>, replay: Option<Replay>, prior: Replay, seed: u64) -> OffPolicy<LocalNavEnv> {
+        let rollout = LoopConfig { warmup_steps: 0, ..self.cfg.rollout.clone() };
+        OffPolicy::new(envs, rollout, self.cfg.agent.gamma, seed ^ 0x9_71D, replay).with_prior(prior, self.cfg.prior.fraction)
+    }
+}
+
+/// What a checkpoint held beyond the counters and networks.
+#[derive(Default)]
+struct Saved {
+    replay: Option<Replay>,
+    prior: Option<Replay>,
+}
+
+/// The files of a run in `out`.
+struct Files {
+    metrics: PathBuf,
+    policy: PathBuf,
+    last: PathBuf,
+    state: PathBuf,
+}
+
+impl Files {
+    fn new(out: &Path) -> Files {
+        Files {
+            metrics: out.join("metrics.csv"),
+            policy: out.join("policy.safetensors"),
+            last: out.join("last.safetensors"),
+            state: out.join("state.safetensors"),
+        }
+    }
+
+    /// Counters, networks and data from the last checkpoint, and the metrics
+    /// rows up to it (a kill between writes may have left one more).
+    fn resume(
+        &self,
+        cfg: &TrainConfig,
+        act_dim: usize,
+        agent: &mut Agent,
+        csv: &mut String,
+        rows: &mut Vec<MetricsRow>,
+    ) -> anyhow::Result<(Counters, Saved)> {
+        let name = self.state.display().to_string();
         let bytes =
-            std::fs::read(&state_path).map_err(|e| anyhow::anyhow!("--resume: cannot read {name}: {e}; train without --resume first"))?;
+            std::fs::read(&self.state).map_err(|e| anyhow::anyhow!("--resume: cannot read {name}: {e}; train without --resume first"))?;
         let (tensors, meta) = slither_learn::checkpoint::tensors_from_bytes(&bytes, &name)?;
-        c = serde_json::from_str(meta.get("counters").map(|s| s.as_str()).unwrap_or(""))
+        let c: Counters = serde_json::from_str(meta.get("counters").map(|s| s.as_str()).unwrap_or(""))
             .map_err(|e| anyhow::anyhow!("{name}: not a slither training state ({e})"))?;
         if c.format != STATE_FORMAT {
             anyhow::bail!("{name}: training state format '{}', this build reads '{STATE_FORMAT}'", c.format);
@@ -469,16 +606,14 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
             agent.cfg.bc_alpha = 2.5;
         }
         agent.load_state_tensors(&tensors).map_err(|e| anyhow::anyhow!("{name}: {e} (was it written with another config?)"))?;
-        let mut replay = Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size);
-        replay.load_tensors("replay", &tensors).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
-        saved_replay = Some(replay);
-        if tensors.contains_key("prior.reward") {
-            let mut prior = Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size);
-            prior.load_tensors("prior", &tensors).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
-            saved_prior = Some(prior);
-        }
-        // Rows up to the checkpoint (a kill between writes may have left one more).
-        if let Ok(text) = std::fs::read_to_string(&metrics_path) {
+        let load = |prefix: &str| -> anyhow::Result<Replay> {
+            let mut r = Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size);
+            r.load_tensors(prefix, &tensors).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+            Ok(r)
+        };
+        let saved =
+            Saved { replay: Some(load("replay")?), prior: if tensors.contains_key("prior.reward") { Some(load("prior")?) } else { None } };
+        if let Ok(text) = std::fs::read_to_string(&self.metrics) {
             for line in text.lines().skip(1) {
                 if let Ok(row) = MetricsRow::parse_csv(line)
                     && row.env_steps <= c.env_steps
@@ -489,42 +624,69 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
                 }
             }
         }
+        Ok((c, saved))
     }
-    let seed = cfg.seed.wrapping_add(c.iteration.wrapping_mul(0x9E37_79B9));
-    let mut phase = match cfg.method {
-        Method::Ddpg | Method::Td3 => {
-            let mut o = OffPolicy::new(make_envs()?, cfg.rollout.clone(), gamma, seed, saved_replay.take());
-            o.env_steps = c.env_steps;
-            Phase::Rl(o)
+
+    /// After an evaluation: metrics.csv, last and best policy, and the state
+    /// to resume from.
+    fn checkpoint(
+        &self,
+        setup: &Setup,
+        agent: &Agent,
+        phase: &mut Phase,
+        c: &mut Counters,
+        row: &MetricsRow,
+        csv: &str,
+    ) -> anyhow::Result<()> {
+        let cfg = setup.cfg;
+        slither_learn::checkpoint::write_atomic(&self.metrics, csv.as_bytes())?;
+        let provenance = serde_json::json!({
+            "method": cfg.method, "seed": cfg.seed, "env_steps": c.env_steps, "decisions": c.env_steps,
+            "teacher_labels": c.labels, "updates": c.updates, "wall_s": row.wall_s,
+            "machine": machine_description(), "success_rate": row.success_rate, "config": cfg,
+        });
+        let policy = setup.policy(agent, provenance);
+        policy.save(&self.last)?;
+        if row.success_rate > c.best {
+            c.best = row.success_rate;
+            policy.save(&self.policy)?;
         }
-        Method::DaggerTd3bc if c.fine_tuning => {
-            let replay = saved_replay.take().unwrap_or_else(|| Replay::new(OBS_DIM, slither_gait::ACTION_DIM, cfg.rollout.buffer_size));
-            fine_tune(make_envs()?, replay, &mut agent, seed)
+        c.divergences = row.divergences;
+        let mut tensors = agent.state_tensors();
+        tensors.extend(phase.replay().to_tensors("replay"));
+        if let Phase::Rl(o) = &phase
+            && let Some((prior, _)) = &o.prior
+        {
+            tensors.extend(prior.to_tensors("prior"));
         }
-        Method::Rlpd if c.fine_tuning => {
-            let replay = saved_replay.take().unwrap_or_else(|| Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size));
-            let prior = saved_prior.take().ok_or_else(|| anyhow::anyhow!("--resume: the training state lacks the prior data"))?;
-            let mut o = with_prior(make_envs()?, Some(replay), prior, seed);
-            o.env_steps = c.env_steps;
-            Phase::Rl(o)
-        }
-        Method::Bc | Method::Dagger | Method::DaggerTd3bc | Method::Rlpd => {
-            let mut rollout = cfg.rollout.clone();
-            if cfg.method == Method::Bc {
-                rollout.teacher_steps = u64::MAX;
-            }
-            if cfg.method == Method::Rlpd {
-                rollout.teacher_steps = cfg.prior.teacher_acts;
-                rollout.updates_per_step = cfg.prior.bc_updates_per_decision;
-            }
-            let mut d = Dagger::new(make_envs()?, rollout, gamma, seed);
-            d.labels = c.labels;
-            if let Some(r) = saved_replay.take() {
-                d.replay = r;
-            }
-            Phase::Imitation(d)
-        }
+        let meta = std::collections::HashMap::from([("counters".to_string(), serde_json::to_string(&c)?)]);
+        slither_learn::checkpoint::write_atomic(&self.state, &slither_learn::checkpoint::tensors_to_bytes(&tensors, meta))?;
+        Ok(())
+    }
+}
+
+/// Trains per `cfg`, writing into `out`: `metrics.csv` (a row per
+/// evaluation), `policy.safetensors` (+ `.json`: the best evaluation so far),
+/// `last.safetensors` and `state.safetensors` (everything needed to resume).
+/// With `resume`, continues from `out/state.safetensors`. `on_eval` sees the
+/// rows after each evaluation (for plots and progress lines).
+pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMut(&[MetricsRow])) -> anyhow::Result<TrainOutcome> {
+    cfg.validate()?;
+    std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out.display()))?;
+    let setup = Setup::new(cfg);
+    let mut agent = Agent::new(OBS_DIM, setup.act_dim, cfg.method.agent_config(cfg), cfg.seed);
+    let files = Files::new(out);
+    let mut csv = format!("{}\n", MetricsRow::HEADER);
+    let mut rows = Vec::new();
+    let (mut c, mut saved) = if resume {
+        // The envs start fresh episodes, seeded by the iteration reached.
+        files.resume(cfg, setup.act_dim, &mut agent, &mut csv, &mut rows)?
+    } else {
+        (Counters { format: STATE_FORMAT.into(), next_eval: cfg.schedule.eval_every, best: -1.0, ..Counters::default() }, Saved::default())
     };
+    let seed = cfg.seed.wrapping_add(c.iteration.wrapping_mul(0x9E37_79B9));
+    let mut phase = cfg.method.first_phase(&setup, &c, &mut saved, &mut agent, seed)?;
+    let teacher = setup.teacher();
     let divergences_before = c.divergences;
     // Wall time of the run so far: what earlier sessions used plus this one.
     let wall_before = c.wall_s;
@@ -543,30 +705,8 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
         c.labels += p.labels;
         c.episodes += p.episodes.len() as u64;
         tally.add(&p);
-        if let Phase::Imitation(d) = &mut phase
-            && cfg.method == Method::DaggerTd3bc
-            && c.env_steps >= cfg.schedule.dagger_decisions
-        {
-            // Fine-tune on the labelled data and new experience, keeping the BC term.
-            let replay = std::mem::replace(&mut d.replay, Replay::new(1, 1, 1));
-            let envs = std::mem::take(&mut d.envs.envs);
-            phase = fine_tune(envs, replay, &mut agent, cfg.seed);
-            c.fine_tuning = true;
-        }
-        if let Phase::Imitation(d) = &mut phase
-            && cfg.method == Method::Rlpd
-            && c.env_steps >= cfg.prior.decisions
-        {
-            // The teacher's decisions become prior data; the critics first
-            // learn the cloned actor's value on them, then RL takes over.
-            let prior = std::mem::replace(&mut d.replay, Replay::new(1, 1, 1));
-            let envs = std::mem::take(&mut d.envs.envs);
-            for _ in 0..cfg.prior.critic_warmup_updates {
-                agent.update_from(&prior, None, false);
-            }
-            c.updates += cfg.prior.critic_warmup_updates;
-            phase = Phase::Rl(with_prior(envs, None, prior, cfg.seed));
-            c.fine_tuning = true;
+        if let Some(next) = cfg.method.next_phase(&setup, &mut c, &mut phase, &mut agent) {
+            phase = next;
         }
         let wall_s = wall_before + start.elapsed().as_secs_f64();
         let out_of_budget = wall_s >= cfg.schedule.max_minutes * 60.0 || c.env_steps >= cfg.schedule.max_decisions;
@@ -574,48 +714,15 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
             continue;
         }
         c.next_eval += cfg.schedule.eval_every;
-        let policy = as_policy(&agent, serde_json::Value::Null);
+        let policy = setup.policy(&agent, serde_json::Value::Null);
         let act = |obs: &[f32]| policy.act(obs);
         let eval = local_eval(&cfg.env, &act, cfg.schedule.eval_episodes, cfg.schedule.eval_seed, cfg.schedule.eval_seconds)?;
-        let row = MetricsRow {
-            env_steps: c.env_steps,
-            wall_s: wall_before + start.elapsed().as_secs_f64(),
-            updates: c.updates,
-            labels: c.labels,
-            episodes: c.episodes,
-            episode_return: if tally.episodes > 0 { tally.returns / tally.episodes as f64 } else { f64::NAN },
-            goals_per_episode: if tally.episodes > 0 { tally.goals as f64 / tally.episodes as f64 } else { f64::NAN },
-            success_rate: eval.success_rate,
-            median_time_s: eval.median_time_s.unwrap_or(f64::NAN),
-            loss: if tally.loss_n > 0 { tally.loss / tally.loss_n as f64 } else { f64::NAN },
-            divergences: divergences_before + phase.divergences(),
-        };
+        let row = tally.row(&c, wall_before + start.elapsed().as_secs_f64(), &eval, divergences_before + phase.divergences());
         tally = Tally::default();
         csv.push_str(&row.csv());
         csv.push('\n');
-        slither_learn::checkpoint::write_atomic(&metrics_path, csv.as_bytes())?;
-        let provenance = serde_json::json!({
-            "method": cfg.method, "seed": cfg.seed, "env_steps": c.env_steps, "decisions": c.env_steps,
-            "teacher_labels": c.labels, "updates": c.updates, "wall_s": row.wall_s,
-            "machine": machine_description(), "success_rate": row.success_rate, "config": cfg,
-        });
-        let policy = as_policy(&agent, provenance);
-        policy.save(&out.join("last.safetensors"))?;
-        if row.success_rate > c.best {
-            c.best = row.success_rate;
-            policy.save(&policy_path)?;
-        }
         c.wall_s = wall_s;
-        c.divergences = row.divergences;
-        let mut tensors = agent.state_tensors();
-        tensors.extend(phase.replay().to_tensors("replay"));
-        if let Phase::Rl(o) = &phase
-            && let Some((prior, _)) = &o.prior
-        {
-            tensors.extend(prior.to_tensors("prior"));
-        }
-        let meta = std::collections::HashMap::from([("counters".to_string(), serde_json::to_string(&c)?)]);
-        slither_learn::checkpoint::write_atomic(&state_path, &slither_learn::checkpoint::tensors_to_bytes(&tensors, meta))?;
+        files.checkpoint(&setup, &agent, &mut phase, &mut c, &row, &csv)?;
         let stop = row.success_rate >= cfg.schedule.stop_success;
         rows.push(row);
         on_eval(&rows);
@@ -623,7 +730,7 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
             break;
         }
     }
-    Ok(TrainOutcome { rows, best_success: c.best, policy_path })
+    Ok(TrainOutcome { rows, best_success: c.best, policy_path: files.policy })
 }
 
 /// The machine a run is on, for policy headers: CPU model and core count.
