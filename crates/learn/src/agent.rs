@@ -341,14 +341,33 @@ impl Agent {
     /// current actor, e.g. a behaviour-cloned one, before it starts to move.
     pub fn update_from(&mut self, replay: &Replay, prior: Option<(&Replay, f32)>, train_actor: bool) -> UpdateStats {
         self.sample(replay, prior);
-        let (obs_dim, act_dim, n) = (self.obs_dim(), self.act_dim(), self.cfg.batch_size);
-        let td3 = self.cfg.algo == Algo::Td3;
         let mut stats = UpdateStats::default();
-        let s = &mut self.scratch;
+        self.td_targets();
+        self.critic_step(&mut stats);
+        self.updates += 1;
+        let delay = if self.cfg.algo == Algo::Td3 { self.cfg.policy_delay as u64 } else { 1 };
+        if !train_actor {
+            for (t, c) in self.critic_targets.iter_mut().zip(&self.critics) {
+                t.soft_update(c, self.cfg.tau);
+            }
+        } else if self.updates.is_multiple_of(delay) {
+            self.actor_step(&mut stats);
+            // 4. Targets trail the learners.
+            self.actor_target.soft_update(&self.actor, self.cfg.tau);
+            for (t, c) in self.critic_targets.iter_mut().zip(&self.critics) {
+                t.soft_update(c, self.cfg.tau);
+            }
+        }
+        stats
+    }
 
-        // 1. TD target y = r + discount · min_i Q'_i(s', π'(s') + clipped noise).
+    /// Step 1, the TD target: y = r + discount · min_i Q'_i(s', π'(s') + clipped noise)
+    /// for the sampled batch (into `scratch.target`).
+    fn td_targets(&mut self) {
+        let (obs_dim, act_dim, n) = (self.obs_dim(), self.act_dim(), self.cfg.batch_size);
+        let s = &mut self.scratch;
         let mut next_action = self.actor_target.forward(&s.batch.next_obs, n, &mut s.actor_cache).to_vec();
-        if td3 {
+        if self.cfg.algo == Algo::Td3 {
             let clip = self.cfg.target_noise_clip;
             for a in next_action.iter_mut() {
                 let z: f32 = StandardNormal.sample(&mut self.rng);
@@ -365,8 +384,12 @@ impl Agent {
         for ((t, &r), &d) in s.target.iter_mut().zip(&s.batch.reward).zip(&s.batch.discount) {
             *t = r + d * *t;
         }
+    }
 
-        // 2. Critics regress on y: loss = mean (Q(s, a) − y)².
+    /// Step 2: the critics regress on y: loss = mean (Q(s, a) − y)².
+    fn critic_step(&mut self, stats: &mut UpdateStats) {
+        let (obs_dim, act_dim, n) = (self.obs_dim(), self.act_dim(), self.cfg.batch_size);
+        let s = &mut self.scratch;
         concat_rows(&s.batch.obs, obs_dim, &s.batch.action, act_dim, &mut s.critic_input);
         for (i, (critic, opt)) in self.critics.iter_mut().zip(self.critic_opts.iter_mut()).enumerate() {
             let q = critic.forward(&s.critic_input, n, &mut s.critic_cache);
@@ -380,61 +403,51 @@ impl Agent {
             critic.backward_with(&mut s.critic_cache, &s.out_grad, Some(&mut s.grad), false);
             opt.step(&mut critic.params, &s.grad);
         }
+    }
 
-        // 3. Actor (every `policy_delay` updates for TD3): maximise λ·Q(s, π(s))
-        //    − ‖π(s) − label‖² when bc_alpha > 0, else Q alone.
-        self.updates += 1;
-        let delay = if td3 { self.cfg.policy_delay as u64 } else { 1 };
-        if !train_actor {
-            for (t, c) in self.critic_targets.iter_mut().zip(&self.critics) {
-                t.soft_update(c, self.cfg.tau);
-            }
-        } else if self.updates.is_multiple_of(delay) {
-            let action = self.actor.forward(&s.batch.obs, n, &mut s.actor_cache).to_vec();
-            // Rows that carry a teacher's label: the prior rows when the batch
-            // mixes in prior data, else every row.
-            let labelled = if s.batch.prior_rows > 0 { s.batch.prior_rows } else { n };
-            let mut bc_on: Vec<bool> = (0..n).map(|k| self.cfg.bc_alpha > 0.0 && k < labelled).collect();
-            if self.cfg.bc_alpha > 0.0 && self.cfg.bc_q_filter {
-                concat_rows(&s.batch.obs, obs_dim, &s.batch.label, act_dim, &mut s.critic_input);
-                let q_label = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache).to_vec();
-                concat_rows(&s.batch.obs, obs_dim, &action, act_dim, &mut s.critic_input);
-                let q_actor = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache);
-                bc_on.iter_mut().zip(q_label.iter().zip(q_actor)).for_each(|(on, (ql, qa))| *on &= ql > qa);
-            }
+    /// Step 3, the actor: maximise λ·Q(s, π(s)) − ‖π(s) − label‖² when bc_alpha > 0
+    /// (on the labelled rows, optionally only where the label's Q is higher:
+    /// the Q-filter), else Q alone.
+    fn actor_step(&mut self, stats: &mut UpdateStats) {
+        let (obs_dim, act_dim, n) = (self.obs_dim(), self.act_dim(), self.cfg.batch_size);
+        let s = &mut self.scratch;
+        let action = self.actor.forward(&s.batch.obs, n, &mut s.actor_cache).to_vec();
+        // Rows that carry a teacher's label: the prior rows when the batch
+        // mixes in prior data, else every row.
+        let labelled = if s.batch.prior_rows > 0 { s.batch.prior_rows } else { n };
+        let mut bc_on: Vec<bool> = (0..n).map(|k| self.cfg.bc_alpha > 0.0 && k < labelled).collect();
+        if self.cfg.bc_alpha > 0.0 && self.cfg.bc_q_filter {
+            concat_rows(&s.batch.obs, obs_dim, &s.batch.label, act_dim, &mut s.critic_input);
+            let q_label = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache).to_vec();
             concat_rows(&s.batch.obs, obs_dim, &action, act_dim, &mut s.critic_input);
-            let q = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache);
-            let mean_abs_q = q.iter().map(|q| q.abs()).sum::<f32>() / n as f32;
-            stats.mean_q = q.iter().sum::<f32>() / n as f32;
-            let lambda = if self.cfg.bc_alpha > 0.0 { self.cfg.bc_alpha / mean_abs_q.max(1e-6) } else { 1.0 };
-            s.out_grad.clear();
-            s.out_grad.resize(n, -lambda / n as f32);
-            self.critics[0].backward(&mut s.critic_cache, &s.out_grad, None);
-            let input_grad = s.critic_cache.input_grad();
-            s.out_grad.clear();
-            for ((row, (a, l)), &bc_on) in input_grad
-                .chunks_exact(obs_dim + act_dim)
-                .zip(action.chunks_exact(act_dim).zip(s.batch.label.chunks_exact(act_dim)))
-                .zip(&bc_on)
-            {
-                for k in 0..act_dim {
-                    let bc = if bc_on { 2.0 * (a[k] - l[k]) / n as f32 } else { 0.0 };
-                    s.out_grad.push(row[obs_dim + k] + bc);
-                }
-            }
-            stats.bc_loss = action.iter().zip(&s.batch.label).map(|(a, l)| (a - l) * (a - l)).sum::<f32>() / n as f32;
-            s.grad.clear();
-            s.grad.resize(self.actor.params.len(), 0.0);
-            self.actor.backward_with(&mut s.actor_cache, &s.out_grad, Some(&mut s.grad), false);
-            self.actor_opt.step(&mut self.actor.params, &s.grad);
-
-            // 4. Targets trail the learners.
-            self.actor_target.soft_update(&self.actor, self.cfg.tau);
-            for (t, c) in self.critic_targets.iter_mut().zip(&self.critics) {
-                t.soft_update(c, self.cfg.tau);
+            let q_actor = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache);
+            bc_on.iter_mut().zip(q_label.iter().zip(q_actor)).for_each(|(on, (ql, qa))| *on &= ql > qa);
+        }
+        concat_rows(&s.batch.obs, obs_dim, &action, act_dim, &mut s.critic_input);
+        let q = self.critics[0].forward(&s.critic_input, n, &mut s.critic_cache);
+        let mean_abs_q = q.iter().map(|q| q.abs()).sum::<f32>() / n as f32;
+        stats.mean_q = q.iter().sum::<f32>() / n as f32;
+        let lambda = if self.cfg.bc_alpha > 0.0 { self.cfg.bc_alpha / mean_abs_q.max(1e-6) } else { 1.0 };
+        s.out_grad.clear();
+        s.out_grad.resize(n, -lambda / n as f32);
+        self.critics[0].backward(&mut s.critic_cache, &s.out_grad, None);
+        let input_grad = s.critic_cache.input_grad();
+        s.out_grad.clear();
+        for ((row, (a, l)), &bc_on) in input_grad
+            .chunks_exact(obs_dim + act_dim)
+            .zip(action.chunks_exact(act_dim).zip(s.batch.label.chunks_exact(act_dim)))
+            .zip(&bc_on)
+        {
+            for k in 0..act_dim {
+                let bc = if bc_on { 2.0 * (a[k] - l[k]) / n as f32 } else { 0.0 };
+                s.out_grad.push(row[obs_dim + k] + bc);
             }
         }
-        stats
+        stats.bc_loss = action.iter().zip(&s.batch.label).map(|(a, l)| (a - l) * (a - l)).sum::<f32>() / n as f32;
+        s.grad.clear();
+        s.grad.resize(self.actor.params.len(), 0.0);
+        self.actor.backward_with(&mut s.actor_cache, &s.out_grad, Some(&mut s.grad), false);
+        self.actor_opt.step(&mut self.actor.params, &s.grad);
     }
 
     /// One supervised step of the actor toward the labels of a minibatch

@@ -4,6 +4,7 @@
 use nalgebra::UnitQuaternion;
 
 use crate::SimError;
+use crate::config::ContactConfig;
 use crate::config::SimConfig;
 use crate::contact::{friction_force, normal_force};
 use crate::model::Model;
@@ -249,89 +250,40 @@ impl Sim {
     /// and the contact forces at the end spheres.
     fn contact_and_gravity(&mut self) {
         let cfg = &self.model.config;
-        let dt = cfg.dt_s;
         let radius = cfg.robot.link_radius_m;
         let gravity = Vec3::from(cfg.gravity_mps2);
         let terrain = self.terrain.as_deref();
         let s = &mut self.scratch;
         let mut contacts = 0;
         for (i, link) in self.model.links.iter().enumerate() {
-            let rot = s.rot[i];
-            let vel = s.vel[i];
-            let g_local = rot.tr_mul(&(gravity * link.mass_kg));
+            let g_local = s.rot[i].tr_mul(&(gravity * link.mass_kg));
             let mut ext = Force { ang: link.com.cross(&g_local), lin: g_local };
             for centre_local in &link.spheres {
-                let centre = s.pos[i] + rot * centre_local;
-                // Force `f` (world) at a point `offset` (world) from the sphere centre.
-                let mut apply = |offset: Vec3, f: Vec3| {
-                    let f_local = rot.tr_mul(&f);
-                    let p_local = centre_local + rot.tr_mul(&offset);
-                    ext += Force { ang: p_local.cross(&f_local), lin: f_local };
-                };
-                let point_vel = |offset: Vec3| {
-                    let p_local = centre_local + rot.tr_mul(&offset);
-                    rot * (vel.lin + vel.ang.cross(&p_local))
-                };
+                let sphere = Sphere { link, rot: s.rot[i], vel: s.vel[i], centre_local: *centre_local, radius, dt: cfg.dt_s };
+                let centre = s.pos[i] + sphere.rot * centre_local;
                 // The ground under the sphere centre: height and gradient.
                 let (ground_h, grad) = terrain.map_or((0.0, [0.0; 2]), |t| t.height_and_gradient(centre.x, centre.y));
-                if let Some(t) = terrain {
-                    // Heightfield: the tangent plane under the sphere centre.
-                    let h = ground_h;
-                    let normal = Vec3::new(-grad[0], -grad[1], 1.0).normalize();
-                    let depth = radius - (centre.z - h) * normal.z;
-                    if depth > 0.0 {
-                        contacts += 1;
-                        let offset = -normal * radius;
-                        let v = point_vel(offset);
-                        let g = t.contact_at(&cfg.ground, centre.x, centre.y);
-                        let fz = normal_force(&g, depth, v.dot(&normal));
-                        // Friction along two tangents, as on the plane (x, y there).
-                        let t1 = (Vec3::x() - normal * normal.x).normalize();
-                        let t2 = normal.cross(&t1);
-                        let p_local = centre_local + rot.tr_mul(&offset);
-                        let m1 = link.contact_mass(&p_local, &rot.tr_mul(&t1));
-                        let m2 = link.contact_mass(&p_local, &rot.tr_mul(&t2));
-                        let f1 = friction_force(&g, v.dot(&t1), fz, m1, dt);
-                        let f2 = friction_force(&g, v.dot(&t2), fz, m2, dt);
-                        apply(offset, normal * fz + t1 * f1 + t2 * f2);
+                let ground = match terrain {
+                    Some(t) => {
+                        // Heightfield: the tangent plane under the sphere centre.
+                        let normal = Vec3::new(-grad[0], -grad[1], 1.0).normalize();
+                        let depth = radius - (centre.z - ground_h) * normal.z;
+                        (depth > 0.0).then(|| sphere.on_heightfield(&t.contact_at(&cfg.ground, centre.x, centre.y), normal, depth))
                     }
-                } else if radius - centre.z > 0.0 {
-                    // Ground plane z = 0.
-                    let depth = radius - centre.z;
+                    None => (radius - centre.z > 0.0).then(|| sphere.on_plane(&cfg.ground, radius - centre.z)),
+                };
+                if let Some((offset, f)) = ground {
                     contacts += 1;
-                    let offset = Vec3::new(0.0, 0.0, -radius);
-                    let v = point_vel(offset);
-                    let g = &cfg.ground;
-                    let fz = normal_force(g, depth, v.z);
-                    let p_local = centre_local - rot.row(2).transpose() * radius;
-                    let mx = link.contact_mass(&p_local, &rot.row(0).transpose());
-                    let my = link.contact_mass(&p_local, &rot.row(1).transpose());
-                    let fx = friction_force(g, v.x, fz, mx, dt);
-                    let fy = friction_force(g, v.y, fz, my, dt);
-                    apply(offset, Vec3::new(fx, fy, fz));
+                    ext += sphere.force_at(offset, f);
                 }
                 // Walls near the sphere; they stand on the ground, so on
                 // terrain they are tested at the height above it.
                 let above_ground = Vec3::new(centre.x, centre.y, centre.z - ground_h);
                 for &b in self.walls.near(centre.x, centre.y) {
-                    let wall = &self.walls.boxes[b as usize];
-                    let Some((normal, depth)) = sphere_box(&above_ground, radius, wall) else { continue };
+                    let Some((normal, depth)) = sphere_box(&above_ground, radius, &self.walls.boxes[b as usize]) else { continue };
                     contacts += 1;
-                    let offset = -normal * radius;
-                    let v = point_vel(offset);
-                    let w = &cfg.wall;
-                    let vn = v.dot(&normal);
-                    let fn_ = normal_force(w, depth, vn);
-                    let vt = v - normal * vn;
-                    let speed = vt.norm();
-                    let mut f = normal * fn_;
-                    if speed > 1e-12 {
-                        let dir = vt / speed;
-                        let p_local = centre_local + rot.tr_mul(&offset);
-                        let m = link.contact_mass(&p_local, &rot.tr_mul(&dir));
-                        f += dir * friction_force(w, speed, fn_, m, dt);
-                    }
-                    apply(offset, f);
+                    let (offset, f) = sphere.on_wall(&cfg.wall, normal, depth);
+                    ext += sphere.force_at(offset, f);
                 }
             }
             s.ext[i] = ext;
@@ -438,6 +390,89 @@ impl Sim {
     /// Number of sphere contacts (ground + walls) in the last step.
     pub fn last_contacts(&self) -> usize {
         self.last.contacts
+    }
+}
+
+/// One contact sphere of a link in one step: the link's orientation and
+/// velocity, where the sphere sits on it, and the force laws' inputs.
+/// Offsets and forces are in the world frame, `offset` from the centre.
+struct Sphere<'a> {
+    link: &'a crate::model::Link,
+    rot: Mat3,
+    vel: Motion,
+    centre_local: Vec3,
+    radius: f64,
+    dt: f64,
+}
+
+impl Sphere<'_> {
+    /// World velocity of the body point at `offset` from the centre.
+    #[inline]
+    fn point_vel(&self, offset: Vec3) -> Vec3 {
+        let p_local = self.centre_local + self.rot.tr_mul(&offset);
+        self.rot * (self.vel.lin + self.vel.ang.cross(&p_local))
+    }
+
+    /// Force `f` at `offset` as a spatial force on the link (link coordinates).
+    #[inline]
+    fn force_at(&self, offset: Vec3, f: Vec3) -> Force {
+        let f_local = self.rot.tr_mul(&f);
+        let p_local = self.centre_local + self.rot.tr_mul(&offset);
+        Force { ang: p_local.cross(&f_local), lin: f_local }
+    }
+
+    /// The ground plane z = 0 at penetration `depth`: the normal law along z,
+    /// Stribeck friction along x and y.
+    #[inline]
+    fn on_plane(&self, g: &ContactConfig, depth: f64) -> (Vec3, Vec3) {
+        let (rot, link) = (&self.rot, self.link);
+        let offset = Vec3::new(0.0, 0.0, -self.radius);
+        let v = self.point_vel(offset);
+        let fz = normal_force(g, depth, v.z);
+        let p_local = self.centre_local - rot.row(2).transpose() * self.radius;
+        let mx = link.contact_mass(&p_local, &rot.row(0).transpose());
+        let my = link.contact_mass(&p_local, &rot.row(1).transpose());
+        let fx = friction_force(g, v.x, fz, mx, self.dt);
+        let fy = friction_force(g, v.y, fz, my, self.dt);
+        (offset, Vec3::new(fx, fy, fz))
+    }
+
+    /// A heightfield's tangent plane with unit `normal` at penetration
+    /// `depth`: the normal law along the normal, friction along two
+    /// tangents (x and y on a level plane, as in [`Sphere::on_plane`]).
+    #[inline]
+    fn on_heightfield(&self, g: &ContactConfig, normal: Vec3, depth: f64) -> (Vec3, Vec3) {
+        let offset = -normal * self.radius;
+        let v = self.point_vel(offset);
+        let fz = normal_force(g, depth, v.dot(&normal));
+        let t1 = (Vec3::x() - normal * normal.x).normalize();
+        let t2 = normal.cross(&t1);
+        let p_local = self.centre_local + self.rot.tr_mul(&offset);
+        let m1 = self.link.contact_mass(&p_local, &self.rot.tr_mul(&t1));
+        let m2 = self.link.contact_mass(&p_local, &self.rot.tr_mul(&t2));
+        let f1 = friction_force(g, v.dot(&t1), fz, m1, self.dt);
+        let f2 = friction_force(g, v.dot(&t2), fz, m2, self.dt);
+        (offset, normal * fz + t1 * f1 + t2 * f2)
+    }
+
+    /// A wall face with outward `normal` at penetration `depth`: the normal
+    /// law along it, friction against the sliding direction.
+    #[inline]
+    fn on_wall(&self, w: &ContactConfig, normal: Vec3, depth: f64) -> (Vec3, Vec3) {
+        let offset = -normal * self.radius;
+        let v = self.point_vel(offset);
+        let vn = v.dot(&normal);
+        let fn_ = normal_force(w, depth, vn);
+        let vt = v - normal * vn;
+        let speed = vt.norm();
+        let mut f = normal * fn_;
+        if speed > 1e-12 {
+            let dir = vt / speed;
+            let p_local = self.centre_local + self.rot.tr_mul(&offset);
+            let m = self.link.contact_mass(&p_local, &self.rot.tr_mul(&dir));
+            f += dir * friction_force(w, speed, fn_, m, self.dt);
+        }
+        (offset, f)
     }
 }
 

@@ -85,25 +85,13 @@ impl Figure for (&OccupancyGrid, MapFigure<'_>) {
     }
 }
 
-fn draw_map<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, grid: &OccupancyGrid, fig: &MapFigure) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
+/// The map's non-white cells inside the window as filled rectangles, one
+/// block of cells about a pixel wide each (`scale` px per m); runs of equal
+/// colour along a row, merged with the same run in the rows below, become
+/// one rectangle, so an SVG of a large grid stays small.
+fn cell_rects(grid: &OccupancyGrid, fig: &MapFigure, scale: f64) -> Vec<Rectangle<(f64, f64)>> {
     let [(x0, y0), (x1, y1)] = fig.window(grid);
     let (gx, gy) = (grid.origin[0], grid.origin[1]);
-    let (w_px, h_px) = root.dim_in_pixel();
-    let scale = ((w_px as f64 - 70.0) / (x1 - x0)).min((h_px as f64 - 80.0) / (y1 - y0)).max(1e-3);
-    let err = drawing_failed;
-    root.fill(&WHITE).map_err(err)?;
-    let mut chart = ChartBuilder::on(root)
-        .caption(&fig.title, ("sans-serif", 20))
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(45)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").label_style(("sans-serif", 13)).draw().map_err(err)?;
-    // One rectangle per block of cells about a pixel wide, inside the window.
     let block = ((1.0 / (scale * grid.resolution_m)).ceil() as usize).max(1);
     let res = grid.resolution_m;
     let cell_range = |lo: f64, hi: f64, origin: f64, n: usize| {
@@ -111,8 +99,6 @@ where
         let b = (((hi - origin) / res).ceil().max(0.0) as usize).min(n);
         a..b
     };
-    // Runs of equal colour along a row, merged with the same run in the rows
-    // below, become one rectangle (an SVG of a large grid stays small).
     let b = block as f64 * res;
     let mut rects = Vec::new();
     // Open rectangles: (x from, x to, colour bits) → y from.
@@ -156,7 +142,27 @@ where
     for (k, from_y) in open {
         rects.push(Rectangle::new([(f64::from_bits(k.0), from_y.max(y0)), (f64::from_bits(k.1), (ay + b).min(y1))], colour_of(k).filled()));
     }
-    chart.draw_series(rects).map_err(err)?;
+    rects
+}
+
+fn draw_map<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, grid: &OccupancyGrid, fig: &MapFigure) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let [(x0, y0), (x1, y1)] = fig.window(grid);
+    let (w_px, h_px) = root.dim_in_pixel();
+    let scale = ((w_px as f64 - 70.0) / (x1 - x0)).min((h_px as f64 - 80.0) / (y1 - y0)).max(1e-3);
+    let err = drawing_failed;
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(root)
+        .caption(&fig.title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(45)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").label_style(("sans-serif", 13)).draw().map_err(err)?;
+    chart.draw_series(cell_rects(grid, fig, scale)).map_err(err)?;
     if let Some((label, [a, b])) = &fig.highlight {
         let c = palette(4);
         chart
