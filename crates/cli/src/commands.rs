@@ -9,7 +9,7 @@ use slither_gait::{CpgParams, GaitConfig};
 use slither_nav::{GaitRun, World, maze_walls, run_open_loop, sweep, time_gait_layer};
 use slither_plan::{Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, plan_on};
 use slither_sim::SimConfig;
-use slither_viz::{MapFigure, save_map, write_atomic};
+use slither_viz::{MapFigure, save_map_figure, write_atomic};
 
 pub fn create_dir(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out)
@@ -241,8 +241,8 @@ pub fn plan(
         goal: Some(p.goal),
         ..Default::default()
     };
-    save_map(&out.join("plan.png"), &grid, &fig)?;
-    save_map(&out.join("plan.svg"), &grid, &fig)?;
+    save_map_figure(&out.join("plan.png"), &grid, &fig)?;
+    save_map_figure(&out.join("plan.svg"), &grid, &fig)?;
     let summary = json!({
         "start": p.start, "goal": p.goal, "path_length_m": p.length_m,
         "waypoints": p.waypoints, "plan_ms": plan_ms,

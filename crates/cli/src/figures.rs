@@ -10,7 +10,7 @@ use slither_nav::figures::{FigureRun, corner_turn, corridor, layouts};
 use slither_nav::{World, load_params, load_policy_with_source};
 use slither_plan::{OccupancyGrid, inflate, plan_on};
 use slither_viz::runs::{ComparePoint, compare, cpg_params, joint_tracks};
-use slither_viz::{LinePlot, MapFigure, SchemeLayer, save_grid, save_maps, save_scheme, write_atomic};
+use slither_viz::{LinePlot, MapFigure, SchemeLayer, save_grid, save_map_panels, save_scheme, write_atomic};
 
 use crate::commands::create_dir;
 
@@ -132,7 +132,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
         goal: Some(plan.goal),
         ..Default::default()
     };
-    written.extend(both(out, "maze_plan", |p| save_maps(p, &[(&world.grid, fig.clone())], 1, (1000, 990)))?);
+    written.extend(both(out, "maze_plan", |p| save_map_panels(p, &[(&world.grid, fig.clone())], 1, (1000, 990)))?);
     numbers.insert(
         "maze_plan".into(),
         json!({"world": world.label, "path_length_m": plan.length_m, "waypoints": plan.waypoints, "path": plan.path}),
@@ -155,7 +155,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
             (g, fig)
         })
         .collect();
-    written.extend(both(out, "layouts", |p| save_maps(p, &panels, 3, (600, 590)))?);
+    written.extend(both(out, "layouts", |p| save_map_panels(p, &panels, 3, (600, 590)))?);
     numbers.insert("layouts".into(), serde_json::to_value(&mazes)?);
 
     // Sidewinding under the policy along a straight corridor.
@@ -169,7 +169,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
         goal: Some(o.goal),
         ..Default::default()
     };
-    written.extend(both(out, "sidewind_com", |p| save_maps(p, &[(&straight.world.grid, map.clone())], 1, (1200, 420)))?);
+    written.extend(both(out, "sidewind_com", |p| save_map_panels(p, &[(&straight.world.grid, map.clone())], 1, (1200, 420)))?);
     let joints = joint_panels(&straight, "sidewinding");
     written.extend(both(out, "sidewind_joints", |p| save_grid(p, &joints, 1))?);
 
@@ -192,7 +192,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
         highlight: Some(("corner cell".into(), turn.corner)),
         ..Default::default()
     };
-    written.extend(both(out, "turn_com", |p| save_maps(p, &[(&turn.run.world.grid, map.clone())], 1, (800, 800)))?);
+    written.extend(both(out, "turn_com", |p| save_map_panels(p, &[(&turn.run.world.grid, map.clone())], 1, (800, 800)))?);
     let (a, b) = turn.run.window_s;
     let joints = joint_panels(&turn.run, &format!("in the corner cell ({a:.0}–{b:.0} s)"));
     written.extend(both(out, "turn_joints", |p| save_grid(p, &joints, 1))?);

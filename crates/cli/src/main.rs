@@ -89,7 +89,7 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
         /// Method: rlpd (default: TD3 with the teacher's prior data), td3, ddpg, dagger, bc, dagger-td3bc.
-        #[arg(long)]
+        #[arg(long, visible_alias = "method")]
         algo: Option<slither_nav::Method>,
         #[arg(long)]
         seed: Option<u64>,

@@ -10,7 +10,7 @@ use rand::{RngExt, SeedableRng};
 use slither_nav::{
     EvalWorlds, NavOutcome, Provenance, Sample, World, WorldFlags, evaluate, load_params, load_policy_with_source, navigate, round_floats,
 };
-use slither_viz::{MapFigure, Replay, ReplayFrame, save_gif, save_map, save_replay, write_atomic};
+use slither_viz::{MapFigure, ReplayFrame, ReplayPage, save_gif, save_map_figure, save_replay, write_atomic};
 
 use crate::commands::{create_dir, parse_size};
 
@@ -79,9 +79,9 @@ fn write_outputs(
         ground: ground.as_deref(),
         ..Default::default()
     };
-    save_map(&out.join("maze.png"), &world.grid, &fig)?;
-    save_map(&out.join("maze.svg"), &world.grid, &fig)?;
-    let replay = Replay {
+    save_map_figure(&out.join("maze.png"), &world.grid, &fig)?;
+    save_map_figure(&out.join("maze.svg"), &world.grid, &fig)?;
+    let replay = ReplayPage {
         title: format!("{} — {}", world.label, o.reason.name()),
         grid: &world.grid,
         path: o.path.clone(),

@@ -165,3 +165,19 @@ fn export_writes_mjcf_and_urdf_of_the_model_in_use() {
     assert_all_refused(vec![(vec!["export".into(), "sdf".into()], "invalid value")]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn readme_names_exactly_the_workspace_dependencies() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let cargo: toml::Table = std::fs::read_to_string(format!("{root}/Cargo.toml")).unwrap().parse().unwrap();
+    let mut deps: Vec<String> =
+        cargo["workspace"]["dependencies"].as_table().unwrap().keys().filter(|k| !k.starts_with("slither-")).cloned().collect();
+    deps.sort();
+    let readme = std::fs::read_to_string(format!("{root}/README.md")).unwrap();
+    let start = readme.find("External crates (Cargo.toml's").expect("README lists the external crates");
+    let line: String = readme[start..].split("; the Python package").next().unwrap().replace('\n', " ");
+    let listed = line.split("):").nth(1).unwrap();
+    let mut named: Vec<String> = listed.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
+    named.sort();
+    assert_eq!(named, deps, "README's list of external crates and Cargo.toml disagree");
+}

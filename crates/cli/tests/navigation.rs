@@ -254,7 +254,7 @@ fn local_eval_reports_a_success_rate() {
 fn train_writes_metrics_policy_and_curve_then_resumes() {
     let dir = temp("train");
     let cfg = dir.join("tiny.toml");
-    std::fs::write(&cfg, "method = \"dagger\"\nseed = 5\n[loop]\nn_envs = 2\n[schedule]\nmax_decisions = 8\neval_every = 4\neval_episodes = 2\neval_seconds = 4.0\n").unwrap();
+    std::fs::write(&cfg, "method = \"dagger\"\nseed = 5\n[rollout]\nn_envs = 2\n[schedule]\nmax_decisions = 8\neval_every = 4\neval_episodes = 2\neval_seconds = 4.0\n").unwrap();
     let out = dir.join("run");
     let (ok, _, stderr) = slither(&["train", "--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(ok, "{stderr}");

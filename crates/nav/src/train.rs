@@ -141,8 +141,8 @@ pub struct TrainConfig {
     pub env: LocalNavConfig,
     /// Networks and learner.
     pub agent: AgentConfig,
-    /// Data collection.
-    #[serde(rename = "loop")]
+    /// Data collection (TOML `[rollout]`; `[loop]`, its name until session 5, still reads).
+    #[serde(alias = "loop")]
     pub rollout: LoopConfig,
     /// Budget and evaluation.
     pub schedule: ScheduleConfig,
@@ -200,7 +200,7 @@ impl TrainConfig {
         let bad = |section: &str, e: String| anyhow::anyhow!("bad training config: {section}: {e}");
         self.env.validate().map_err(|e| bad("env", e))?;
         self.agent.validate().map_err(|e| bad("agent", e))?;
-        self.rollout.validate().map_err(|e| bad("loop", e))?;
+        self.rollout.validate().map_err(|e| bad("rollout", e))?;
         let s = &self.schedule;
         if !(s.max_minutes.is_finite() && s.max_minutes > 0.0) {
             return Err(bad("schedule", format!("max_minutes must be a finite number > 0, got {}", s.max_minutes)));

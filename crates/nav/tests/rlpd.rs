@@ -8,7 +8,7 @@ use slither_nav::{Method, TrainConfig, train};
 fn rlpd_labels_only_its_prior_decisions_and_resumes_in_the_rl_phase() {
     let dir = std::env::temp_dir().join(format!("slither-rlpd-{}", std::process::id()));
     let text = "method = \"rlpd\"\nseed = 3\n[prior]\ndecisions = 4\nteacher_acts = 2\ncritic_warmup_updates = 4\n\
-                [loop]\nn_envs = 2\n[agent]\nbatch_size = 8\n[schedule]\nmax_decisions = 8\neval_every = 4\neval_episodes = 1\neval_seconds = 2.0\n";
+                [rollout]\nn_envs = 2\n[agent]\nbatch_size = 8\n[schedule]\nmax_decisions = 8\neval_every = 4\neval_episodes = 1\neval_seconds = 2.0\n";
     let mut cfg = TrainConfig::from_toml(text).unwrap();
     assert_eq!(cfg.method, Method::Rlpd);
     let first = train(&cfg, &dir, false, |_| {}).unwrap();

@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use slither_plan::Cell;
 
-use crate::replay::Replay;
+use crate::replay::ReplayPage;
 
 /// Palette indices.
 const WHITE: u8 = 0;
@@ -75,7 +75,7 @@ impl Canvas {
 
 /// Writes `replay` as an animated GIF about `size_px` across, one frame per
 /// `every` replay frames, each shown for `frame_ms`.
-pub fn save_gif(path: &Path, replay: &Replay, size_px: usize, every: usize, frame_ms: u16) -> Result<()> {
+pub fn save_gif(path: &Path, replay: &ReplayPage, size_px: usize, every: usize, frame_ms: u16) -> Result<()> {
     let g = replay.grid;
     let (ex, ey) = g.extent_m();
     let scale = size_px as f64 / ex.max(ey);
@@ -171,7 +171,7 @@ mod tests {
                 waypoint: 0,
             })
             .collect();
-        let replay = Replay {
+        let replay = ReplayPage {
             title: "t".into(),
             grid: &grid,
             path: vec![(1.5, 1.5), (7.5, 7.5)],

@@ -16,9 +16,9 @@ pub mod runs;
 pub mod scheme;
 
 pub use anim::save_gif;
-pub use map::{MapFigure, save_map, save_maps};
+pub use map::{MapFigure, save_map_figure, save_map_panels};
 pub use plot::{LinePlot, Series, save_grid};
-pub use replay::{Replay, ReplayFrame, save_replay};
+pub use replay::{ReplayFrame, ReplayPage, save_replay};
 pub use scheme::{SchemeLayer, save_scheme};
 
 use std::path::{Path, PathBuf};

@@ -63,16 +63,16 @@ fn cell_colour(cell: Cell, cost: Option<u8>) -> RGBColor {
 /// Writes the figure, at most about 1000 px across: SVG when `path` ends in
 /// `.svg`, PNG otherwise. A legend names each mark; the colours are the
 /// palette's, as in the GIF and the replay page.
-pub fn save_map(path: &Path, grid: &OccupancyGrid, fig: &MapFigure) -> Result<()> {
+pub fn save_map_figure(path: &Path, grid: &OccupancyGrid, fig: &MapFigure) -> Result<()> {
     let [(x0, y0), (x1, y1)] = fig.window(grid);
     let scale = 900.0 / (x1 - x0).max(y1 - y0);
     let size = (((x1 - x0) * scale) as u32 + 100, ((y1 - y0) * scale) as u32 + 90);
-    save_maps(path, &[(grid, fig.clone())], 1, size)
+    save_map_panels(path, &[(grid, fig.clone())], 1, size)
 }
 
 /// Writes several maps as panels of one figure, `columns` per row, each
 /// panel `panel_px` pixels; `.svg` gives SVG.
-pub fn save_maps(path: &Path, panels: &[(&OccupancyGrid, MapFigure)], columns: usize, panel_px: (u32, u32)) -> Result<()> {
+pub fn save_map_panels(path: &Path, panels: &[(&OccupancyGrid, MapFigure)], columns: usize, panel_px: (u32, u32)) -> Result<()> {
     save_panels(path, panels, columns, panel_px)
 }
 
@@ -251,13 +251,13 @@ mod tests {
         };
         let dir = std::env::temp_dir().join(format!("slither-viz-map-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        save_map(&dir.join("m.svg"), &grid, &fig).unwrap();
+        save_map_figure(&dir.join("m.svg"), &grid, &fig).unwrap();
         let svg = std::fs::read_to_string(dir.join("m.svg")).unwrap();
         assert!(svg.starts_with("<svg"), "{}", &svg[..40.min(svg.len())]);
         for label in ["CoM trace", "A* plan", "start", "goal"] {
             assert!(svg.contains(label), "legend names {label}");
         }
-        save_map(&dir.join("m.png"), &grid, &fig).unwrap();
+        save_map_figure(&dir.join("m.png"), &grid, &fig).unwrap();
         assert_eq!(&std::fs::read(dir.join("m.png")).unwrap()[1..4], b"PNG");
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -28,7 +28,7 @@ pub struct ReplayFrame {
 
 /// Everything the page shows.
 #[derive(Clone, Debug)]
-pub struct Replay<'a> {
+pub struct ReplayPage<'a> {
     /// Caption.
     pub title: String,
     /// The map.
@@ -99,7 +99,7 @@ fn run_length(codes: impl Iterator<Item = u32>) -> Vec<u32> {
 const PAGE: &str = include_str!("replay.html");
 
 /// Writes the page.
-pub fn save_replay(path: &Path, replay: &Replay) -> Result<()> {
+pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
     let g = replay.grid;
     let data = Data {
         title: &replay.title,
