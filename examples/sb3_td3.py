@@ -19,7 +19,7 @@ from stable_baselines3 import TD3
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import NormalActionNoise
 
-import slither  # noqa: F401  (registers slither/LocalNav-v0)
+import slither  # registers slither/LocalNav-v0; navigate() drives mazes
 
 
 def goals_reached(model, episodes, seed):
@@ -69,6 +69,9 @@ def main():
     model.learn(total_timesteps=args.steps, log_interval=10)
     model.save(f"{args.out}/model")
     print(f"goals reached per 160 s episode: {goals_reached(model, 20, 424_242):.2f}")
+    # The trained actor drives the whole four-layer navigator through a maze.
+    summary = slither.navigate(slither.Maze(4, 4, seed=1), policy=lambda obs: model.predict(obs, deterministic=True)[0])
+    print(f"4x4 maze with the SB3 actor: {summary['reason']} after {summary['sim_time_s']:.0f} s")
 
 
 if __name__ == "__main__":

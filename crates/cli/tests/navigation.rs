@@ -80,7 +80,7 @@ fn shipped_policy_crosses_a_3x3_maze_corner_to_corner_visiting_waypoints_in_orde
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     assert_eq!(header.len(), 1 + 3 + 3 + 3 + 11 + 11 + 1, "time, CoM, head position, head angles, 11 joints, their 11 targets, waypoint");
-    assert_eq!((header[10], header[21], header[31]), ("q1", "q1_target", "q11_target"));
+    assert_eq!((header[1], header[10], header[21], header[31]), ("com_x_m", "q1_rad", "q1_target_rad", "q11_target_rad"));
     // The PID tracks the targets: measured and target angles stay close on average.
     let rows: Vec<Vec<f64>> = csv.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     let tracking = rows.iter().map(|r| (0..11).map(|j| (r[10 + j] - r[21 + j]).abs()).sum::<f64>() / 11.0).sum::<f64>() / rows.len() as f64;

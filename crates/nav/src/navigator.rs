@@ -145,9 +145,10 @@ impl Sample {
     /// Names of [`Sample::row`]'s values (trajectory.csv's header) for a
     /// body with `joints` joints.
     pub fn columns(joints: usize) -> Vec<String> {
-        let pose = ["t_s", "com_x", "com_y", "com_z", "head_x", "head_y", "head_z", "head_yaw", "head_pitch", "head_roll"];
-        let q = (1..=joints).map(|j| format!("q{j}"));
-        let target = (1..=joints).map(|j| format!("q{j}_target"));
+        let pose =
+            ["t_s", "com_x_m", "com_y_m", "com_z_m", "head_x_m", "head_y_m", "head_z_m", "head_yaw_rad", "head_pitch_rad", "head_roll_rad"];
+        let q = (1..=joints).map(|j| format!("q{j}_rad"));
+        let target = (1..=joints).map(|j| format!("q{j}_target_rad"));
         pose.iter().map(|c| c.to_string()).chain(q).chain(target).chain(["waypoint".to_string()]).collect()
     }
 
@@ -262,8 +263,8 @@ fn dist(a: (f64, f64), b: (f64, f64)) -> f64 {
 /// Drives from `start` to `goal` in `world` with `policy` (the planner on
 /// the world's grid and cached cost map, the robot among its walls).
 ///
-/// In the shape of `Sim::step`: a [`Run`] holds what stays fixed (settings,
-/// world, cost map, policy, limits), a [`Drive`] what changes (robot, plan,
+/// In the shape of `Sim::step`: a `Run` holds what stays fixed (settings,
+/// world, cost map, policy, limits), a `Drive` what changes (robot, plan,
 /// progress, the outcome so far), and each decision goes through named
 /// stages — decide, hold and switch, monitor, and when progress stalls,
 /// recover and replan.

@@ -430,7 +430,7 @@ fn load_map(path: PathBuf) -> PyResult<PyGrid> {
 /// a map file path). Returns the CLI's summary as JSON text and, when
 /// asked, the trajectory rows of trajectory.csv.
 #[pyfunction]
-#[pyo3(signature = (world, start = None, goal = None, seed = 0, policy = None, wall_height_m = None, trajectory = false))]
+#[pyo3(signature = (world, start = None, goal = None, seed = 0, policy = None, wall_height_m = None, trajectory = false, actor = None))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn navigate(
     py: Python<'_>,
@@ -441,6 +441,7 @@ fn navigate(
     policy: Option<PathBuf>,
     wall_height_m: Option<f64>,
     trajectory: bool,
+    actor: Option<Py<PyAny>>,
 ) -> PyResult<(String, Option<Vec<Vec<f64>>>)> {
     if let Some(h) = wall_height_m
         && !(h.is_finite() && h > 0.0)
@@ -460,13 +461,80 @@ fn navigate(
     } else {
         return Err(PyValueError::new_err("world must be a slither.Maze, a slither.OccupancyGrid or a map file path"));
     };
-    let policy = load_policy(policy.as_deref()).map_err(value_error)?;
-    let cfg = nav_config_for(&policy).map_err(value_error)?;
+    let file = load_policy(policy.as_deref()).map_err(value_error)?;
+    // A Python actor runs on the default task (SPEC §4, as LocalNav-v0);
+    // a policy file on the task its header records.
+    let cfg = if actor.is_some() { NavConfig::default() } else { nav_config_for(&file).map_err(value_error)? };
     let ends = world.endpoints(seed, &cfg.plan, start, goal, true).map_err(value_error)?;
     let (start, goal) = (ends.start, ends.goal);
-    let outcome = py.allow_threads(|| nav_navigate(&cfg, &world, start, goal, &policy)).map_err(value_error)?;
+    let outcome = match actor {
+        Some(callable) => {
+            let actor = PyActor { callable, error: std::sync::Mutex::new(None) };
+            let outcome = py.allow_threads(|| nav_navigate(&cfg, &world, start, goal, &actor)).map_err(value_error)?;
+            if let Some(e) = actor.error.lock().map_err(value_error)?.take() {
+                return Err(e);
+            }
+            outcome
+        }
+        None => py.allow_threads(|| nav_navigate(&cfg, &world, start, goal, &file)).map_err(value_error)?,
+    };
     let rows = trajectory.then(|| outcome.trajectory.iter().map(Sample::row).collect());
     Ok((outcome.summary_json().to_string(), rows))
+}
+
+/// A policy file (`slither train`'s, or the shipped one) as a Python
+/// callable: observation (21 floats) → action (7 floats).
+#[pyclass(module = "slither._core", name = "PolicyFile")]
+struct PyPolicyFile {
+    policy: slither_learn::checkpoint::Policy,
+}
+
+#[pymethods]
+impl PyPolicyFile {
+    #[new]
+    #[pyo3(signature = (path = None))]
+    fn new(path: Option<PathBuf>) -> PyResult<Self> {
+        Ok(PyPolicyFile { policy: load_policy(path.as_deref()).map_err(value_error)? })
+    }
+
+    fn __call__(&self, obs: Vec<f32>) -> PyResult<Vec<f32>> {
+        if obs.len() != slither_nav::OBS_DIM {
+            return Err(PyValueError::new_err(format!("an observation has {} entries, got {}", slither_nav::OBS_DIM, obs.len())));
+        }
+        Ok(self.policy.act(&obs))
+    }
+}
+
+/// A local policy written in Python (Stable-Baselines3, RLlib, anything):
+/// `callable(list of 21 floats) -> list of 7 floats in [-1, 1]`. The first
+/// error it raises stops the robot (zero action) and is raised when the
+/// run ends.
+struct PyActor {
+    callable: Py<PyAny>,
+    error: std::sync::Mutex<Option<PyErr>>,
+}
+
+impl slither_nav::LocalPolicy for PyActor {
+    fn act(&self, obs: &[f32]) -> Vec<f32> {
+        let rest = vec![0.0; slither_gait::ACTION_DIM];
+        if self.error.lock().map(|e| e.is_some()).unwrap_or(true) {
+            return rest;
+        }
+        let result = Python::with_gil(|py| -> PyResult<Vec<f32>> {
+            let action: Vec<f32> = self.callable.call1(py, (obs.to_vec(),))?.extract(py)?;
+            check_action(&action, slither_gait::ACTION_DIM)?;
+            Ok(action)
+        });
+        match result {
+            Ok(action) => action,
+            Err(e) => {
+                if let Ok(mut slot) = self.error.lock() {
+                    *slot = Some(e);
+                }
+                rest
+            }
+        }
+    }
 }
 
 /// The maze/map evaluation of `slither eval` (nav::eval): random N×N mazes
@@ -637,6 +705,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyMaze>()?;
     m.add_class::<PyGrid>()?;
     m.add_class::<PySim>()?;
+    m.add_class::<PyPolicyFile>()?;
     m.add_class::<PyGait>()?;
     m.add_function(wrap_pyfunction!(reference_trace, m)?)?;
     m.add_function(wrap_pyfunction!(load_map, m)?)?;

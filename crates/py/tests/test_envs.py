@@ -227,3 +227,31 @@ def test_rgb_array_render_draws_the_robot_and_record_video_writes_a_file(tmp_pat
     video.close()
     files = list(tmp_path.glob("*.mp4"))
     assert files and files[0].stat().st_size > 1000, files
+
+
+def test_a_policy_given_as_a_python_callable_drives_the_same_run_as_the_file():
+    # A callable obs -> action (how an SB3 or RLlib model plugs in) runs the
+    # whole navigator; the shipped policy wrapped as a Python callable takes
+    # exactly the run the navigator takes with the file itself.
+    maze = slither.Maze(4, 4, seed=2)
+    shipped = slither.Policy()
+    seen = []
+
+    def external(obs):
+        seen.append(obs)
+        assert obs.shape == (slither.OBS_DIM,) and obs.dtype == np.float32
+        return shipped(obs)
+
+    by_callable = slither.navigate(maze, policy=external)
+    by_file = slither.navigate(maze)
+    assert by_callable["reached"] and len(seen) > 5
+    for key in ("reached", "reason", "sim_time_s", "travelled_m", "waypoints", "replans"):
+        assert by_callable[key] == by_file[key], key
+
+    def broken(obs):
+        raise RuntimeError("model exploded")
+
+    with pytest.raises(RuntimeError, match="model exploded"):
+        slither.navigate(maze, policy=broken)
+    with pytest.raises(ValueError, match="7 entries"):
+        slither.navigate(maze, policy=lambda obs: np.zeros(3))

@@ -30,6 +30,7 @@ __all__ = [
     "JointSpaceEnv",
     "VectorLocalNavEnv",
     "env_overrides",
+    "Policy",
     "top_view",
     "VectorJointSpaceEnv",
     "Maze",
@@ -252,19 +253,43 @@ def grid_cells(grid):
     return np.frombuffer(grid.cell_codes(), dtype=np.uint8).reshape(grid.height, grid.width)
 
 
+class Policy:
+    """A policy file from `slither train` (default: the shipped policy) as a
+    callable: `Policy()(obs)` is the action the navigator would take."""
+
+    def __init__(self, path=None):
+        self._policy = _core.PolicyFile(None if path is None else str(path))
+
+    def __call__(self, obs):
+        return np.asarray(self._policy(np.asarray(obs, dtype=np.float32).reshape(-1).tolist()), dtype=np.float32)
+
+
 def navigate(world, start=None, goal=None, *, seed=0, policy=None, wall_height_m=None, trajectory=False):
     """Runs the hierarchical navigator (A* → waypoints → policy → CPG → PID →
     physics) in `world`: a `Maze`, an `OccupancyGrid` or a map file path.
 
     Without `start`/`goal`, a maze is crossed corner to corner and a map gets a
     random pair drawn from `seed`. `policy` is a .safetensors file from
-    `slither train` (default: the shipped policy). Returns the summary that
+    `slither train` (default: the shipped policy), or any callable mapping a
+    21-float observation of `slither/LocalNav-v0` to its 7-float action — a
+    policy trained elsewhere, e.g.
+    `policy=lambda obs: model.predict(obs, deterministic=True)[0]` for a
+    Stable-Baselines3 model (examples/sb3_td3.py). Returns the summary that
     `slither navigate --json` prints (reached, reason, sim_time_s, …); with
     `trajectory=True` also a (samples, 33) array with `TRAJECTORY_COLUMNS`.
     A run that fails is a result (`reached` False with its `reason`), not an error.
     """
     if not isinstance(world, (Maze, OccupancyGrid)):
         world = str(world)
+    actor = None
+    if callable(policy):
+        act = policy
+
+        def actor(obs):
+            a = np.asarray(act(np.asarray(obs, dtype=np.float32)), dtype=np.float64).reshape(-1)
+            return a.tolist()
+
+        policy = None
     summary_text, rows = _core.navigate(
         world,
         None if start is None else tuple(map(float, start)),
@@ -273,6 +298,7 @@ def navigate(world, start=None, goal=None, *, seed=0, policy=None, wall_height_m
         None if policy is None else str(policy),
         None if wall_height_m is None else float(wall_height_m),
         bool(trajectory),
+        actor,
     )
     summary = json.loads(summary_text)
     if trajectory:
