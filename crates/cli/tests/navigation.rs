@@ -263,6 +263,16 @@ fn train_writes_metrics_policy_and_curve_then_resumes() {
     }
     let rows = |p: &Path| std::fs::read_to_string(p.join("metrics.csv")).unwrap().lines().count() - 1;
     assert_eq!(rows(&out), 2, "an evaluation every 4 of 8 decisions");
+    // TensorBoard events beside metrics.csv carry the same evaluations.
+    let events: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("events.out.tfevents."))
+        .collect();
+    assert_eq!(events.len(), 1, "one event file");
+    let scalars = slither_learn::tensorboard::read_scalars(&events[0].path()).unwrap();
+    let success: Vec<i64> = scalars.iter().filter(|s| s.1 == "eval/success_rate").map(|s| s.0).collect();
+    assert_eq!(success, vec![4, 8], "one success_rate per evaluation, at its decision count");
     // The policy it wrote drives the local evaluation.
     let (ok, _, stderr) = slither(&["eval", "--local", "--episodes", "2", "--policy", out.join("policy.safetensors").to_str().unwrap()]);
     assert!(ok, "{stderr}");

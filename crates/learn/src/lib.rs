@@ -5,7 +5,8 @@
 //! - [`replay`], [`noise`], [`normalizer`]: replay memory (n-step), exploration
 //!   noise, observation statistics.
 //! - [`agent`]: DDPG, TD3, TD3+BC and behaviour cloning.
-//! - [`checkpoint`]: policies and training state as safetensors + JSON.
+//! - [`checkpoint`]: policies and training state as safetensors + JSON;
+//!   [`tensorboard`]: TensorBoard event files of the training scalars.
 
 pub mod adam;
 pub mod agent;
@@ -16,6 +17,7 @@ pub mod noise;
 pub mod normalizer;
 pub mod replay;
 pub mod rollout;
+pub mod tensorboard;
 pub mod trainer;
 
 pub use agent::{Agent, AgentConfig, Algo, UpdateStats};

@@ -571,16 +571,21 @@ struct Files {
     policy: PathBuf,
     last: PathBuf,
     state: PathBuf,
+    /// TensorBoard events beside metrics.csv (`tensorboard --logdir OUT`).
+    events: slither_learn::tensorboard::EventWriter,
 }
 
 impl Files {
-    fn new(out: &Path) -> Files {
-        Files {
+    fn new(out: &Path) -> anyhow::Result<Files> {
+        let events = slither_learn::tensorboard::EventWriter::create(out)
+            .map_err(|e| anyhow::anyhow!("cannot write a TensorBoard event file in {}: {e}", out.display()))?;
+        Ok(Files {
             metrics: out.join("metrics.csv"),
             policy: out.join("policy.safetensors"),
             last: out.join("last.safetensors"),
             state: out.join("state.safetensors"),
-        }
+            events,
+        })
     }
 
     /// Counters, networks and data from the last checkpoint, and the metrics
@@ -640,6 +645,19 @@ impl Files {
     ) -> anyhow::Result<()> {
         let cfg = setup.cfg;
         slither_learn::checkpoint::write_atomic(&self.metrics, csv.as_bytes())?;
+        self.events.add_scalars(
+            row.env_steps,
+            &[
+                ("eval/success_rate", row.success_rate),
+                ("eval/median_time_s", row.median_time_s),
+                ("train/episode_return", row.episode_return),
+                ("train/goals_per_episode", row.goals_per_episode),
+                ("train/loss", row.loss),
+                ("train/updates", row.updates as f64),
+                ("train/teacher_labels", row.labels as f64),
+                ("time/wall_s", row.wall_s),
+            ],
+        )?;
         let provenance = serde_json::json!({
             "method": cfg.method, "seed": cfg.seed, "env_steps": c.env_steps, "decisions": c.env_steps,
             "teacher_labels": c.labels, "updates": c.updates, "wall_s": row.wall_s,
@@ -675,7 +693,7 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
     std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out.display()))?;
     let setup = Setup::new(cfg);
     let mut agent = Agent::new(OBS_DIM, setup.act_dim, cfg.method.agent_config(cfg), cfg.seed);
-    let files = Files::new(out);
+    let files = Files::new(out)?;
     let mut csv = format!("{}\n", MetricsRow::HEADER);
     let mut rows = Vec::new();
     let (mut c, mut saved) = if resume {

@@ -22,18 +22,11 @@ const HEAD: u8 = 8;
 const GOAL: u8 = 9;
 /// Ground code c (crate::ground) is palette entry GROUND + c.
 const GROUND: u8 = 10;
-const FIXED: [u8; 30] = [
-    255, 255, 255, // white
-    40, 40, 40, // wall
-    160, 160, 160, // unknown
-    56, 161, 105, // plan
-    221, 107, 32, // waypoint
-    120, 120, 210, // trace
-    43, 108, 176, // body on the ground
-    229, 62, 62, // body lifted
-    15, 15, 15, // head
-    197, 48, 48, // goal
-];
+/// The palette's first entries, in index order (crate::colours).
+const FIXED: [[u8; 3]; 10] = {
+    use crate::colours::*;
+    [[255, 255, 255], WALL, UNKNOWN, PLAN, WAYPOINT, TRACE, BODY_LOW, BODY_HIGH, HEAD, GOAL]
+};
 
 struct Canvas {
     w: usize,
@@ -116,7 +109,7 @@ pub fn save_gif(path: &Path, replay: &ReplayPage, size_px: usize, every: usize, 
     base.disc(gx, gy, 3.5, GOAL);
 
     let file = std::fs::File::create(crate::temp_path(path)).with_context(|| format!("cannot write {}", path.display()))?;
-    let palette: Vec<u8> = FIXED.iter().copied().chain(crate::ground::ground_palette().into_iter().flatten()).collect();
+    let palette: Vec<u8> = FIXED.into_iter().chain(crate::ground::ground_palette()).flatten().collect();
     let mut enc = gif::Encoder::new(std::io::BufWriter::new(file), w as u16, h as u16, &palette).context("gif encoder")?;
     enc.set_repeat(gif::Repeat::Infinite).context("gif encoder")?;
     let body_r = (0.04 * scale).max(1.5);

@@ -7,6 +7,44 @@
 //! fonts are needed. Every file is written to a temporary name first and
 //! renamed, so an interrupted run never leaves a half-written figure.
 
+/// The one colour scheme of the map figures (PNG/SVG), the GIF and the
+/// replay page, RGB.
+pub mod colours {
+    /// Walls and occupied cells.
+    pub const WALL: [u8; 3] = [40, 40, 40];
+    /// Unknown cells.
+    pub const UNKNOWN: [u8; 3] = [160, 160, 160];
+    /// The A* plan.
+    pub const PLAN: [u8; 3] = [56, 161, 105];
+    /// Waypoints.
+    pub const WAYPOINT: [u8; 3] = [221, 107, 32];
+    /// The CoM trace.
+    pub const TRACE: [u8; 3] = [120, 120, 210];
+    /// Links on the ground.
+    pub const BODY_LOW: [u8; 3] = [43, 108, 176];
+    /// Links lifted.
+    pub const BODY_HIGH: [u8; 3] = [229, 62, 62];
+    /// The head.
+    pub const HEAD: [u8; 3] = [15, 15, 15];
+    /// The start marker.
+    pub const START: [u8; 3] = [49, 130, 206];
+    /// The goal marker.
+    pub const GOAL: [u8; 3] = [197, 48, 48];
+    /// Every colour by name, for the replay page's script.
+    pub const NAMED: [(&str, [u8; 3]); 10] = [
+        ("wall", WALL),
+        ("unknown", UNKNOWN),
+        ("plan", PLAN),
+        ("waypoint", WAYPOINT),
+        ("trace", TRACE),
+        ("body_low", BODY_LOW),
+        ("body_high", BODY_HIGH),
+        ("head", HEAD),
+        ("start", START),
+        ("goal", GOAL),
+    ];
+}
+
 pub mod anim;
 pub mod ground;
 pub mod map;
@@ -84,4 +122,45 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 pub fn temp_path(path: &Path) -> PathBuf {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     path.with_file_name(format!(".tmp-{}-{name}", std::process::id()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use slither_plan::{Maze, MazeConfig, OccupancyGrid};
+
+    #[test]
+    fn one_colour_scheme_across_map_figure_gif_and_replay_page() {
+        let grid = OccupancyGrid::from_maze(&Maze::kruskal(3, 3, 1, MazeConfig::default()), 0.1);
+        let dir = std::env::temp_dir().join(format!("slither-colours-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = vec![(1.5, 1.5), (7.5, 7.5)];
+        let fig = MapFigure { path: path.clone(), trace: path.clone(), goal: Some((7.5, 7.5)), ..Default::default() };
+        save_map_figure(&dir.join("m.svg"), &grid, &fig).unwrap();
+        let svg = std::fs::read_to_string(dir.join("m.svg")).unwrap();
+        let hex = |[r, g, b]: [u8; 3]| format!("#{r:02X}{g:02X}{b:02X}");
+        for c in [colours::PLAN, colours::TRACE, colours::GOAL] {
+            assert!(svg.contains(&hex(c)), "map figure uses {}", hex(c));
+        }
+        let page = ReplayPage {
+            title: "t".into(),
+            grid: &grid,
+            path,
+            waypoints: vec![],
+            start: (1.5, 1.5),
+            goal: (7.5, 7.5),
+            frames: vec![],
+            ground: None,
+        };
+        save_replay(&dir.join("r.html"), &page).unwrap();
+        let html = std::fs::read_to_string(dir.join("r.html")).unwrap();
+        let [r, g, b] = colours::PLAN;
+        assert!(html.contains(&format!("rgb({r},{g},{b})")) && !html.contains("{{"), "replay legend from the scheme");
+        assert!(html.contains(&format!("\"plan\":[{r},{g},{b}]")), "replay script gets the scheme");
+        save_gif(&dir.join("g.gif"), &page, 100, 1, 50).unwrap();
+        let decoder = gif::DecodeOptions::new().read_info(std::fs::File::open(dir.join("g.gif")).unwrap()).unwrap();
+        let palette = decoder.global_palette().unwrap().to_vec();
+        assert!(palette.chunks(3).any(|c| c == colours::PLAN), "GIF palette has the plan colour");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -7,6 +7,7 @@ use plotters::prelude::*;
 use slither_plan::planner::{INSCRIBED, LETHAL};
 use slither_plan::{Cell, CostMap, OccupancyGrid, Waypoint};
 
+use crate::colours::{GOAL, PLAN, START, TRACE, WAYPOINT};
 use crate::plot::palette;
 use crate::{Figure, drawing_failed, save_panels};
 
@@ -45,11 +46,15 @@ impl MapFigure<'_> {
     }
 }
 
+fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
+    RGBColor(r, g, b)
+}
+
 /// Colour of one map cell for the figure.
 fn cell_colour(cell: Cell, cost: Option<u8>) -> RGBColor {
     match (cell, cost) {
-        (Cell::Occupied, _) => RGBColor(30, 30, 30),
-        (Cell::Unknown, _) => RGBColor(150, 150, 150),
+        (Cell::Occupied, _) => rgb(crate::colours::WALL),
+        (Cell::Unknown, _) => rgb(crate::colours::UNKNOWN),
         (Cell::Free, Some(LETHAL | INSCRIBED)) => RGBColor(240, 170, 170),
         (Cell::Free, Some(c)) if c > 0 => {
             // Eight shades: enough to read the gradient, few enough to merge.
@@ -174,29 +179,29 @@ where
     let line_legend = |c: RGBColor| move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2));
     if !fig.trace.is_empty() {
         chart
-            .draw_series(LineSeries::new(fig.trace.iter().copied(), palette(0).stroke_width(2)))
+            .draw_series(LineSeries::new(fig.trace.iter().copied(), rgb(TRACE).stroke_width(2)))
             .map_err(err)?
             .label("CoM trace")
-            .legend(line_legend(palette(0)));
+            .legend(line_legend(rgb(TRACE)));
     }
     if !fig.path.is_empty() {
         chart
-            .draw_series(LineSeries::new(fig.path.iter().copied(), palette(1).stroke_width(2)))
+            .draw_series(LineSeries::new(fig.path.iter().copied(), rgb(PLAN).stroke_width(2)))
             .map_err(err)?
             .label("A* plan")
-            .legend(line_legend(palette(1)));
+            .legend(line_legend(rgb(PLAN)));
     }
     let inside = |(x, y): (f64, f64)| x >= x0 && x <= x1 && y >= y0 && y <= y1;
     let mut labelled = false;
     for (n, w) in fig.waypoints.iter().enumerate().filter(|(_, w)| inside((w.x, w.y))) {
-        let marks = chart.draw_series([Circle::new((w.x, w.y), 5, palette(2).filled())]).map_err(err)?;
+        let marks = chart.draw_series([Circle::new((w.x, w.y), 5, rgb(WAYPOINT).filled())]).map_err(err)?;
         if !labelled {
             labelled = true;
-            marks.label("waypoints").legend(|(x, y)| Circle::new((x + 10, y), 5, palette(2).filled()));
+            marks.label("waypoints").legend(|(x, y)| Circle::new((x + 10, y), 5, rgb(WAYPOINT).filled()));
         }
         chart.draw_series([Text::new(format!("{}", n + 1), (w.x, w.y), ("sans-serif", 12).into_font().color(&BLACK))]).map_err(err)?;
     }
-    for (p, c, name) in [(fig.start, palette(3), "start"), (fig.goal, palette(1), "goal")] {
+    for (p, c, name) in [(fig.start, rgb(START), "start"), (fig.goal, rgb(GOAL), "goal")] {
         if let Some(p) = p.filter(|&p| inside(p)) {
             chart
                 .draw_series([TriangleMarker::new(p, 9, c.filled())])

@@ -65,6 +65,8 @@ struct Data<'a> {
     /// Run-length ground codes (empty on flat ground) and their colours.
     ground: Vec<u32>,
     ground_colours: Vec<[u8; 3]>,
+    /// crate::colours by name.
+    colours: std::collections::BTreeMap<&'static str, [u8; 3]>,
 }
 
 #[derive(Serialize)]
@@ -114,6 +116,7 @@ pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
         })),
         ground: replay.ground.map_or_else(Vec::new, |codes| run_length(codes.iter().map(|&c| c as u32))),
         ground_colours: crate::ground::ground_palette(),
+        colours: crate::colours::NAMED.into_iter().collect(),
         path: replay.path.iter().map(|p| [p.0 as f32, p.1 as f32]).collect(),
         waypoints: replay.waypoints.iter().map(|w| [w.x as f32, w.y as f32]).collect(),
         start: [replay.start.0, replay.start.1],
@@ -132,7 +135,10 @@ pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
     // cannot close the script element.
     let json = serde_json::to_string(&data)?.replace("</", "<\\/");
     let title = html_escape(&replay.title);
-    let page = PAGE.replace("/*DATA*/null", &json).replace("<!--TITLE-->", &title);
+    let mut page = PAGE.replace("/*DATA*/null", &json).replace("<!--TITLE-->", &title);
+    for (name, [r, g, b]) in crate::colours::NAMED {
+        page = page.replace(&format!("{{{{{name}}}}}"), &format!("{r},{g},{b}"));
+    }
     write_atomic(path, page.as_bytes())?;
     Ok(())
 }
