@@ -43,13 +43,14 @@ fn write_gait_outputs(run: &GaitRun, out: &Path, title: &str) -> Result<()> {
     write_atomic(&out.join("joints.csv"), joints.as_bytes())?;
 
     let path: Vec<(f64, f64)> = run.com.iter().map(|c| (c.x, c.y)).collect();
-    slither_viz::runs::com_path(&format!("CoM trajectory, top view — {title}"), &[], &path).save(&out.join("com_trajectory.png"))?;
+    slither_viz::runs::com_path(&format!("CoM trajectory, top view — {title}"), &[], &path)
+        .save(&crate::figure_path(out, "com_trajectory"))?;
     let samples: Vec<(f64, &[f64], &[f64])> =
         run.times.iter().zip(&run.joint_pos).zip(&run.joint_target).map(|((&t, q), target)| (t, q.as_slice(), target.as_slice())).collect();
     // Joint j (1-based) is yaw when odd, pitch when even; plot three of each.
     for (kind, joints) in [("yaw", [1, 5, 9]), ("pitch", [2, 6, 10])] {
         slither_viz::runs::joint_tracks(&format!("{kind} joints — {title}"), &samples, &joints)
-            .save(&out.join(format!("joints_{kind}.png")))?;
+            .save(&crate::figure_path(out, &format!("joints_{kind}")))?;
     }
     Ok(())
 }

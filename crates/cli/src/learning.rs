@@ -81,7 +81,7 @@ pub fn train(
         bar
     });
     let title = format!("{:?} seed {}", cfg.method, cfg.seed).to_lowercase();
-    let curve = out.join("learning_curve.png");
+    let curve = crate::figure_path(out, "learning_curve");
     eprintln!("training {title} for up to {:.0} min into {}", cfg.schedule.max_minutes, out.display());
     let outcome = slither_nav::train(&cfg, out, resume, |rows| {
         let r = rows.last().expect("a row per evaluation");
@@ -321,7 +321,7 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
             success_rate: r.success_rate,
         })
         .collect();
-    save_grid(&out.join("compare.png"), &slither_viz::runs::compare(&points, &format!("TD3, {n_step}-step")), 2)?;
+    save_grid(&crate::figure_path(out, "compare"), &slither_viz::runs::compare(&points, &format!("TD3, {n_step}-step")), 2)?;
     let minutes = |v: &serde_json::Value| v.as_f64().map(|s| format!("{:.1} min", s / 60.0)).unwrap_or_else(|| "not reached".into());
     for s in &summaries {
         println!(

@@ -21,6 +21,24 @@ use slither_nav::WorldFlags;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Image format of the line plots (gait, navigate --plots, training and compare curves);
+    /// map figures and `slither figures` always write both.
+    #[arg(long = "format", global = true, value_enum, default_value = "png")]
+    figure_format: FigureFormat,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FigureFormat {
+    Png,
+    Svg,
+}
+
+/// The extension every line plot is written with (`--format`).
+static FIGURE_EXT: std::sync::OnceLock<&'static str> = std::sync::OnceLock::new();
+
+/// `dir/stem.png` or `dir/stem.svg`, as `--format` says.
+pub fn figure_path(dir: &std::path::Path, stem: &str) -> PathBuf {
+    dir.join(format!("{stem}.{}", FIGURE_EXT.get().copied().unwrap_or("png")))
 }
 
 #[derive(Subcommand)]
@@ -317,6 +335,10 @@ fn main() {
             std::process::exit(2);
         }
     };
+    FIGURE_EXT.get_or_init(|| match cli.figure_format {
+        FigureFormat::Png => "png",
+        FigureFormat::Svg => "svg",
+    });
     let result = match cli.command {
         Command::Demo { seed, out, policy, json, params, terrain } => {
             navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref(), terrain.terrain)

@@ -107,13 +107,13 @@ fn write_plots(out: &Path, o: &NavOutcome) -> Result<()> {
     use slither_viz::runs::{com_path, cpg_params, joint_tracks};
     let t0 = o.trajectory.first().map_or(0.0, |s| s.t);
     let com: Vec<(f64, f64)> = o.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect();
-    com_path("CoM path, top view", &o.path, &com).save(&out.join("com_trajectory.png"))?;
+    com_path("CoM path, top view", &o.path, &com).save(&crate::figure_path(out, "com_trajectory"))?;
     let samples: Vec<(f64, &[f64], &[f64])> = o.trajectory.iter().map(|s| (s.t - t0, s.joints.as_slice(), s.targets.as_slice())).collect();
     for (kind, joints) in [("yaw", [1, 5, 9]), ("pitch", [2, 6, 10])] {
         joint_tracks(&format!("{kind} joints: target (wide) and measured"), &samples, &joints)
-            .save(&out.join(format!("joints_{kind}.png")))?;
+            .save(&crate::figure_path(out, &format!("joints_{kind}")))?;
     }
-    slither_viz::save_grid(&out.join("cpg_params.png"), &cpg_params(&o.decisions, o.sim_time_s), 2)?;
+    slither_viz::save_grid(&crate::figure_path(out, "cpg_params"), &cpg_params(&o.decisions, o.sim_time_s), 2)?;
     let mut csv = String::from("t_s,R_yaw_rad,R_pitch_rad,omega_rad_per_tick,lag_yaw_rad,lag_pitch_rad,offset_yaw_rad,offset_pitch_rad\n");
     for (t, p) in &o.decisions {
         let v = [p.amplitude_yaw, p.amplitude_pitch, p.omega_rad_per_tick, p.lag_yaw, p.lag_pitch, p.offset_yaw, p.offset_pitch];
@@ -173,7 +173,7 @@ pub fn navigate_cmd(
     write_outputs(out, &world, &cfg.local.sim, &o, &summary, gif)?;
     if plots {
         write_plots(out, &o)?;
-        crate::say!(json_out, "  and {}/{{com_trajectory, joints_yaw, joints_pitch, cpg_params}}.png, decisions.csv", out.display());
+        crate::say!(json_out, "  and {}/{{com_trajectory, joints_yaw, joints_pitch, cpg_params}} (figures), decisions.csv", out.display());
     }
     report(&o, &summary, out, json_out)
 }

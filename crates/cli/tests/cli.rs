@@ -181,3 +181,17 @@ fn readme_names_exactly_the_workspace_dependencies() {
     named.sort();
     assert_eq!(named, deps, "README's list of external crates and Cargo.toml disagree");
 }
+
+#[test]
+fn format_svg_writes_the_line_plots_as_svg() {
+    let dir = temp("format");
+    let (ok, _, err) = slither(&["gait", "--seconds", "2", "--format", "svg", "--out", dir.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    for f in ["com_trajectory", "joints_yaw", "joints_pitch"] {
+        let svg = std::fs::read_to_string(dir.join(format!("{f}.svg"))).unwrap_or_else(|e| panic!("{f}.svg: {e}"));
+        assert!(svg.starts_with("<svg"), "{f}.svg");
+        assert!(!dir.join(format!("{f}.png")).exists(), "{f}.png not written with --format svg");
+    }
+    assert_all_refused(vec![(vec!["gait".into(), "--format".into(), "jpg".into()], "invalid value")]);
+    std::fs::remove_dir_all(&dir).ok();
+}

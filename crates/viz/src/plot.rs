@@ -155,6 +155,8 @@ impl Figure for LinePlot {
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
+            .x_label_formatter(&|v| tick_label(*v, x1 - x0))
+            .y_label_formatter(&|v| tick_label(*v, y1 - y0))
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .draw()
@@ -189,6 +191,18 @@ impl Figure for LinePlot {
     }
 }
 
+/// A tick label with the decimals the axis span needs: whole numbers on
+/// axes spanning 20 or more (counts such as decisions read as integers),
+/// one decimal down to a span of 2, then two.
+fn tick_label(v: f64, span: f64) -> String {
+    let v = if v.abs() < 1e-12 * span.abs().max(1.0) { 0.0 } else { v };
+    match span.abs() {
+        s if s >= 20.0 => format!("{v:.0}"),
+        s if s >= 2.0 => format!("{v:.1}"),
+        _ => format!("{v:.2}"),
+    }
+}
+
 /// Writes several plots as panels of one figure, `columns` per row, each
 /// panel the size of its plot (the first plot's size); `.svg` gives SVG.
 pub fn save_grid(path: &Path, plots: &[LinePlot], columns: usize) -> Result<()> {
@@ -198,6 +212,24 @@ pub fn save_grid(path: &Path, plots: &[LinePlot], columns: usize) -> Result<()> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_get_integer_ticks_and_small_ranges_decimals() {
+        assert_eq!(tick_label(20000.0, 40000.0), "20000");
+        assert_eq!(tick_label(0.5, 1.0), "0.50");
+        assert_eq!(tick_label(-1e-17, 1.0), "0.00");
+        let plot = LinePlot::new("t", "decisions", "success").with(Series::new("s", vec![(0.0, 0.1), (40000.0, 0.9)]));
+        let dir = std::env::temp_dir().join(format!("slither-ticks-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        plot.save(&dir.join("t.svg")).unwrap();
+        let svg = std::fs::read_to_string(dir.join("t.svg")).unwrap();
+        let ticks: Vec<&str> = svg.split("<text").filter_map(|t| t.split('>').nth(1)).map(|t| t.split('<').next().unwrap_or("")).collect();
+        assert!(
+            ticks.iter().any(|t| t.trim() == "20000") && !ticks.iter().any(|t| t.contains("20000.")),
+            "integer ticks on a count axis: {ticks:?}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn writes_png_and_svg_with_text() {
