@@ -6,9 +6,12 @@ episode), then report the goals reached by the trained policy.
     python examples/sb3_td3.py --steps 100000 --out sb3-td3
 
 Not run in CI (it needs torch). Plain TD3 learns slowly on this task: our own
-TD3 stays near random for many minutes (docs/BENCHMARKS.md, methods table),
-and 3-step returns helped it markedly. For the fast route, `slither train` (DAgger on the look-ahead
-teacher) reaches 90 % local success in about 2 minutes.
+TD3 (`configs/td3.toml`) needs about 70,000 decisions (6.9 min) for 0.9 local
+success (docs/BENCHMARKS.md, methods table), and 3-step returns helped it
+markedly. For the fast route, `slither train` (RLPD-style TD3 with the
+look-ahead teacher's prior data, the shipped recipe) reaches 0.95 local
+success at 20,000 decisions, about 4.5 minutes on 2 cores. The trained actor
+then drives a maze run through `slither.navigate(..., policy=callable)`.
 """
 
 import argparse

@@ -217,11 +217,25 @@ pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>> {
 /// `NAME=DIR1,DIR2,…` draws several seeds of one method as their median with
 /// the range shaded); for one run, its four-panel learning curve as
 /// `slither train` draws it.
+/// The metrics of a run: `RUN/metrics.csv` for a training directory, the
+/// `NAME-metrics.csv` committed beside a policy file (`policies/local-nav.safetensors`
+/// → `policies/local-nav-metrics.csv`), or a CSV file itself.
+fn metrics_of(run: &Path) -> std::path::PathBuf {
+    match run.extension().and_then(|e| e.to_str()) {
+        Some("csv") => run.to_path_buf(),
+        Some("safetensors") => {
+            let stem = run.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            run.with_file_name(format!("{stem}-metrics.csv"))
+        }
+        _ => run.join("metrics.csv"),
+    }
+}
+
 pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()> {
     if let [run] = runs
         && !run.to_string_lossy().contains('=')
     {
-        return learning_curve(&read_metrics(&run.join("metrics.csv"))?, title, out);
+        return learning_curve(&read_metrics(&metrics_of(run))?, title, out);
     }
     let mut by_time = LinePlot::new(format!("{title}: local success vs wall time"), "wall time, min", "success rate (SPEC §4 eval)");
     let mut by_steps = LinePlot::new(format!("{title}: local success vs env decisions"), "env decisions", "success rate (SPEC §4 eval)");
@@ -235,7 +249,7 @@ pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()
                 (name, vec![arg.as_ref()])
             }
         };
-        let seeds: Vec<Vec<MetricsRow>> = dirs.iter().map(|d| read_metrics(&Path::new(d).join("metrics.csv"))).collect::<Result<_>>()?;
+        let seeds: Vec<Vec<MetricsRow>> = dirs.iter().map(|d| read_metrics(&metrics_of(Path::new(d)))).collect::<Result<_>>()?;
         if let [rows] = seeds.as_slice() {
             by_time.series.push(Series::new(name.clone(), rows.iter().map(|r| (r.wall_s / 60.0, r.success_rate)).collect()).colored(i));
             by_steps.series.push(Series::new(name, rows.iter().map(|r| (r.env_steps as f64, r.success_rate)).collect()).colored(i));

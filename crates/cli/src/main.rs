@@ -16,6 +16,7 @@ use slither_nav::WorldFlags;
     name = "slither",
     version,
     about,
+    arg_required_else_help = true,
     after_help = "Exit status: 0 success; 1 the robot did not reach the goal (navigate, demo); 2 bad input or any other error.\nWith --json, stdout holds exactly one JSON object; everything for people goes to stderr."
 )]
 struct Cli {
@@ -198,7 +199,8 @@ enum Command {
     },
     /// Overlay the learning curves of several `slither train` runs (one run: redraw its learning curve).
     Curves {
-        /// Training output directories (each with a metrics.csv).
+        /// Training output directories (each with a metrics.csv), policy files with their
+        /// NAME-metrics.csv beside them (e.g. policies/local-nav.safetensors), or CSV files.
         #[arg(required = true)]
         runs: Vec<PathBuf>,
         #[arg(long, default_value = "slither-out/curves.png")]
@@ -252,9 +254,10 @@ struct TerrainArg {
 
 /// Where to plan or navigate: a maze or a map, start, goal, seed.
 #[derive(Args)]
+#[command(group = clap::ArgGroup::new("world").required(true).multiple(false).args(["maze", "map"]))]
 struct Target {
     /// A random Kruskal maze of W×H cells (e.g. 8x8).
-    #[arg(long, conflicts_with = "map", required_unless_present = "map")]
+    #[arg(long)]
     maze: Option<String>,
     /// A ROS map_server YAML file.
     #[arg(long)]
@@ -324,7 +327,16 @@ impl std::error::Error for NavigationFailed {}
 fn main() {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) if matches!(e.kind(), clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion) => e.exit(),
+        Err(e)
+            if matches!(
+                e.kind(),
+                clap::error::ErrorKind::DisplayHelp
+                    | clap::error::ErrorKind::DisplayVersion
+                    | clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) =>
+        {
+            e.exit()
+        }
         Err(e) => {
             // One line, as for every other bad input; `--help` has the rest.
             // The message is the text before clap's blank line and usage block.

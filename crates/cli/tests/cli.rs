@@ -195,3 +195,24 @@ fn format_svg_writes_the_line_plots_as_svg() {
     assert_all_refused(vec![(vec!["gait".into(), "--format".into(), "jpg".into()], "invalid value")]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn hygiene_help_without_arguments_world_alternatives_and_toml_positions() {
+    let out = Command::new(env!("CARGO_BIN_EXE_slither")).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(text.contains("Usage: slither") && text.contains("navigate"), "no arguments prints the help: {text}");
+    let (ok, _, err) = slither(&["navigate", "--out", "/tmp/unused"]);
+    assert!(!ok && err.contains("--maze") && err.contains("--map"), "names both ways to give a world: {err}");
+    let dir = temp("hygiene");
+    let params = dir.join("p.toml");
+    std::fs::write(&params, "switch_m = 0.5\nmax_replans = \n").unwrap();
+    let (ok, _, err) = slither(&["navigate", "--maze", "3x3", "--params", params.to_str().unwrap()]);
+    assert!(!ok && err.contains("line 2, column 15"), "TOML errors give line and column: {err}");
+    assert_eq!(err.trim().lines().count(), 1);
+    // curves finds the metrics committed beside a policy file.
+    let png = dir.join("c.png");
+    let policy = concat!(env!("CARGO_MANIFEST_DIR"), "/../../policies/local-nav.safetensors");
+    let (ok, _, err) = slither(&["curves", policy, "--out", png.to_str().unwrap()]);
+    assert!(ok && png.exists(), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

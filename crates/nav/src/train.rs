@@ -190,7 +190,8 @@ impl Default for TrainConfig {
 impl TrainConfig {
     /// Parses TOML, naming unknown or bad fields.
     pub fn from_toml(text: &str) -> anyhow::Result<TrainConfig> {
-        let cfg: TrainConfig = toml::from_str(text).map_err(|e| anyhow::anyhow!("bad training config: {}", e.message()))?;
+        let cfg: TrainConfig =
+            toml::from_str(text).map_err(|e| anyhow::anyhow!("bad training config: {}", crate::params::toml_error(text, &e)))?;
         cfg.validate()?;
         Ok(cfg)
     }
