@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyBytes;
 use rayon::prelude::*;
 use slither_learn::Env;
 use slither_nav::{
@@ -107,12 +108,23 @@ fn check_action(action: &[f32], dim: usize) -> PyResult<()> {
     Ok(())
 }
 
-/// obs, reward, terminated, truncated, goals reached this step.
-type StepOut = (Vec<f32>, f32, bool, bool, u32);
-
-fn step_out(s: slither_learn::Step) -> StepOut {
-    (s.obs, s.reward, s.terminated, s.truncated, s.successes)
+/// f32 values as little-endian bytes: NumPy reads them with
+/// `np.frombuffer(b, "<f4")`, no Python list in between.
+fn f32_bytes<'py>(py: Python<'py>, values: &[f32]) -> Bound<'py, PyBytes> {
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    PyBytes::new(py, &bytes)
 }
+
+/// Little-endian f32 bytes (from `array.astype("<f4").tobytes()`) as values.
+fn f32_values(bytes: &[u8]) -> PyResult<Vec<f32>> {
+    if !bytes.len().is_multiple_of(4) {
+        return Err(PyValueError::new_err("action bytes must hold whole float32 values"));
+    }
+    Ok(bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
+}
+
+/// obs (float32 bytes), reward, terminated, truncated, goals reached this step.
+type StepOut<'py> = (Bound<'py, PyBytes>, f32, bool, bool, u32);
 
 /// One env ("local-nav": SPEC §4, CPG parameters every 2 s; "joint-space":
 /// 11 joint targets at 50 Hz).
@@ -134,13 +146,17 @@ impl CoreEnv {
         self.env.act_dim()
     }
 
-    fn reset(&mut self, seed: u64) -> Vec<f32> {
-        self.env.reset(seed)
+    /// The first observation, as float32 bytes.
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> Bound<'py, PyBytes> {
+        f32_bytes(py, &self.env.reset(seed))
     }
 
-    fn step(&mut self, action: Vec<f32>) -> PyResult<StepOut> {
+    /// One step with `action` (float32 bytes).
+    fn step<'py>(&mut self, py: Python<'py>, action: &[u8]) -> PyResult<StepOut<'py>> {
+        let action = f32_values(action)?;
         check_action(&action, self.env.act_dim())?;
-        Ok(step_out(self.env.step(&action)))
+        let s = self.env.step(&action);
+        Ok((f32_bytes(py, &s.obs), s.reward, s.terminated, s.truncated, s.successes))
     }
 
     /// What a top view draws: the link origins (head first), m, the goal
@@ -201,9 +217,14 @@ struct CoreVecEnv {
     episodes: Vec<u64>,
 }
 
-/// obs (after any reset), reward, terminated, truncated, goals reached,
-/// the last observation of the episode that ended (None if none did).
-type VecStepOut = (Vec<f32>, f32, bool, bool, u32, Option<Vec<f32>>);
+/// One env's step: obs (after any reset), reward, terminated, truncated,
+/// goals reached, the last observation of the episode that ended (if any).
+type EnvStep = (Vec<f32>, f32, bool, bool, u32, Option<Vec<f32>>);
+
+/// Every env's step: all observations (float32 bytes, n × obs_dim), rewards
+/// (float32 bytes), terminated, truncated, goals reached, and the final
+/// observations of the episodes that ended (float32 bytes or None).
+type VecStepOut<'py> = (Bound<'py, PyBytes>, Bound<'py, PyBytes>, Vec<bool>, Vec<bool>, Vec<u32>, Vec<Option<Bound<'py, PyBytes>>>);
 
 #[pymethods]
 impl CoreVecEnv {
@@ -217,24 +238,31 @@ impl CoreVecEnv {
         Ok(CoreVecEnv { envs, seed: 0, episodes: vec![0; n] })
     }
 
-    fn reset(&mut self, py: Python<'_>, seed: u64) -> Vec<Vec<f32>> {
+    /// Every env's first observation, float32 bytes (n × obs_dim).
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> Bound<'py, PyBytes> {
         self.seed = seed;
         self.episodes.iter_mut().for_each(|e| *e = 0);
         let envs = &mut self.envs;
-        py.allow_threads(|| envs.par_iter_mut().enumerate().map(|(k, e)| e.reset(seed.wrapping_add(k as u64))).collect())
+        let obs: Vec<Vec<f32>> =
+            py.allow_threads(|| envs.par_iter_mut().enumerate().map(|(k, e)| e.reset(seed.wrapping_add(k as u64))).collect());
+        f32_bytes(py, &obs.concat())
     }
 
-    fn step(&mut self, py: Python<'_>, actions: Vec<Vec<f32>>) -> PyResult<Vec<VecStepOut>> {
+    /// One step of every env with `actions` (float32 bytes, n × act_dim).
+    fn step<'py>(&mut self, py: Python<'py>, actions: &[u8]) -> PyResult<VecStepOut<'py>> {
         let n = self.envs.len();
-        if actions.len() != n {
-            return Err(PyValueError::new_err(format!("one action per env: {n} envs, {} actions", actions.len())));
+        let dim = self.envs[0].act_dim();
+        let flat = f32_values(actions)?;
+        if flat.len() != n * dim {
+            return Err(PyValueError::new_err(format!("one action per env: {n} envs × {dim} values, got {} values", flat.len())));
         }
+        let actions: Vec<Vec<f32>> = flat.chunks_exact(dim).map(<[f32]>::to_vec).collect();
         for a in &actions {
-            check_action(a, self.envs[0].act_dim())?;
+            check_action(a, dim)?;
         }
         let seed = self.seed;
         let (envs, episodes) = (&mut self.envs, &mut self.episodes);
-        Ok(py.allow_threads(|| {
+        let steps: Vec<EnvStep> = py.allow_threads(|| {
             envs.par_iter_mut()
                 .zip(episodes.par_iter_mut())
                 .zip(actions)
@@ -251,7 +279,17 @@ impl CoreVecEnv {
                     }
                 })
                 .collect()
-        }))
+        });
+        let obs: Vec<f32> = steps.iter().flat_map(|s| s.0.iter().copied()).collect();
+        let rewards: Vec<f32> = steps.iter().map(|s| s.1).collect();
+        Ok((
+            f32_bytes(py, &obs),
+            f32_bytes(py, &rewards),
+            steps.iter().map(|s| s.2).collect(),
+            steps.iter().map(|s| s.3).collect(),
+            steps.iter().map(|s| s.4).collect(),
+            steps.iter().map(|s| s.5.as_ref().map(|o| f32_bytes(py, o))).collect(),
+        ))
     }
 
     fn __len__(&self) -> usize {

@@ -150,7 +150,9 @@ def test_bad_arguments_raise_python_exceptions():
     vec = slither.VectorLocalNavEnv(2)
     vec.reset(seed=0)
     with pytest.raises(ValueError, match="one action per env"):
-        vec._env.step([[0.0] * 7])
+        vec._env.step(np.zeros((1, 7), dtype="<f4").tobytes())
+    with pytest.raises(ValueError, match="one action per env"):
+        vec.step(np.zeros((3, 7), dtype=np.float32))
     with pytest.raises(ValueError, match="unknown env"):
         slither._core.CoreEnv("swimmer")
     with pytest.raises(ValueError, match="maze size"):
@@ -255,3 +257,17 @@ def test_a_policy_given_as_a_python_callable_drives_the_same_run_as_the_file():
         slither.navigate(maze, policy=broken)
     with pytest.raises(ValueError, match="7 entries"):
         slither.navigate(maze, policy=lambda obs: np.zeros(3))
+
+
+def test_observations_cross_as_float32_bytes_not_lists():
+    core = slither._core.CoreEnv("local-nav")
+    raw = core.reset(3)
+    assert isinstance(raw, bytes) and len(raw) == 4 * slither.OBS_DIM
+    env = slither.LocalNavEnv()
+    obs, _ = env.reset(seed=3)
+    assert obs.dtype == np.float32 and obs.flags.writeable
+    assert np.array_equal(obs, np.frombuffer(raw, dtype="<f4"))
+    vec = slither.VectorLocalNavEnv(3)
+    batch, _ = vec.reset(seed=3)
+    assert batch.shape == (3, slither.OBS_DIM) and batch.dtype == np.float32
+    assert np.array_equal(batch[0], obs)

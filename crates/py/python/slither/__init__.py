@@ -52,6 +52,16 @@ _OBS_SPACE = spaces.Box(-np.inf, np.inf, shape=(OBS_DIM,), dtype=np.float32)
 _ACT_DIM = {"local-nav": 7, "joint-space": 11}
 
 
+def _f32(buffer):
+    """float32 bytes from the core as a (writable) NumPy array, no list in between."""
+    return np.frombuffer(buffer, dtype="<f4").astype(np.float32)
+
+
+def _f32_bytes(values):
+    """An action (or n actions) as the float32 bytes the core takes."""
+    return np.ascontiguousarray(values, dtype="<f4").tobytes()
+
+
 def _fresh_seed(np_random):
     return int(np_random.integers(0, 2**63 - 1))
 
@@ -143,13 +153,11 @@ class _CoreEnv(gym.Env):
         given = None if seed is None else _check_seed(seed)
         super().reset(seed=given)
         core_seed = given if given is not None else _fresh_seed(self.np_random)
-        obs = self._env.reset(core_seed)
-        return np.asarray(obs, dtype=np.float32), {}
+        return _f32(self._env.reset(core_seed)), {}
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float32).reshape(-1)
-        obs, reward, terminated, truncated, reached = self._env.step(a.tolist())
-        return np.asarray(obs, dtype=np.float32), float(reward), bool(terminated), bool(truncated), {"goals_reached": reached}
+        obs, reward, terminated, truncated, reached = self._env.step(_f32_bytes(action))
+        return _f32(obs), float(reward), bool(terminated), bool(truncated), {"goals_reached": reached}
 
     def render(self):
         if self.render_mode != "rgb_array":
@@ -207,23 +215,24 @@ class _CoreVectorEnv(VectorEnv):
         if given is not None:
             self._np_random, self._np_random_seed = seeding.np_random(given)
         base = given if given is not None else _fresh_seed(self.np_random)
-        obs = np.asarray(self._env.reset(base), dtype=np.float32)
-        return obs, {}
+        return _f32(self._env.reset(base)).reshape(self.num_envs, -1), {}
 
     def step(self, actions):
-        a = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, -1)
-        out = self._env.step(a.tolist())
-        obs = np.asarray([o[0] for o in out], dtype=np.float32)
-        rewards = np.asarray([o[1] for o in out], dtype=np.float64)
-        terminated = np.asarray([o[2] for o in out], dtype=bool)
-        truncated = np.asarray([o[3] for o in out], dtype=bool)
-        info = {"goals_reached": np.asarray([o[4] for o in out], dtype=np.int64)}
+        a = np.asarray(actions, dtype=np.float32)
+        if a.ndim == 0 or a.shape[0] != self.num_envs:
+            raise ValueError(f"one action per env: {self.num_envs} envs, got actions of shape {a.shape}")
+        obs, rewards, terminated, truncated, reached, finals = self._env.step(_f32_bytes(a))
+        obs = _f32(obs).reshape(self.num_envs, -1)
+        rewards = _f32(rewards).astype(np.float64)
+        terminated = np.asarray(terminated, dtype=bool)
+        truncated = np.asarray(truncated, dtype=bool)
+        info = {"goals_reached": np.asarray(reached, dtype=np.int64)}
         ended = terminated | truncated
         if ended.any():
             final = np.empty(self.num_envs, dtype=object)
-            for k, o in enumerate(out):
-                if o[5] is not None:
-                    final[k] = np.asarray(o[5], dtype=np.float32)
+            for k, o in enumerate(finals):
+                if o is not None:
+                    final[k] = _f32(o)
             info["final_obs"], info["_final_obs"] = final, ended
         return obs, rewards, terminated, truncated, info
 
