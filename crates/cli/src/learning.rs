@@ -152,7 +152,7 @@ pub fn bench_learn(json_out: bool) -> Result<()> {
         x += 0.37;
     }
     let rate = |cfg: AgentConfig, seconds: f64| {
-        let mut agent = Agent::new(obs_dim, act_dim, cfg, 1);
+        let mut agent = Agent::new(obs_dim, act_dim, cfg, 1).expect("the benchmark configs are valid");
         for _ in 0..5 {
             agent.update(&replay);
         }

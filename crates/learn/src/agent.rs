@@ -144,6 +144,11 @@ pub struct UpdateStats {
     pub bc_loss: f32,
 }
 
+/// An agent config with a bad field (the message names it).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid agent config: {0}")]
+pub struct AgentConfigError(pub String);
+
 /// An actor, its critics, their targets and optimisers.
 #[derive(Debug)]
 pub struct Agent {
@@ -188,10 +193,8 @@ fn concat_rows(obs: &[f32], obs_dim: usize, action: &[f32], act_dim: usize, out:
 impl Agent {
     /// A freshly initialised agent for `obs_dim` observations and `act_dim`
     /// actions. Panics on a config that fails [`AgentConfig::validate`].
-    pub fn new(obs_dim: usize, act_dim: usize, cfg: AgentConfig, seed: u64) -> Agent {
-        if let Err(e) = cfg.validate() {
-            panic!("invalid agent config: {e}");
-        }
+    pub fn new(obs_dim: usize, act_dim: usize, cfg: AgentConfig, seed: u64) -> Result<Agent, AgentConfigError> {
+        cfg.validate().map_err(AgentConfigError)?;
         let mut rng = StdRng::seed_from_u64(seed);
         let sizes = |input: usize, hidden: &[usize], out: usize| [vec![input], hidden.to_vec(), vec![out]].concat();
         let actor = Mlp::new(&sizes(obs_dim, &cfg.actor_hidden, act_dim), Output::Tanh, cfg.last_layer_scale, &mut rng);
@@ -202,7 +205,7 @@ impl Agent {
                 if cfg.critic_layer_norm { critic.with_layer_norm() } else { critic }
             })
             .collect();
-        Agent {
+        Ok(Agent {
             actor_target: actor.clone(),
             actor_opt: Adam::new(actor.params.len(), cfg.actor_lr),
             critic_opts: critics.iter().map(|c| Adam::new(c.params.len(), cfg.critic_lr)).collect(),
@@ -214,7 +217,7 @@ impl Agent {
             updates: 0,
             rng,
             scratch: Scratch::default(),
-        }
+        })
     }
 
     /// Restarts the minibatch / target-noise random stream (trainers reseed

@@ -20,7 +20,7 @@ pub mod rollout;
 pub mod tensorboard;
 pub mod trainer;
 
-pub use agent::{Agent, AgentConfig, Algo, UpdateStats};
+pub use agent::{Agent, AgentConfig, AgentConfigError, Algo, UpdateStats};
 pub use env::{Env, Step, Teacher};
 pub use mlp::{Mlp, Output};
 pub use noise::{Noise, NoiseKind};

@@ -243,7 +243,7 @@ fn success_rate(mut act: impl FnMut(&[f32]) -> Vec<f32>) -> f64 {
 
 fn train_rl(algo: Algo, seed: u64) -> f64 {
     let cfg = AgentConfig { algo, actor_hidden: vec![64, 64], critic_hidden: vec![64, 64], gamma: 0.9, ..AgentConfig::default() };
-    let mut agent = Agent::new(2, 2, cfg.clone(), seed);
+    let mut agent = Agent::new(2, 2, cfg.clone(), seed).unwrap();
     let noise = if algo == Algo::Ddpg { NoiseKind::Ou { sigma: 0.3, theta: 0.15 } } else { NoiseKind::Gaussian { sigma: 0.3 } };
     let lc = LoopConfig { n_envs: 2, warmup_steps: 500, noise, buffer_size: 20_000, ..LoopConfig::default() };
     let envs = vec![PointMass::new(), PointMass::new()];
@@ -276,7 +276,7 @@ fn random_actions_do_not_solve_point_mass_reaching() {
 #[test]
 fn dagger_imitates_the_teacher_from_a_few_hundred_labels() {
     let cfg = AgentConfig { actor_hidden: vec![64, 64], critic_hidden: vec![8], ..AgentConfig::default() };
-    let mut agent = Agent::new(2, 2, cfg.clone(), 4);
+    let mut agent = Agent::new(2, 2, cfg.clone(), 4).unwrap();
     let lc = LoopConfig { n_envs: 2, teacher_steps: 100, updates_per_step: 4.0, ..LoopConfig::default() };
     let mut d = Dagger::new(vec![PointMass::new(), PointMass::new()], lc, cfg.gamma, 4);
     while d.labels < 600 {
@@ -294,7 +294,7 @@ fn dagger_imitates_the_teacher_from_a_few_hundred_labels() {
 fn training_is_deterministic_for_a_seed() {
     let run = || {
         let cfg = AgentConfig { actor_hidden: vec![16], critic_hidden: vec![16], batch_size: 32, ..AgentConfig::default() };
-        let mut agent = Agent::new(2, 2, cfg.clone(), 7);
+        let mut agent = Agent::new(2, 2, cfg.clone(), 7).unwrap();
         let lc = LoopConfig { n_envs: 3, warmup_steps: 60, ..LoopConfig::default() };
         let mut lp = OffPolicy::new(vec![PointMass::new(), PointMass::new(), PointMass::new()], lc, cfg.gamma, 7, None);
         for _ in 0..100 {
@@ -354,4 +354,11 @@ fn policy_checkpoint_round_trip_restores_identical_actions() {
         assert_eq!(back.act(&x), discrete.act(&x));
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_bad_agent_config_is_an_error_not_a_panic() {
+    let cfg = AgentConfig { actor_lr: -1.0, ..AgentConfig::default() };
+    let e = Agent::new(3, 2, cfg, 1).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("actor_lr"), "{e}");
 }

@@ -106,9 +106,9 @@ fn run_agent<E: LocalTask + 'static>(
     gamma: f32,
     cfg: &CompareConfig,
     on_row: &mut dyn FnMut(&CompareRow),
-) -> Vec<CompareRow> {
+) -> anyhow::Result<Vec<CompareRow>> {
     let agent_cfg = AgentConfig { gamma, ..cfg.agent.clone() };
-    let mut agent = Agent::new(OBS_DIM, template.act_dim(), agent_cfg, cfg.seed);
+    let mut agent = Agent::new(OBS_DIM, template.act_dim(), agent_cfg, cfg.seed)?;
     let envs = vec![template.clone(); cfg.rollout.n_envs];
     let mut lp = OffPolicy::new(envs, cfg.rollout.clone(), gamma, cfg.seed, None);
     let budget_s = cfg.budget_minutes * 60.0;
@@ -132,7 +132,7 @@ fn run_agent<E: LocalTask + 'static>(
             }
         }
     }
-    rows
+    Ok(rows)
 }
 
 /// Runs both agents; returns every evaluation and a summary of each.
@@ -141,15 +141,15 @@ pub fn compare(cfg: &CompareConfig, mut on_row: impl FnMut(&CompareRow)) -> anyh
     cfg.agent.validate().map_err(anyhow::Error::msg)?;
     cfg.rollout.validate().map_err(anyhow::Error::msg)?;
     if !(cfg.budget_minutes.is_finite() && cfg.budget_minutes > 0.0) {
-        anyhow::bail!("--budget-minutes must be a finite number > 0, got {}", cfg.budget_minutes);
+        anyhow::bail!("the training budget must be a finite number of minutes > 0, got {}", cfg.budget_minutes);
     }
     let cpg = LocalNavEnv::new(cfg.env.clone())?;
     let joint = JointSpaceEnv::new(cfg.env.clone())?;
     // The same discount per second of simulated time for both.
     let per_step = (joint.control_s / cfg.env.decision_s) as f32;
     let joint_gamma = cfg.agent.gamma.powf(per_step);
-    let mut rows = run_agent("rl-cpg", cpg, cfg.agent.gamma, cfg, &mut on_row);
-    rows.extend(run_agent("joint-space", joint, joint_gamma, cfg, &mut on_row));
+    let mut rows = run_agent("rl-cpg", cpg, cfg.agent.gamma, cfg, &mut on_row)?;
+    rows.extend(run_agent("joint-space", joint, joint_gamma, cfg, &mut on_row)?);
     let summaries = vec![
         summarise("rl-cpg", &rows.iter().filter(|r| r.agent == "rl-cpg").cloned().collect::<Vec<_>>()),
         summarise("joint-space", &rows.iter().filter(|r| r.agent == "joint-space").cloned().collect::<Vec<_>>()),

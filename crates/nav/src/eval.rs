@@ -129,7 +129,7 @@ pub fn evaluate(
     policy: &dyn LocalPolicy,
     on_episode: &(dyn Fn() + Sync),
 ) -> anyhow::Result<EvalReport> {
-    anyhow::ensure!(episodes >= 1, "--episodes must be ≥ 1");
+    anyhow::ensure!(episodes >= 1, "the number of episodes must be ≥ 1");
     if let EvalWorlds::Map(w) = worlds {
         // Inflated once here; every episode's copy of the map shares it.
         w.costs(&cfg.plan);

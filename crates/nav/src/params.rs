@@ -82,7 +82,7 @@ pub fn load_params(path: Option<&Path>, policy: &Policy, flags: &WorldFlags) -> 
     let (mut cfg, wall_height_m, terrain) = load_file(path, policy, flags.wall_height_m)?;
     let terrain = match (&flags.terrain, terrain) {
         (Some(flag), Some(file)) if *flag != file => {
-            anyhow::bail!("--terrain {flag} contradicts world.terrain = \"{file}\" in the params file; give one")
+            anyhow::bail!("terrain {flag} contradicts world.terrain = \"{file}\" in the params file; give one")
         }
         (flag, file) => flag.clone().or(file),
     };
@@ -99,24 +99,24 @@ fn load_file(path: Option<&Path>, policy: &Policy, wall_height_flag: Option<f64>
         return Ok((base, wall_height_flag.unwrap_or(slither_plan::MazeConfig::default().wall_height_m), None));
     };
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("--params {name}: {e}"))?;
-    let mut file: toml::Table = toml::from_str(&text).map_err(|e| anyhow::anyhow!("--params {name}: {}", toml_error(&text, &e)))?;
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("params file {name}: {e}"))?;
+    let mut file: toml::Table = toml::from_str(&text).map_err(|e| anyhow::anyhow!("params file {name}: {}", toml_error(&text, &e)))?;
     let mut wall_height_m = None;
     let mut terrain = None;
     if let Some(world) = file.remove("world") {
-        let toml::Value::Table(world) = world else { anyhow::bail!("--params {name}: [world] must be a table") };
+        let toml::Value::Table(world) = world else { anyhow::bail!("params file {name}: [world] must be a table") };
         for (key, value) in world {
             match (key.as_str(), value.as_float().or_else(|| value.as_integer().map(|i| i as f64))) {
                 ("wall_height_m", Some(h)) if h.is_finite() && h > 0.0 => wall_height_m = Some(h),
-                ("wall_height_m", _) => anyhow::bail!("--params {name}: world.wall_height_m must be a number > 0, got {value}"),
+                ("wall_height_m", _) => anyhow::bail!("params file {name}: world.wall_height_m must be a number > 0, got {value}"),
                 ("terrain", _) => match value.as_str() {
                     Some(spec) => {
-                        slither_sim::terrain::parse(spec).map_err(|e| anyhow::anyhow!("--params {name}: world.{e}"))?;
+                        slither_sim::terrain::parse(spec).map_err(|e| anyhow::anyhow!("params file {name}: world.{e}"))?;
                         terrain = Some(spec.to_string());
                     }
-                    None => anyhow::bail!("--params {name}: world.terrain must be a string such as \"rough:0.03\", got {value}"),
+                    None => anyhow::bail!("params file {name}: world.terrain must be a string such as \"rough:0.03\", got {value}"),
                 },
-                (other, _) => anyhow::bail!("--params {name}: unknown key world.{other} (known: wall_height_m, terrain)"),
+                (other, _) => anyhow::bail!("params file {name}: unknown key world.{other} (known: wall_height_m, terrain)"),
             }
         }
     }
@@ -125,15 +125,15 @@ fn load_file(path: Option<&Path>, policy: &Policy, wall_height_flag: Option<f64>
         && let Some((key, set, had)) = first_difference("local.", trained, local)
     {
         anyhow::bail!(
-            "--params {name}: {key} = {set}, but the policy was trained with {had}; the local task comes from the policy (remove it, or retrain)"
+            "params file {name}: {key} = {set}, but the policy was trained with {had}; the local task comes from the policy (remove it, or retrain)"
         );
     }
     merge(&mut table, &file);
-    let cfg: NavConfig = table.try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("--params {name}: {}", e.message()))?;
-    cfg.validate().map_err(|e| anyhow::anyhow!("--params {name}: {e}"))?;
+    let cfg: NavConfig = table.try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("params file {name}: {}", e.message()))?;
+    cfg.validate().map_err(|e| anyhow::anyhow!("params file {name}: {e}"))?;
     let wall_height_m = match (wall_height_flag, wall_height_m) {
         (Some(flag), Some(file)) if flag != file => {
-            anyhow::bail!("--wall-height {flag} contradicts world.wall_height_m = {file} in --params {name}; give one")
+            anyhow::bail!("wall height {flag} m contradicts world.wall_height_m = {file} in params file {name}; give one")
         }
         (flag, file) => flag.or(file).unwrap_or(slither_plan::MazeConfig::default().wall_height_m),
     };

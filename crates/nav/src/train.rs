@@ -443,7 +443,7 @@ impl Method {
             }
             Method::DaggerTd3bc if c.fine_tuning => setup.fine_tune(setup.envs()?, saved.replay.take().unwrap_or_else(fresh), agent, seed),
             Method::Rlpd if c.fine_tuning => {
-                let prior = saved.prior.take().ok_or_else(|| anyhow::anyhow!("--resume: the training state lacks the prior data"))?;
+                let prior = saved.prior.take().ok_or_else(|| anyhow::anyhow!("cannot resume: the training state lacks the prior data"))?;
                 let mut o = setup.with_prior(setup.envs()?, Some(saved.replay.take().unwrap_or_else(fresh)), prior, seed);
                 o.env_steps = c.env_steps;
                 Phase::Rl(o)
@@ -600,8 +600,8 @@ impl Files {
         rows: &mut Vec<MetricsRow>,
     ) -> anyhow::Result<(Counters, Saved)> {
         let name = self.state.display().to_string();
-        let bytes =
-            std::fs::read(&self.state).map_err(|e| anyhow::anyhow!("--resume: cannot read {name}: {e}; train without --resume first"))?;
+        let bytes = std::fs::read(&self.state)
+            .map_err(|e| anyhow::anyhow!("cannot resume from {name}: {e}; start a run in that directory first"))?;
         let (tensors, meta) = slither_learn::checkpoint::tensors_from_bytes(&bytes, &name)?;
         let c: Counters = serde_json::from_str(meta.get("counters").map(|s| s.as_str()).unwrap_or(""))
             .map_err(|e| anyhow::anyhow!("{name}: not a slither training state ({e})"))?;
@@ -693,7 +693,7 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
     cfg.validate()?;
     std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out.display()))?;
     let setup = Setup::new(cfg);
-    let mut agent = Agent::new(OBS_DIM, setup.act_dim, cfg.method.agent_config(cfg), cfg.seed);
+    let mut agent = Agent::new(OBS_DIM, setup.act_dim, cfg.method.agent_config(cfg), cfg.seed)?;
     let files = Files::new(out)?;
     let mut csv = format!("{}\n", MetricsRow::HEADER);
     let mut rows = Vec::new();
