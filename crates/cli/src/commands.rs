@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use serde_json::json;
 use slither_gait::{CpgParams, GaitConfig};
 use slither_nav::{GaitRun, World, maze_walls, run_open_loop, sweep, time_gait_layer};
-use slither_plan::{Maze, MazeConfig, OccupancyGrid, PlanConfig, inflate, plan_on};
+use slither_plan::{Maze, MazeConfig, inflate, plan_on};
 use slither_sim::SimConfig;
 use slither_viz::{MapFigure, save_map_figure, write_atomic};
 
@@ -282,39 +282,24 @@ pub fn export(mjcf: bool, out: Option<&Path>, policy: Option<&Path>) -> Result<(
     Ok(())
 }
 
-/// `slither bench plan`: median of 9 runs each.
+/// `slither bench plan`: median of 9 runs each (slither_plan::bench).
 pub fn bench_plan(json_out: bool) -> Result<()> {
-    let median = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let time = |f: &mut dyn FnMut()| {
-        let s = std::time::Instant::now();
-        f();
-        s.elapsed().as_secs_f64() * 1e3
-    };
-    let maze_ms = median((0..9).map(|k| time(&mut || drop(Maze::kruskal(50, 50, k, MazeConfig::default()).wall_rects()))).collect());
-    let cfg = PlanConfig::default();
+    use slither_plan::bench::{grid_timing, maze_ms};
+    let maze_ms = maze_ms();
     // A* corner to corner through a 33×33 maze (991×991 cells at 0.1 m: the
     // SPEC's 1000×1000 grid) and a 40×40 one (1201×1201).
     let mut rows = Vec::new();
     for n in [33usize, 40] {
-        let maze = Maze::kruskal(n, n, 1, MazeConfig::default());
-        let grid = OccupancyGrid::from_maze(&maze, 0.1);
-        let inflate_ms = median((0..9).map(|_| time(&mut || drop(inflate(&grid, &cfg)))).collect());
-        let costs = inflate(&grid, &cfg);
-        let (s, g) = (maze.cell_centre(0, 0), maze.cell_centre(n - 1, n - 1));
-        let mut length = f64::NAN;
-        let astar_ms = median(
-            (0..9).map(|_| time(&mut || length = plan_on(&grid, &costs, s, g, &cfg).map(|p| p.length_m).unwrap_or(f64::NAN))).collect(),
-        );
+        let t = grid_timing(n);
         crate::say!(
             json_out,
-            "grid {}×{} ({n}×{n} maze at 0.1 m): inflation {inflate_ms:.1} ms, A* corner to corner {astar_ms:.1} ms ({length:.0} m path)",
-            grid.width,
-            grid.height
+            "grid {0}×{0} ({n}×{n} maze at 0.1 m): inflation {1:.1} ms, A* corner to corner {2:.1} ms ({3:.0} m path)",
+            t.side_cells,
+            t.inflate_ms,
+            t.astar_ms,
+            t.path_m
         );
-        rows.push((astar_ms, inflate_ms));
+        rows.push((t.astar_ms, t.inflate_ms));
     }
     crate::say!(json_out, "maze 50×50 (Kruskal + walls): {maze_ms:.2} ms");
     if json_out {

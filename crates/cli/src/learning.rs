@@ -139,51 +139,13 @@ pub fn eval_local(policy: &Policy, episodes: usize, seed: u64, json_out: bool) -
 /// thread) for the default and the paper networks, and local-navigation
 /// env decisions per second on one core.
 pub fn bench_learn(json_out: bool) -> Result<()> {
-    use slither_learn::{Agent, AgentConfig, Algo, Replay, Transition};
-    use std::time::Instant;
+    use slither_learn::bench::updates_per_s;
+    use slither_learn::{AgentConfig, Algo};
     let (obs_dim, act_dim) = (OBS_DIM, slither_gait::ACTION_DIM);
-    let mut replay = Replay::new(obs_dim, act_dim, 10_000);
-    let mut x = 0.1f32;
-    for _ in 0..10_000 {
-        // Deterministic filler data; the cost of an update does not depend on it.
-        let obs: Vec<f32> = (0..obs_dim).map(|k| (x * (k + 1) as f32).sin()).collect();
-        let act: Vec<f32> = (0..act_dim).map(|k| (x * (k + 3) as f32).cos()).collect();
-        replay.push(&Transition { obs: &obs, action: &act, label: &act, reward: x.sin(), next_obs: &obs, discount: 0.95 });
-        x += 0.37;
-    }
-    let rate = |cfg: AgentConfig, seconds: f64| {
-        let mut agent = Agent::new(obs_dim, act_dim, cfg, 1).expect("the benchmark configs are valid");
-        for _ in 0..5 {
-            agent.update(&replay);
-        }
-        let start = Instant::now();
-        let mut n = 0u64;
-        while start.elapsed().as_secs_f64() < seconds {
-            agent.update(&replay);
-            n += 1;
-        }
-        n as f64 / start.elapsed().as_secs_f64()
-    };
-    let default = rate(AgentConfig::default(), 3.0);
-    let paper_ddpg = rate(AgentConfig::paper(), 5.0);
-    let paper_td3 = rate(AgentConfig { algo: Algo::Td3, ..AgentConfig::paper() }, 5.0);
-    // One env on this thread only.
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().context("thread pool")?;
-    let decisions_per_s = pool.install(|| -> Result<f64> {
-        use slither_learn::Env;
-        let mut env = slither_nav::LocalNavEnv::new(LocalNavConfig::default())?;
-        env.reset(1);
-        let action = [0.33f32, -0.33, 1.0, 0.32, 0.32, 0.0, 0.0];
-        let start = Instant::now();
-        let mut n = 0;
-        while start.elapsed().as_secs_f64() < 3.0 {
-            if env.step(&action).truncated {
-                env.reset(n);
-            }
-            n += 1;
-        }
-        Ok(n as f64 / start.elapsed().as_secs_f64())
-    })?;
+    let default = updates_per_s(obs_dim, act_dim, AgentConfig::default(), 3.0)?;
+    let paper_ddpg = updates_per_s(obs_dim, act_dim, AgentConfig::paper(), 5.0)?;
+    let paper_td3 = updates_per_s(obs_dim, act_dim, AgentConfig { algo: Algo::Td3, ..AgentConfig::paper() }, 5.0)?;
+    let decisions_per_s = slither_nav::bench::decisions_per_s(3.0)?;
     if json_out {
         println!(
             "{}",

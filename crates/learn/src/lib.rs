@@ -10,6 +10,7 @@
 
 pub mod adam;
 pub mod agent;
+pub mod bench;
 pub mod checkpoint;
 pub mod env;
 pub mod mlp;

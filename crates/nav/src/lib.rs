@@ -18,6 +18,7 @@
 //! - [`world`]: mazes and map files as worlds (planner grid + simulator
 //!   walls), random start/goal pairs; [`shipped`]: the shipped policy.
 
+pub mod bench;
 pub mod compare;
 pub mod eval;
 pub mod figures;

@@ -12,6 +12,7 @@
 //! assert!(p.length_m >= 6.0 && p.waypoints.len() >= 3);
 //! ```
 
+pub mod bench;
 pub mod grid;
 pub mod mapfile;
 pub mod maze;

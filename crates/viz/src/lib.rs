@@ -59,7 +59,7 @@ pub use plot::{LinePlot, Series, save_grid};
 pub use replay::{ReplayFrame, ReplayPage, save_replay};
 pub use scheme::{SchemeLayer, save_scheme};
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::Context as _;
 use plotters::coord::Shift;
@@ -109,20 +109,10 @@ pub(crate) fn save_panels<F: Figure>(path: &Path, panels: &[F], columns: usize, 
     std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// Writes `path` through a temporary file in the same directory, so a kill
-/// leaves either the old file or the new one.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = temp_path(path);
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
-}
-
-/// A sibling of `path` that keeps its extension (plotters picks the image
-/// format from it): `dir/.name.tmp.ext`.
-pub fn temp_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".tmp-{}-{name}", std::process::id()))
-}
+/// Every file is written through a temporary sibling and renamed (one
+/// implementation, the checkpoint writer's), so a kill leaves either the old
+/// file or the new one.
+pub use slither_learn::checkpoint::{temp_path, write_atomic};
 
 #[cfg(test)]
 mod tests {
