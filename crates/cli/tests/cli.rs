@@ -216,3 +216,27 @@ fn hygiene_help_without_arguments_world_alternatives_and_toml_positions() {
     assert!(ok && png.exists(), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn every_json_command_prints_exactly_one_json_object_on_stdout() {
+    let dir = temp("json");
+    let d = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let runs: Vec<Vec<String>> = vec![
+        vec!["demo".into(), "--json".into(), "--out".into(), d("demo")],
+        vec!["gait".into(), "--seconds".into(), "2".into(), "--json".into(), "--out".into(), d("gait")],
+        vec!["plan".into(), "--maze".into(), "3x3".into(), "--json".into(), "--out".into(), d("plan")],
+        vec!["navigate".into(), "--maze".into(), "2x2".into(), "--json".into(), "--out".into(), d("nav")],
+        vec!["eval".into(), "--episodes".into(), "2".into(), "--sizes".into(), "2-2".into(), "--json".into()],
+        vec!["eval".into(), "--local".into(), "--episodes".into(), "2".into(), "--json".into()],
+        vec!["bench".into(), "plan".into(), "--json".into()],
+    ];
+    for args in runs {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (_, stdout, stderr) = slither(&args);
+        // Like `… --json | python -m json.tool`: the whole of stdout is one value.
+        let value: serde_json::Value =
+            serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{args:?}: stdout is not one JSON value ({e}): {stdout:?} / {stderr}"));
+        assert!(value.is_object(), "{args:?}: {value}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
