@@ -27,5 +27,5 @@ pub use mlp::{Mlp, Output};
 pub use noise::{Noise, NoiseKind};
 pub use normalizer::Normalizer;
 pub use replay::{Batch, NStep, Replay, Transition};
-pub use rollout::{EpisodeEnd, VecEnv};
+pub use rollout::{EpisodeEnd, VecEnv, episode_seed};
 pub use trainer::{Dagger, LoopConfig, OffPolicy, Progress};

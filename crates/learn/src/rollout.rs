@@ -25,8 +25,16 @@ pub struct StepOut {
     pub step: Step,
 }
 
+/// The seed of episode `episode` (counted over all envs of a batch, in the
+/// order they start: env order at the first reset, then env order within
+/// each step) of a run seeded `run_seed`: the one seeding rule of the Rust
+/// rollout and of the Python vector envs.
+pub fn episode_seed(run_seed: u64, episode: u64) -> u64 {
+    run_seed.wrapping_mul(1_000_003).wrapping_add(episode)
+}
+
 /// A batch of envs. Episode `k` (counted over all envs, in env order) is
-/// reset with seed `seed · 1_000_003 + k`, so a run is reproducible for a
+/// reset with [`episode_seed`]`(seed, k)`, so a run is reproducible for a
 /// given seed whatever the thread count.
 pub struct VecEnv<E> {
     /// The envs.
@@ -48,7 +56,7 @@ impl<E: Env + Send> VecEnv<E> {
             .iter_mut()
             .map(|e| {
                 started += 1;
-                e.reset(seed.wrapping_mul(1_000_003).wrapping_add(started - 1))
+                e.reset(episode_seed(seed, started - 1))
             })
             .collect();
         let n = envs.len();
@@ -82,7 +90,7 @@ impl<E: Env + Send> VecEnv<E> {
             if done {
                 ended.push(EpisodeEnd { ret: self.ret[k], successes: self.successes[k], steps: self.steps[k] });
                 (self.ret[k], self.successes[k], self.steps[k]) = (0.0, 0, 0);
-                let seed = self.seed.wrapping_mul(1_000_003).wrapping_add(self.episodes_started);
+                let seed = episode_seed(self.seed, self.episodes_started);
                 self.episodes_started += 1;
                 self.obs[k] = self.envs[k].reset(seed);
             }

@@ -8,7 +8,6 @@ use std::path::PathBuf;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
-use rayon::prelude::*;
 use slither_learn::Env;
 use slither_nav::{
     EvalWorlds, JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, Sample, World, evaluate as nav_evaluate, load_policy,
@@ -206,20 +205,17 @@ fn reference_trace(
     })
 }
 
-/// `n` envs stepped together in Rust threads with the GIL released. An
-/// env whose episode ends is reset in the same step (Gymnasium's
-/// same-step autoreset): after `reset(seed)`, env k starts with seed
-/// `seed + k` and its e-th automatic reset uses `seed + k + e·n`.
+/// n envs stepped together in Rust threads: the Rust rollout's own
+/// `VecEnv`, so its seeding rule (`slither_learn::episode_seed`) is the
+/// one: after `reset(seed)` env k starts episode k, and each episode that
+/// ends is followed by the next episode number, in env order.
 #[pyclass(module = "slither._core")]
 struct CoreVecEnv {
-    envs: Vec<AnyEnv>,
-    seed: u64,
-    episodes: Vec<u64>,
+    batch: Option<slither_learn::VecEnv<AnyEnv>>,
+    /// The envs before the first reset.
+    idle: Vec<AnyEnv>,
+    act_dim: usize,
 }
-
-/// One env's step: obs (after any reset), reward, terminated, truncated,
-/// goals reached, the last observation of the episode that ended (if any).
-type EnvStep = (Vec<f32>, f32, bool, bool, u32, Option<Vec<f32>>);
 
 /// Every env's step: all observations (float32 bytes, n × obs_dim), rewards
 /// (float32 bytes), terminated, truncated, goals reached, and the final
@@ -234,24 +230,28 @@ impl CoreVecEnv {
         if n == 0 || n > 4096 {
             return Err(PyValueError::new_err(format!("n must be in 1..=4096, got {n}")));
         }
-        let envs = (0..n).map(|_| make_env(kind, overrides)).collect::<PyResult<Vec<_>>>()?;
-        Ok(CoreVecEnv { envs, seed: 0, episodes: vec![0; n] })
+        let idle = (0..n).map(|_| make_env(kind, overrides)).collect::<PyResult<Vec<_>>>()?;
+        let act_dim = idle[0].act_dim();
+        Ok(CoreVecEnv { batch: None, idle, act_dim })
     }
 
     /// Every env's first observation, float32 bytes (n × obs_dim).
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> Bound<'py, PyBytes> {
-        self.seed = seed;
-        self.episodes.iter_mut().for_each(|e| *e = 0);
-        let envs = &mut self.envs;
-        let obs: Vec<Vec<f32>> =
-            py.allow_threads(|| envs.par_iter_mut().enumerate().map(|(k, e)| e.reset(seed.wrapping_add(k as u64))).collect());
-        f32_bytes(py, &obs.concat())
+        let envs = match self.batch.take() {
+            Some(b) => b.envs,
+            None => std::mem::take(&mut self.idle),
+        };
+        let batch = py.allow_threads(|| slither_learn::VecEnv::new(envs, seed));
+        let obs: Vec<f32> = batch.obs().concat();
+        self.batch = Some(batch);
+        f32_bytes(py, &obs)
     }
 
     /// One step of every env with `actions` (float32 bytes, n × act_dim).
     fn step<'py>(&mut self, py: Python<'py>, actions: &[u8]) -> PyResult<VecStepOut<'py>> {
-        let n = self.envs.len();
-        let dim = self.envs[0].act_dim();
+        let dim = self.act_dim;
+        let batch = self.batch.as_mut().ok_or_else(|| PyValueError::new_err("call reset before step"))?;
+        let n = batch.envs.len();
         let flat = f32_values(actions)?;
         if flat.len() != n * dim {
             return Err(PyValueError::new_err(format!("one action per env: {n} envs × {dim} values, got {} values", flat.len())));
@@ -260,40 +260,21 @@ impl CoreVecEnv {
         for a in &actions {
             check_action(a, dim)?;
         }
-        let seed = self.seed;
-        let (envs, episodes) = (&mut self.envs, &mut self.episodes);
-        let steps: Vec<EnvStep> = py.allow_threads(|| {
-            envs.par_iter_mut()
-                .zip(episodes.par_iter_mut())
-                .zip(actions)
-                .enumerate()
-                .map(|(k, ((env, episode), a))| {
-                    let s = env.step(&a);
-                    if s.terminated || s.truncated {
-                        *episode += 1;
-                        let next = seed.wrapping_add(k as u64).wrapping_add(episode.wrapping_mul(n as u64));
-                        let first = env.reset(next);
-                        (first, s.reward, s.terminated, s.truncated, s.successes, Some(s.obs))
-                    } else {
-                        (s.obs, s.reward, false, false, s.successes, None)
-                    }
-                })
-                .collect()
-        });
-        let obs: Vec<f32> = steps.iter().flat_map(|s| s.0.iter().copied()).collect();
-        let rewards: Vec<f32> = steps.iter().map(|s| s.1).collect();
+        let (steps, _) = py.allow_threads(|| batch.step(&actions));
+        let done = |s: &slither_learn::Step| s.terminated || s.truncated;
+        let rewards: Vec<f32> = steps.iter().map(|s| s.step.reward).collect();
         Ok((
-            f32_bytes(py, &obs),
+            f32_bytes(py, &batch.obs().concat()),
             f32_bytes(py, &rewards),
-            steps.iter().map(|s| s.2).collect(),
-            steps.iter().map(|s| s.3).collect(),
-            steps.iter().map(|s| s.4).collect(),
-            steps.iter().map(|s| s.5.as_ref().map(|o| f32_bytes(py, o))).collect(),
+            steps.iter().map(|s| s.step.terminated).collect(),
+            steps.iter().map(|s| s.step.truncated).collect(),
+            steps.iter().map(|s| s.step.successes).collect(),
+            steps.iter().map(|s| done(&s.step).then(|| f32_bytes(py, &s.step.obs))).collect(),
         ))
     }
 
     fn __len__(&self) -> usize {
-        self.envs.len()
+        self.batch.as_ref().map_or(self.idle.len(), |b| b.envs.len())
     }
 }
 

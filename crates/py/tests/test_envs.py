@@ -73,9 +73,10 @@ def test_vector_env_matches_n_single_envs_across_autoresets(vector_cls, env_id):
     vec = vector_cls(n)
     assert vec.observation_space.shape == (n, slither.OBS_DIM)
     singles = [gym.make(env_id) for _ in range(n)]
-    episode = [0] * n
     obs, _ = vec.reset(seed=base)
-    single_obs = np.stack([e.reset(seed=base + k)[0] for k, e in enumerate(singles)])
+    # The Rust rollout's seeding rule: episodes numbered over all envs, in order.
+    single_obs = np.stack([e.reset(seed=slither.episode_seed(base, k))[0] for k, e in enumerate(singles)])
+    next_episode = n
     np.testing.assert_array_equal(obs, single_obs)
     rng = np.random.default_rng(1)
     # LocalNav episodes are 80 decisions: 170 steps cross two autoresets.
@@ -92,8 +93,8 @@ def test_vector_env_matches_n_single_envs_across_autoresets(vector_cls, env_id):
                 ended += 1
                 np.testing.assert_array_equal(info["final_obs"][k], o)
                 assert info["_final_obs"][k]
-                episode[k] += 1
-                o, _ = e.reset(seed=base + k + episode[k] * n)
+                o, _ = e.reset(seed=slither.episode_seed(base, next_episode))
+                next_episode += 1
             np.testing.assert_array_equal(vobs[k], o)
     if env_id == "slither/LocalNav-v0":
         assert ended == 2 * n
@@ -270,4 +271,4 @@ def test_observations_cross_as_float32_bytes_not_lists():
     vec = slither.VectorLocalNavEnv(3)
     batch, _ = vec.reset(seed=3)
     assert batch.shape == (3, slither.OBS_DIM) and batch.dtype == np.float32
-    assert np.array_equal(batch[0], obs)
+    assert np.array_equal(batch[1], env.reset(seed=slither.episode_seed(3, 1))[0])

@@ -30,6 +30,7 @@ __all__ = [
     "JointSpaceEnv",
     "VectorLocalNavEnv",
     "env_overrides",
+    "episode_seed",
     "Policy",
     "top_view",
     "VectorJointSpaceEnv",
@@ -60,6 +61,12 @@ def _f32(buffer):
 def _f32_bytes(values):
     """An action (or n actions) as the float32 bytes the core takes."""
     return np.ascontiguousarray(values, dtype="<f4").tobytes()
+
+
+def episode_seed(run_seed, episode):
+    """The seed of episode `episode` of a vector env (or a `slither train`
+    rollout) reset with `run_seed`: `run_seed·1_000_003 + episode` (mod 2⁶⁴)."""
+    return (int(run_seed) * 1_000_003 + int(episode)) % 2**64
 
 
 def _fresh_seed(np_random):
@@ -189,9 +196,11 @@ class _CoreVectorEnv(VectorEnv):
 
     Same-step autoreset (`gymnasium.vector.AutoresetMode.SAME_STEP`): when an
     episode ends, `step` returns the new episode's first observation and puts
-    the last one in `info["final_obs"]` (mask `info["_final_obs"]`). After
-    `reset(seed=s)` env k starts with seed s + k and its e-th automatic reset
-    uses seed s + k + e·n, so env k reproduces a single env reset with those seeds.
+    the last one in `info["final_obs"]` (mask `info["_final_obs"]`). Seeds
+    follow the Rust rollout's one rule (`episode_seed`): after `reset(seed=s)`
+    env k starts episode k with seed `s·1_000_003 + k`, and every episode that
+    ends is followed by the next episode number (counted over all envs, in
+    env order within a step), so a run reproduces whatever the thread count.
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.SAME_STEP}
