@@ -218,13 +218,8 @@ impl NavOutcome {
     /// prints with `--json` (SPEC §7's fields, then start, goal, detail and
     /// `samples_over_walls`).
     pub fn summary_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "reached": self.reached, "reason": self.reason.name(), "sim_time_s": self.sim_time_s,
-            "wall_time_s": self.wall_time_s, "path_length_m": self.path_length_m, "plan_ms": self.plan_ms, "travelled_m": self.travelled_m,
-            "waypoints": self.waypoints, "replans": self.replans, "start": self.start, "goal": self.goal,
-            "detail": self.detail, "samples_over_walls": self.samples_over_walls,
-            "max_wall_penetration_m": self.max_wall_penetration_m, "wall_height_m": self.wall_height_m,
-        })
+        // The struct's own serde form: every field but the bulky ones it skips.
+        serde_json::to_value(self).expect("a NavOutcome serialises")
     }
 }
 
