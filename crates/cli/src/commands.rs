@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use serde_json::json;
 use slither_gait::{CpgParams, GaitConfig};
 use slither_nav::{GaitRun, World, maze_walls, run_open_loop, sweep, time_gait_layer};
-use slither_plan::{Maze, MazeConfig, inflate, plan_on};
+use slither_plan::{Maze, MazeConfig, plan_on};
 use slither_sim::SimConfig;
 use slither_viz::{MapFigure, save_map_figure, write_atomic};
 
@@ -227,10 +227,11 @@ pub fn plan(
     // The rule navigate uses too: a maze corner to corner, a map's random pair.
     let ends = world.endpoints(seed, &cfg, start, goal, true)?;
     let (start, goal) = (ends.start, ends.goal);
-    let grid = world.grid;
-    let costs = inflate(&grid, &cfg);
+    // The map's endpoints already inflated it: the same cost map plans.
+    let costs = world.costs(&cfg);
+    let grid = &world.grid;
     let started = std::time::Instant::now();
-    let p = plan_on(&grid, &costs, start, goal, &cfg)?;
+    let p = plan_on(grid, &costs, start, goal, &cfg)?;
     let plan_ms = started.elapsed().as_secs_f64() * 1e3;
     create_dir(out)?;
     let fig = MapFigure {
@@ -242,8 +243,8 @@ pub fn plan(
         goal: Some(p.goal),
         ..Default::default()
     };
-    save_map_figure(&out.join("plan.png"), &grid, &fig)?;
-    save_map_figure(&out.join("plan.svg"), &grid, &fig)?;
+    save_map_figure(&out.join("plan.png"), grid, &fig)?;
+    save_map_figure(&out.join("plan.svg"), grid, &fig)?;
     let summary = json!({
         "start": p.start, "goal": p.goal, "path_length_m": p.length_m,
         "waypoints": p.waypoints, "plan_ms": plan_ms,

@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use serde_json::json;
 use slither_nav::figures::{FigureRun, corner_turn, corridor, layouts};
 use slither_nav::{World, load_params, load_policy_with_source};
-use slither_plan::{OccupancyGrid, inflate, plan_on};
+use slither_plan::{OccupancyGrid, plan_on};
 use slither_viz::runs::{ComparePoint, compare, cpg_params, joint_tracks};
 use slither_viz::{LinePlot, MapFigure, SchemeLayer, save_grid, save_map_panels, save_scheme, write_atomic};
 
@@ -121,7 +121,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
     // The maze scenario and its A* path, with the planner's inflation shading.
     let world = World::maze(8, 8, seed, wall_height_m);
     let ends = world.endpoints(seed, &cfg.plan, None, None, true)?;
-    let costs = inflate(&world.grid, &cfg.plan);
+    let costs = world.costs(&cfg.plan);
     let plan = plan_on(&world.grid, &costs, ends.start, ends.goal, &cfg.plan)?;
     let fig = MapFigure {
         title: format!("{}: A* plan {:.1} m, {} waypoints", world.label, plan.length_m, plan.waypoints.len()),
@@ -140,11 +140,9 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
 
     // Random layouts and sizes.
     let mazes = layouts(&cfg, wall_height_m, seed)?;
-    let grids: Vec<OccupancyGrid> = mazes.iter().map(|m| World::maze(m.side, m.side, m.seed, wall_height_m).grid).collect();
     let panels: Vec<(&OccupancyGrid, MapFigure)> = mazes
         .iter()
-        .zip(&grids)
-        .map(|(m, g)| {
+        .map(|m| {
             let fig = MapFigure {
                 title: format!("{0}×{0} (seed {1}): {2:.0} m plan", m.side, m.seed, m.path_length_m),
                 path: m.path.clone(),
@@ -152,7 +150,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
                 goal: Some(m.goal),
                 ..Default::default()
             };
-            (g, fig)
+            (&m.grid, fig)
         })
         .collect();
     written.extend(both(out, "layouts", |p| save_map_panels(p, &panels, 3, (600, 590)))?);

@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 use slither_gait::CpgParams;
-use slither_plan::{Waypoint, inflate, plan_on};
+use slither_plan::{Waypoint, plan_on};
 
 use crate::navigator::{LocalPolicy, NavConfig, NavOutcome, navigate};
 use crate::world::World;
@@ -13,6 +13,9 @@ use crate::world::World;
 /// One random maze with its plan (the layouts figure).
 #[derive(Clone, Debug, Serialize)]
 pub struct Layout {
+    /// The maze's occupancy grid (what the figure draws; not in the JSON).
+    #[serde(skip)]
+    pub grid: slither_plan::OccupancyGrid,
     /// Cells per side.
     pub side: usize,
     /// Maze seed.
@@ -82,9 +85,9 @@ pub fn layouts(cfg: &NavConfig, wall_height_m: f64, seed: u64) -> anyhow::Result
             let seed = seed + k as u64;
             let world = World::maze(side, side, seed, wall_height_m);
             let ends = world.endpoints(seed, &cfg.plan, None, None, true)?;
-            let costs = inflate(&world.grid, &cfg.plan);
-            let plan = plan_on(&world.grid, &costs, ends.start, ends.goal, &cfg.plan)?;
+            let plan = plan_on(&world.grid, &world.costs(&cfg.plan), ends.start, ends.goal, &cfg.plan)?;
             Ok(Layout {
+                grid: world.grid,
                 side,
                 seed,
                 start: ends.start,

@@ -87,7 +87,7 @@ impl Figure for Scheme<'_> {
                 root.draw(&Text::new(layer.hands_down.clone(), (x + 14, y + box_h + gap / 2 - 9), font(16))).map_err(err)?;
             }
         }
-        if let (Some(_), true) = (layers.last(), feedback_to < layers.len()) {
+        if feedback_to < layers.len() {
             let grey = RGBColor(110, 110, 110);
             let (x, y0, y1) = (right + 60, top(layers.len() - 1) + box_h / 2, top(feedback_to) + box_h / 2);
             root.draw(&PathElement::new(vec![(right, y0), (x, y0), (x, y1)], grey.stroke_width(3))).map_err(err)?;
