@@ -234,15 +234,7 @@ pub fn plan(
     let p = plan_on(grid, &costs, start, goal, &cfg)?;
     let plan_ms = started.elapsed().as_secs_f64() * 1e3;
     create_dir(out)?;
-    let fig = MapFigure {
-        title: format!("plan: {:.1} m, {} waypoints", p.length_m, p.waypoints.len()),
-        costs: Some(&costs),
-        path: p.path.clone(),
-        waypoints: p.waypoints.clone(),
-        start: Some(p.start),
-        goal: Some(p.goal),
-        ..Default::default()
-    };
+    let fig = MapFigure::of_plan(format!("plan: {:.1} m, {} waypoints", p.length_m, p.waypoints.len()), &p, &costs);
     save_map_figure(&out.join("plan.png"), grid, &fig)?;
     save_map_figure(&out.join("plan.svg"), grid, &fig)?;
     let summary = json!({

@@ -123,15 +123,8 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
     let ends = world.endpoints(seed, &cfg.plan, None, None, true)?;
     let costs = world.costs(&cfg.plan);
     let plan = plan_on(&world.grid, &costs, ends.start, ends.goal, &cfg.plan)?;
-    let fig = MapFigure {
-        title: format!("{}: A* plan {:.1} m, {} waypoints", world.label, plan.length_m, plan.waypoints.len()),
-        costs: Some(&costs),
-        path: plan.path.clone(),
-        waypoints: plan.waypoints.clone(),
-        start: Some(plan.start),
-        goal: Some(plan.goal),
-        ..Default::default()
-    };
+    let title = format!("{}: A* plan {:.1} m, {} waypoints", world.label, plan.length_m, plan.waypoints.len());
+    let fig = MapFigure::of_plan(title, &plan, &costs);
     written.extend(both(out, "maze_plan", |p| save_map_panels(p, &[(&world.grid, fig.clone())], 1, (1000, 990)))?);
     numbers.insert(
         "maze_plan".into(),

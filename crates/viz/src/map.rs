@@ -37,6 +37,22 @@ pub struct MapFigure<'a> {
     pub ground: Option<&'a [u8]>,
 }
 
+impl<'a> MapFigure<'a> {
+    /// A planner's view titled `title`: `plan` (path, numbered waypoints,
+    /// start and goal) over the inflation `costs` it was planned on.
+    pub fn of_plan(title: String, plan: &slither_plan::Plan, costs: &'a CostMap) -> MapFigure<'a> {
+        MapFigure {
+            title,
+            costs: Some(costs),
+            path: plan.path.clone(),
+            waypoints: plan.waypoints.clone(),
+            start: Some(plan.start),
+            goal: Some(plan.goal),
+            ..Default::default()
+        }
+    }
+}
+
 impl MapFigure<'_> {
     /// The drawn window: `view`, or the grid's extent.
     fn window(&self, grid: &OccupancyGrid) -> [(f64, f64); 2] {
@@ -176,20 +192,14 @@ where
             .label(label.as_str())
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], c.stroke_width(2)));
     }
-    let line_legend = |c: RGBColor| move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2));
-    if !fig.trace.is_empty() {
-        chart
-            .draw_series(LineSeries::new(fig.trace.iter().copied(), rgb(TRACE).stroke_width(2)))
-            .map_err(err)?
-            .label("CoM trace")
-            .legend(line_legend(rgb(TRACE)));
-    }
-    if !fig.path.is_empty() {
-        chart
-            .draw_series(LineSeries::new(fig.path.iter().copied(), rgb(PLAN).stroke_width(2)))
-            .map_err(err)?
-            .label("A* plan")
-            .legend(line_legend(rgb(PLAN)));
+    for (line, colour, name) in [(&fig.trace, rgb(TRACE), "CoM trace"), (&fig.path, rgb(PLAN), "A* plan")] {
+        if !line.is_empty() {
+            chart
+                .draw_series(LineSeries::new(line.iter().copied(), colour.stroke_width(2)))
+                .map_err(err)?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+        }
     }
     let inside = |(x, y): (f64, f64)| x >= x0 && x <= x1 && y >= y0 && y <= y1;
     let mut labelled = false;
