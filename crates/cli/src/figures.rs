@@ -82,23 +82,11 @@ fn com_trace(run: &FigureRun) -> Vec<(f64, f64)> {
 /// Reads `slither compare`'s CSV (agent, env_steps, updates, wall_s, success_rate).
 fn read_compare(path: &Path) -> Result<Vec<ComparePoint>> {
     let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    text.lines()
-        .skip(1)
-        .filter(|l| !l.trim().is_empty())
-        .map(|line| {
-            let v: Vec<&str> = line.split(',').collect();
-            let bad = || anyhow::anyhow!("{}: '{line}' is not a row of agent,env_steps,updates,wall_s,success_rate", path.display());
-            if v.len() != 5 {
-                return Err(bad());
-            }
-            Ok(ComparePoint {
-                agent: v[0].to_string(),
-                env_steps: v[1].parse().map_err(|_| bad())?,
-                wall_s: v[3].parse().map_err(|_| bad())?,
-                success_rate: v[4].parse().map_err(|_| bad())?,
-            })
-        })
-        .collect()
+    let rows = slither_nav::CompareRow::read_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    Ok(rows
+        .into_iter()
+        .map(|r| ComparePoint { agent: r.agent, env_steps: r.env_steps, wall_s: r.wall_s, success_rate: r.success_rate })
+        .collect())
 }
 
 /// `slither figures`.

@@ -5,8 +5,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use serde_json::json;
-use slither_learn::checkpoint::Policy;
-use slither_nav::{LocalNavConfig, Method, MetricsRow, OBS_DIM, TrainConfig, local_eval};
+use slither_nav::{Method, MetricsRow, OBS_DIM, TrainConfig, local_eval};
 use slither_viz::{LinePlot, Series, save_grid, write_atomic};
 
 /// Success and return against wall time and env steps, as four panels.
@@ -30,17 +29,6 @@ pub fn learning_curve(rows: &[MetricsRow], title: &str, path: &Path) -> Result<(
     save_grid(path, &plots, 2)
 }
 
-/// Reads a training config (TOML), or the defaults.
-pub fn load_train_config(path: Option<&Path>) -> Result<TrainConfig> {
-    match path {
-        None => Ok(TrainConfig::default()),
-        Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("cannot read config {}", p.display()))?;
-            TrainConfig::from_toml(&text).with_context(|| p.display().to_string())
-        }
-    }
-}
-
 /// `slither train`.
 pub fn train(
     config: Option<&Path>,
@@ -53,7 +41,7 @@ pub fn train(
     // A resumed run keeps the config it started with unless told otherwise.
     let saved = out.join("config.toml");
     let config = if resume && config.is_none() && saved.exists() { Some(saved.as_path()) } else { config };
-    let mut cfg = load_train_config(config)?;
+    let mut cfg = TrainConfig::load(config)?;
     if let Some(m) = method {
         cfg.method = m;
     }
@@ -112,18 +100,17 @@ pub fn train(
     Ok(())
 }
 
-/// `slither eval --local`.
-pub fn eval_local(policy: &Policy, episodes: usize, seed: u64, json_out: bool) -> Result<()> {
-    policy.check_shape(OBS_DIM, slither_gait::ACTION_DIM).map_err(anyhow::Error::msg)?;
-    let cfg = LocalNavConfig::default();
+/// `slither eval --local`, on the task the policy's header records.
+pub fn eval_local(policy: Option<&Path>, episodes: usize, seed: u64, json_out: bool) -> Result<()> {
+    let (policy, source) = slither_nav::load_policy_with_source(policy)?;
+    let nav = slither_nav::nav_config_for(&policy)?;
     let act = |obs: &[f32]| policy.act(obs);
     let start = std::time::Instant::now();
-    let e = local_eval(&cfg, &act, episodes, seed, 60.0)?;
+    let e = local_eval(&nav.local, &act, episodes, seed, 60.0)?;
     if json_out {
-        println!(
-            "{}",
-            json!({"episodes": e.episodes, "success_rate": e.success_rate, "median_time_s": e.median_time_s, "wall_time_s": start.elapsed().as_secs_f64()})
-        );
+        let task = json!({"kind": "local", "task": "SPEC §4: open ground, goals 1–4 m away, 60 s each"});
+        let result = json!({"episodes": e.episodes, "success_rate": e.success_rate, "median_time_s": e.median_time_s, "wall_time_s": start.elapsed().as_secs_f64()});
+        println!("{}", slither_nav::Provenance::new(seed, task, source, &nav).attach(&result));
     } else {
         println!(
             "local evaluation: {} goals 1–4 m away, 60 s each: success rate {:.2}, median time {}",
@@ -160,44 +147,16 @@ pub fn bench_learn(json_out: bool) -> Result<()> {
     Ok(())
 }
 
-/// Reads the `metrics.csv` a training run wrote.
-pub fn read_metrics(path: &Path) -> Result<Vec<MetricsRow>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut lines = text.lines();
-    let header = lines.next().unwrap_or_default();
-    if header != MetricsRow::HEADER {
-        anyhow::bail!("{}: not a slither metrics.csv (header '{header}')", path.display());
-    }
-    lines
-        .enumerate()
-        .map(|(k, line)| MetricsRow::parse_csv(line).map_err(|e| anyhow::anyhow!("{} line {}: {e}", path.display(), k + 2)))
-        .collect()
-}
-
 /// `slither curves`: success against wall time and env steps for several
 /// training runs on one figure (each run named by its directory; an argument
 /// `NAME=DIR1,DIR2,…` draws several seeds of one method as their median with
 /// the range shaded); for one run, its four-panel learning curve as
 /// `slither train` draws it.
-/// The metrics of a run: `RUN/metrics.csv` for a training directory, the
-/// `NAME-metrics.csv` committed beside a policy file (`policies/local-nav.safetensors`
-/// → `policies/local-nav-metrics.csv`), or a CSV file itself.
-fn metrics_of(run: &Path) -> std::path::PathBuf {
-    match run.extension().and_then(|e| e.to_str()) {
-        Some("csv") => run.to_path_buf(),
-        Some("safetensors") => {
-            let stem = run.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-            run.with_file_name(format!("{stem}-metrics.csv"))
-        }
-        _ => run.join("metrics.csv"),
-    }
-}
-
 pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()> {
     if let [run] = runs
         && !run.to_string_lossy().contains('=')
     {
-        return learning_curve(&read_metrics(&metrics_of(run))?, title, out);
+        return learning_curve(&MetricsRow::read_run(run)?, title, out);
     }
     let mut by_time = LinePlot::new(format!("{title}: local success vs wall time"), "wall time, min", "success rate (SPEC §4 eval)");
     let mut by_steps = LinePlot::new(format!("{title}: local success vs env decisions"), "env decisions", "success rate (SPEC §4 eval)");
@@ -211,34 +170,16 @@ pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()
                 (name, vec![arg.as_ref()])
             }
         };
-        let seeds: Vec<Vec<MetricsRow>> = dirs.iter().map(|d| read_metrics(&metrics_of(Path::new(d)))).collect::<Result<_>>()?;
+        let seeds: Vec<Vec<MetricsRow>> = dirs.iter().map(|d| MetricsRow::read_run(Path::new(d))).collect::<Result<_>>()?;
         if let [rows] = seeds.as_slice() {
             by_time.series.push(Series::new(name.clone(), rows.iter().map(|r| (r.wall_s / 60.0, r.success_rate)).collect()).colored(i));
             by_steps.series.push(Series::new(name, rows.iter().map(|r| (r.env_steps as f64, r.success_rate)).collect()).colored(i));
             continue;
         }
-        // Seeds evaluate at the same decisions; their k-th rows line up (the
-        // shortest run sets the length). x is the median over seeds.
-        let n = seeds.iter().map(|s| s.len()).min().unwrap_or(0);
-        let median = |mut v: Vec<f64>| -> f64 {
-            v.sort_by(f64::total_cmp);
-            v[v.len() / 2]
-        };
-        type Curve = (Vec<(f64, f64)>, Vec<(f64, f64, f64)>);
-        let stats = |x: &dyn Fn(&MetricsRow) -> f64| -> Curve {
-            (0..n)
-                .map(|k| {
-                    let ys: Vec<f64> = seeds.iter().map(|s| s[k].success_rate).collect();
-                    let xm = median(seeds.iter().map(|s| x(&s[k])).collect());
-                    let (lo, hi) = ys.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
-                    ((xm, median(ys)), (xm, lo, hi))
-                })
-                .unzip()
-        };
         let label = format!("{name} (median of {} seeds, range shaded)", seeds.len());
-        let (line, band) = stats(&|r| r.wall_s / 60.0);
+        let (line, band) = MetricsRow::seed_band(&seeds, |r| r.wall_s / 60.0);
         by_time.series.push(Series::new(label.clone(), line).colored(i).with_band(band));
-        let (line, band) = stats(&|r| r.env_steps as f64);
+        let (line, band) = MetricsRow::seed_band(&seeds, |r| r.env_steps as f64);
         by_steps.series.push(Series::new(label, line).colored(i).with_band(band));
     }
     by_time.size = (800, 500);
@@ -258,13 +199,11 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
     let total = 2 * cfg.evaluations as u64;
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(total));
     eprintln!("training both agents with TD3 ({n_step}-step returns), {budget_minutes} min of training each (evaluations not counted)");
-    let csv_header = "agent,env_steps,updates,wall_s,success_rate\n";
-    let csv_row = |r: &CompareRow| format!("{},{},{},{:.2},{:.4}\n", r.agent, r.env_steps, r.updates, r.wall_s, r.success_rate);
     // Rewritten after every evaluation so a long run leaves its partial curve behind.
-    let mut partial = String::from(csv_header);
+    let mut partial = Vec::new();
     let (rows, summaries) = slither_nav::compare(&cfg, |r: &CompareRow| {
-        partial.push_str(&csv_row(r));
-        if let Err(e) = write_atomic(&out.join("compare.csv"), partial.as_bytes()) {
+        partial.push(r.clone());
+        if let Err(e) = write_atomic(&out.join("compare.csv"), CompareRow::csv(&partial).as_bytes()) {
             eprintln!("warning: could not write the partial compare.csv: {e}");
         }
         let line = format!("{}: {:.1} min, {} steps, local success {:.2}", r.agent, r.wall_s / 60.0, r.env_steps, r.success_rate);
@@ -279,8 +218,7 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let csv: String = std::iter::once(csv_header.to_string()).chain(rows.iter().map(csv_row)).collect();
-    write_atomic(&out.join("compare.csv"), csv.as_bytes())?;
+    write_atomic(&out.join("compare.csv"), CompareRow::csv(&rows).as_bytes())?;
     write_atomic(
         &out.join("compare.json"),
         serde_json::to_string_pretty(
@@ -291,7 +229,7 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
     let points: Vec<slither_viz::runs::ComparePoint> = rows
         .iter()
         .map(|r| slither_viz::runs::ComparePoint {
-            agent: r.agent.into(),
+            agent: r.agent.clone(),
             env_steps: r.env_steps,
             wall_s: r.wall_s,
             success_rate: r.success_rate,

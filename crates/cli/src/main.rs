@@ -378,9 +378,7 @@ fn main() {
             gif,
             plots,
         ),
-        Command::Eval { local: true, episodes, seed, policy, json, .. } => {
-            navigation::load_policy(policy.as_deref()).and_then(|p| learning::eval_local(&p, episodes, seed, json))
-        }
+        Command::Eval { local: true, episodes, seed, policy, json, .. } => learning::eval_local(policy.as_deref(), episodes, seed, json),
         Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, params, terrain, .. } => navigation::eval_cmd(
             episodes,
             size.as_deref(),

@@ -8,13 +8,11 @@ use anyhow::{Result, bail};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use slither_nav::{
-    EvalWorlds, NavOutcome, Provenance, Sample, World, WorldFlags, evaluate, load_params, load_policy_with_source, navigate, round_floats,
+    EvalWorlds, NavOutcome, Provenance, Sample, World, WorldFlags, evaluate, load_params, load_policy_with_source, navigate,
 };
 use slither_viz::{MapFigure, ReplayFrame, ReplayPage, save_gif, save_map_figure, save_replay, write_atomic};
 
 use crate::commands::{create_dir, parse_size};
-
-pub use slither_nav::load_policy;
 
 fn world(maze: Option<&str>, map: Option<&Path>, seed: u64, wall_height_m: f64) -> Result<World> {
     match (maze, map) {
@@ -30,10 +28,7 @@ fn world(maze: Option<&str>, map: Option<&Path>, seed: u64, wall_height_m: f64) 
 /// The run's summary (SPEC §7's fields and more) with its provenance, floats
 /// rounded to 6 significant digits.
 fn summary(o: &NavOutcome, provenance: &Provenance) -> Result<serde_json::Value> {
-    let mut s = o.summary_json();
-    s["provenance"] = serde_json::to_value(provenance)?;
-    round_floats(&mut s, 6);
-    Ok(s)
+    Ok(provenance.attach(&o.summary_json()))
 }
 
 fn write_outputs(
@@ -222,27 +217,10 @@ pub fn eval_cmd(
     let (policy, source) = load_policy_with_source(policy)?;
     let (mut cfg, wall_height_m) = load_params(params, &policy, &flags)?;
     cfg.local.sim.terrain_seed = seed;
-    let (min, max) = match (size, sizes) {
-        (Some(s), _) => {
-            let (w, h) = parse_size(s)?;
-            if w != h {
-                bail!("--size takes a square maze (eval draws N×N mazes), got {w}×{h}");
-            }
-            (w, w)
-        }
-        (None, Some(r)) => {
-            let (a, b) = r.split_once('-').ok_or_else(|| anyhow::anyhow!("--sizes expects A-B (e.g. 4-8), got '{r}'"))?;
-            let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|&n| (2..=200).contains(&n));
-            match (parse(a), parse(b)) {
-                (Some(a), Some(b)) if a <= b => (a, b),
-                _ => bail!("--sizes expects A-B with 2 ≤ A ≤ B ≤ 200, got '{r}'"),
-            }
-        }
-        (None, None) => (4, 8),
-    };
     let worlds = match map {
         Some(p) => EvalWorlds::Map(Box::new(world(None, Some(p), seed, wall_height_m)?)),
-        None => EvalWorlds::Mazes { min, max, wall_height_m },
+        None => EvalWorlds::mazes(size.map(parse_size).transpose()?, sizes, wall_height_m)
+            .map_err(|e| anyhow::anyhow!("{} expects A-B or one side: {e}", if size.is_some() { "--size" } else { "--sizes" }))?,
     };
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(episodes as u64));
     let tick = || {
@@ -254,54 +232,10 @@ pub fn eval_cmd(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let what = match &worlds {
-        EvalWorlds::Map(w) => format!("random start/goal pairs on {}", w.label),
-        EvalWorlds::Mazes { .. } => format!("random mazes {min}×{min} to {max}×{max}"),
-    };
-    let secs = |t: Option<f64>, unit: &str| t.map(|t| format!("{t:.1} {unit}")).unwrap_or_else(|| "–".into());
-    let mut text = format!(
-        "eval: {episodes} episodes on {what}, walls {:.2} m: success rate {:.2}, median time {} ({} per metre of plan), {} failures ({} over a wall); deepest wall penetration {:.1} mm; {} endpoint draws rejected\n",
-        r.wall_height_m,
-        r.success_rate,
-        secs(r.median_time_s, "s"),
-        secs(r.median_time_per_m, "s"),
-        r.failures.len(),
-        r.runs_over_walls,
-        r.max_wall_penetration_m * 1e3,
-        r.rejected_draws,
-    );
-    if !r.by_size.is_empty() {
-        text += "  size      episodes  success  median s/m\n";
-        for row in &r.by_size {
-            let _ = writeln!(
-                text,
-                "  {:<9} {:>8}  {:>7.2}  {:>10}",
-                format!("{0}×{0}", row.size),
-                row.episodes,
-                row.success_rate,
-                row.median_time_per_m.map(|t| format!("{t:.2}")).unwrap_or_else(|| "–".into())
-            );
-        }
-    }
-    let mut reasons: Vec<&str> = r.failures.iter().map(|f| f.reason.name()).collect();
-    reasons.sort_unstable();
-    reasons.dedup();
-    for reason in reasons {
-        let seeds: Vec<String> = r.failures.iter().filter(|f| f.reason.name() == reason).map(|f| f.seed.to_string()).collect();
-        let _ = writeln!(text, "  {reason}: seeds {}", seeds.join(", "));
-    }
+    let text = r.text(&worlds);
     if json_out {
         eprint!("{text}");
-        let world = match &worlds {
-            EvalWorlds::Map(w) => w.source.clone(),
-            EvalWorlds::Mazes { min, max, wall_height_m } => {
-                serde_json::json!({"kind": "mazes", "sides": [min, max], "wall_height_m": wall_height_m})
-            }
-        };
-        let mut out = serde_json::to_value(&r)?;
-        out["provenance"] = serde_json::to_value(Provenance::new(seed, world, source, &cfg))?;
-        round_floats(&mut out, 6);
-        println!("{out}");
+        println!("{}", Provenance::new(seed, worlds.source(), source, &cfg).attach(&r));
     } else {
         print!("{text}");
     }

@@ -51,13 +51,16 @@ pub struct GaitController {
     target: Vec<f64>,
     target_rate: Vec<f64>,
     torque: Vec<f64>,
+    torque_limit_nm: f64,
     until_tick_s: f64,
 }
 
 impl GaitController {
-    /// A controller for `n_joints` joints, at rest.
-    pub fn new(config: GaitConfig, n_joints: usize) -> Result<Self, GaitError> {
+    /// A controller for `n_joints` joints, at rest, whose PIDs saturate at
+    /// the motors' `torque_limit_nm` (the robot's, N·m).
+    pub fn new(config: GaitConfig, n_joints: usize, torque_limit_nm: f64) -> Result<Self, GaitError> {
         config.validate()?;
+        crate::check_non_negative("torque_limit_nm", torque_limit_nm)?;
         let n_yaw = n_joints.div_ceil(2);
         let n_pitch = n_joints / 2;
         let yaw = Cpg::new(config.cpg.clone(), n_yaw, 0.0);
@@ -71,6 +74,7 @@ impl GaitController {
             target: vec![0.0; n_joints],
             target_rate: vec![0.0; n_joints],
             torque: vec![0.0; n_joints],
+            torque_limit_nm,
             until_tick_s: 0.0,
         })
     }
@@ -78,6 +82,11 @@ impl GaitController {
     /// Sets the CPG parameters; they take effect at the next CPG tick.
     pub fn set_params(&mut self, params: CpgParams) {
         self.params = params;
+    }
+
+    /// The motors' torque limit its PIDs saturate at, N·m.
+    pub fn torque_limit_nm(&self) -> f64 {
+        self.torque_limit_nm
     }
 
     /// The configuration it was built with.
@@ -122,7 +131,8 @@ impl GaitController {
         self.until_tick_s -= dt_s;
         let pid = &self.config.pid;
         for j in 0..self.torque.len() {
-            self.torque[j] = self.pids[j].torque(pid, self.target[j], self.target_rate[j], joint_pos[j], joint_vel[j], dt_s);
+            self.torque[j] =
+                self.pids[j].torque(pid, self.torque_limit_nm, self.target[j], self.target_rate[j], joint_pos[j], joint_vel[j], dt_s);
         }
         &self.torque
     }

@@ -8,7 +8,7 @@
 //!
 //! ```
 //! use slither_gait::{CpgParams, GaitConfig, GaitController};
-//! let mut gait = GaitController::new(GaitConfig::default(), 11).unwrap();
+//! let mut gait = GaitController::new(GaitConfig::default(), 11, 10.0).unwrap();
 //! gait.set_params(CpgParams::SIDEWIND);
 //! let torques = gait.torques(&[0.0; 11], &[0.0; 11], 0.001);
 //! assert_eq!(torques.len(), 11);

@@ -20,13 +20,18 @@ pub struct PidConfig {
     pub kd: f64,
     /// Largest torque the integral term may contribute, N·m.
     pub integral_limit_nm: f64,
-    /// Output saturation, N·m (the motor limit).
-    pub torque_limit_nm: f64,
+    /// The motor limit as files written before it had one home kept it
+    /// here, N·m. The limit is the robot's (`sim.robot.torque_limit_nm`,
+    /// handed to [`Pid::torque`]); this copy is read so those files still
+    /// load, checked against the robot's where both are known, and never
+    /// written.
+    #[serde(rename = "torque_limit_nm", skip_serializing)]
+    pub legacy_torque_limit_nm: Option<f64>,
 }
 
 impl Default for PidConfig {
     fn default() -> Self {
-        Self { kp: 30.0, ki: 30.0, kd: 2.0, integral_limit_nm: 2.0, torque_limit_nm: 10.0 }
+        Self { kp: 30.0, ki: 30.0, kd: 2.0, integral_limit_nm: 2.0, legacy_torque_limit_nm: None }
     }
 }
 
@@ -37,7 +42,10 @@ impl PidConfig {
         check_non_negative("pid.ki", self.ki)?;
         check_non_negative("pid.kd", self.kd)?;
         check_non_negative("pid.integral_limit_nm", self.integral_limit_nm)?;
-        check_non_negative("pid.torque_limit_nm", self.torque_limit_nm)
+        match self.legacy_torque_limit_nm {
+            Some(limit) => check_non_negative("pid.torque_limit_nm", limit),
+            None => Ok(()),
+        }
     }
 }
 
@@ -50,14 +58,16 @@ pub struct Pid {
 
 impl Pid {
     /// Torque (N·m) for a target angle/rate and the measured angle/rate,
-    /// over a step of `dt_s`. The integral only grows while the output is not
-    /// saturated in the same direction (conditional integration) and is
-    /// clamped to `integral_limit_nm`.
+    /// over a step of `dt_s`, saturated at the motor's `limit_nm`. The
+    /// integral only grows while the output is not saturated in the same
+    /// direction (conditional integration) and is clamped to
+    /// `integral_limit_nm`.
     #[inline]
-    pub fn torque(&mut self, cfg: &PidConfig, target: f64, target_rate: f64, angle: f64, rate: f64, dt_s: f64) -> f64 {
+    #[allow(clippy::too_many_arguments)]
+    pub fn torque(&mut self, cfg: &PidConfig, limit_nm: f64, target: f64, target_rate: f64, angle: f64, rate: f64, dt_s: f64) -> f64 {
         let error = target - angle;
         let unsaturated = cfg.kp * error + cfg.ki * self.integral + cfg.kd * (target_rate - rate);
-        let saturated = unsaturated.clamp(-cfg.torque_limit_nm, cfg.torque_limit_nm);
+        let saturated = unsaturated.clamp(-limit_nm, limit_nm);
         if saturated == unsaturated || error.signum() != unsaturated.signum() {
             self.integral += error * dt_s;
             if cfg.ki > 0.0 {
@@ -80,7 +90,7 @@ mod tests {
         let dt = 1e-3;
         let mut peak: f64 = 0.0;
         for _ in 0..5000 {
-            let tau = pid.torque(cfg, 0.5, 0.0, q, qd, dt);
+            let tau = pid.torque(cfg, 10.0, 0.5, 0.0, q, qd, dt);
             qd += dt * (tau - load_nm - 0.01 * qd) / inertia;
             q += dt * qd;
             peak = peak.max(q);
@@ -107,8 +117,8 @@ mod tests {
         let cfg = PidConfig::default();
         let mut pid = Pid::default();
         for _ in 0..10_000 {
-            let tau = pid.torque(&cfg, 100.0, 0.0, 0.0, 0.0, 1e-3);
-            assert_eq!(tau, cfg.torque_limit_nm);
+            let tau = pid.torque(&cfg, 10.0, 100.0, 0.0, 0.0, 0.0, 1e-3);
+            assert_eq!(tau, 10.0);
         }
         assert!(cfg.ki * pid.integral.abs() <= cfg.integral_limit_nm + 1e-12);
     }

@@ -12,6 +12,7 @@ pub mod adam;
 pub mod agent;
 pub mod bench;
 pub mod checkpoint;
+pub mod csv;
 pub mod env;
 pub mod mlp;
 pub mod noise;

@@ -46,11 +46,12 @@ impl Default for CompareConfig {
     }
 }
 
-/// One evaluation of one agent.
-#[derive(Clone, Debug, Serialize)]
+/// One evaluation of one agent: a row of `compare.csv` (its fields are the
+/// columns, through [`slither_learn::csv`]).
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct CompareRow {
     /// "rl-cpg" or "joint-space".
-    pub agent: &'static str,
+    pub agent: String,
     /// Env steps so far (2 s decisions for rl-cpg, 20 ms steps for joint-space).
     pub env_steps: u64,
     /// Learner updates so far.
@@ -59,6 +60,24 @@ pub struct CompareRow {
     pub wall_s: f64,
     /// Local-evaluation success rate.
     pub success_rate: f64,
+}
+
+impl CompareRow {
+    /// `compare.csv` of `rows` (wall time to 10 ms, success to 1e-4).
+    pub fn csv(rows: &[CompareRow]) -> String {
+        let mut text = slither_learn::csv::header::<CompareRow>() + "\n";
+        for r in rows {
+            let rounded =
+                CompareRow { wall_s: (r.wall_s * 100.0).round() / 100.0, success_rate: (r.success_rate * 1e4).round() / 1e4, ..r.clone() };
+            text += &(slither_learn::csv::row(&rounded) + "\n");
+        }
+        text
+    }
+
+    /// Reads a `compare.csv` text.
+    pub fn read_csv(text: &str) -> Result<Vec<CompareRow>, slither_learn::csv::CsvError> {
+        slither_learn::csv::read(text, "compare")
+    }
 }
 
 /// Summary of one agent's run.
@@ -124,7 +143,8 @@ fn run_agent<E: LocalTask + 'static>(
             let policy = Policy::new(&agent.actor, &agent.normalizer, serde_json::Value::Null);
             let act = |obs: &[f32]| policy.act(obs);
             let eval = local_eval_in(&template, &act, cfg.eval_episodes, 424_242, 60.0);
-            let row = CompareRow { agent: name, env_steps: lp.env_steps, updates, wall_s: trained_s, success_rate: eval.success_rate };
+            let row =
+                CompareRow { agent: name.into(), env_steps: lp.env_steps, updates, wall_s: trained_s, success_rate: eval.success_rate };
             on_row(&row);
             rows.push(row);
             if trained_s >= budget_s {

@@ -26,6 +26,46 @@ pub enum EvalWorlds {
     Map(Box<World>),
 }
 
+impl EvalWorlds {
+    /// Random square mazes from `slither eval`'s flags: `size` "N" or
+    /// "NxN" (one side), or `sides` "A-B" (sides uniform in A..=B), else
+    /// 4-8; sides 2..=200.
+    pub fn mazes(size: Option<(usize, usize)>, sides: Option<&str>, wall_height_m: f64) -> anyhow::Result<EvalWorlds> {
+        let (min, max) = match (size, sides) {
+            (Some((w, h)), _) if w != h => anyhow::bail!("eval draws square N×N mazes; give one side, got {w}×{h}"),
+            (Some((w, _)), _) => (w, w),
+            (None, Some(r)) => {
+                let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|&n| (2..=200).contains(&n));
+                match r.split_once('-').map(|(a, b)| (parse(a), parse(b))) {
+                    Some((Some(a), Some(b))) if a <= b => (a, b),
+                    _ => anyhow::bail!("maze sides must be A-B with 2 ≤ A ≤ B ≤ 200 (e.g. 4-8), got '{r}'"),
+                }
+            }
+            (None, None) => (4, 8),
+        };
+        Ok(EvalWorlds::Mazes { min, max, wall_height_m })
+    }
+
+    /// What the episodes run on, in words.
+    pub fn describe(&self) -> String {
+        match self {
+            EvalWorlds::Map(w) => format!("random start/goal pairs on {}", w.label),
+            EvalWorlds::Mazes { min, max, .. } => format!("random mazes {min}×{min} to {max}×{max}"),
+        }
+    }
+
+    /// The worlds as provenance records them: the map's source (path and
+    /// hashes), or the range of maze sides.
+    pub fn source(&self) -> serde_json::Value {
+        match self {
+            EvalWorlds::Map(w) => w.source.clone(),
+            EvalWorlds::Mazes { min, max, wall_height_m } => {
+                serde_json::json!({"kind": "mazes", "sides": [min, max], "wall_height_m": wall_height_m})
+            }
+        }
+    }
+}
+
 /// One episode's result.
 #[derive(Clone, Debug, Serialize)]
 pub struct EvalEpisode {
@@ -95,6 +135,49 @@ pub struct EvalReport {
     /// Every episode.
     #[serde(skip)]
     pub runs: Vec<EvalEpisode>,
+}
+
+impl EvalReport {
+    /// The report as `slither eval` prints it: the totals, a row per maze
+    /// size, and the seeds of the failures by reason.
+    pub fn text(&self, worlds: &EvalWorlds) -> String {
+        use std::fmt::Write as _;
+        let secs = |t: Option<f64>, unit: &str| t.map(|t| format!("{t:.1} {unit}")).unwrap_or_else(|| "–".into());
+        let mut text = format!(
+            "eval: {} episodes on {}, walls {:.2} m: success rate {:.2}, median time {} ({} per metre of plan), {} failures ({} over a wall); deepest wall penetration {:.1} mm; {} endpoint draws rejected\n",
+            self.episodes,
+            worlds.describe(),
+            self.wall_height_m,
+            self.success_rate,
+            secs(self.median_time_s, "s"),
+            secs(self.median_time_per_m, "s"),
+            self.failures.len(),
+            self.runs_over_walls,
+            self.max_wall_penetration_m * 1e3,
+            self.rejected_draws,
+        );
+        if !self.by_size.is_empty() {
+            text += "  size      episodes  success  median s/m\n";
+            for row in &self.by_size {
+                let _ = writeln!(
+                    text,
+                    "  {:<9} {:>8}  {:>7.2}  {:>10}",
+                    format!("{0}×{0}", row.size),
+                    row.episodes,
+                    row.success_rate,
+                    row.median_time_per_m.map(|t| format!("{t:.2}")).unwrap_or_else(|| "–".into())
+                );
+            }
+        }
+        let mut reasons: Vec<&str> = self.failures.iter().map(|f| f.reason.name()).collect();
+        reasons.sort_unstable();
+        reasons.dedup();
+        for reason in reasons {
+            let seeds: Vec<String> = self.failures.iter().filter(|f| f.reason.name() == reason).map(|f| f.seed.to_string()).collect();
+            let _ = writeln!(text, "  {reason}: seeds {}", seeds.join(", "));
+        }
+        text
+    }
 }
 
 fn median(mut v: Vec<f64>) -> Option<f64> {

@@ -58,11 +58,13 @@ impl Env for JointSpaceEnv {
         let action: Vec<f32> = action.iter().map(|&a| if a.is_finite() { a.clamp(-1.0, 1.0) } else { 0.0 }).collect();
         let targets: Vec<f64> = action.iter().map(|&a| self.target_rad(a)).collect();
         let pid_cfg = self.task.config().gait.pid.clone();
+        // The episode's motors (domain randomisation may have drawn them).
+        let limit_nm = self.task.robot.sim.model().config.robot.torque_limit_nm;
         let pids = &mut self.pids;
         let control = |state: &slither_sim::State, dt: f64, torques: &mut Vec<f64>| {
             torques.clear();
             for (j, pid) in pids.iter_mut().enumerate() {
-                torques.push(pid.torque(&pid_cfg, targets[j], 0.0, state.joint_pos[j], state.joint_vel[j], dt));
+                torques.push(pid.torque(&pid_cfg, limit_nm, targets[j], 0.0, state.joint_pos[j], state.joint_vel[j], dt));
             }
         };
         let stop = self.task.reach_test();

@@ -39,8 +39,8 @@ pub use compare::{AgentSummary, CompareConfig, CompareRow, compare};
 pub use eval::{EvalReport, EvalWorlds, evaluate};
 pub use joint_space::JointSpaceEnv;
 pub use local::{
-    DomainRandomization, LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights, local_eval,
-    local_eval_in,
+    ArenaWalls, DomainRandomization, LagSigns, LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights,
+    local_eval, local_eval_in,
 };
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
 pub use params::{WorldFlags, load_params};

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use slither_gait::{ACTION_DIM, CpgParams, GaitConfig};
 use slither_learn::{Env, Step, Teacher};
-use slither_sim::{SimConfig, Vec3};
+use slither_sim::{SimConfig, Vec3, WallBox};
 
 use crate::robot::{FrameKind, Robot, axis_angle, yaw_rotation};
 
@@ -74,6 +74,68 @@ pub struct LocalNavConfig {
     pub displacement_scale: f64,
     /// Domain randomisation of training episodes (off by default).
     pub randomize: DomainRandomization,
+    /// A closed square arena around the task (off by default: SPEC §4's
+    /// task is open ground). Left out of written configs when off, so the
+    /// policy headers of open-ground runs are as they were.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub walls: Option<ArenaWalls>,
+}
+
+/// Walls around the local task: a square arena of `side_m` inside, centred
+/// on the middle of the body as built, with the mazes' wall contact and
+/// their `over_wall` rule (a body on top of a wall ends the episode).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ArenaWalls {
+    /// Wall height, m (SPEC §5's maze walls: 1.0).
+    pub height_m: f64,
+    /// Inner side of the arena, m (the goal square, 8 m, fits inside).
+    pub side_m: f64,
+    /// Wall thickness, m.
+    pub thickness_m: f64,
+    /// Goals spawn at least this far from the walls, m.
+    pub goal_clearance_m: f64,
+}
+
+impl Default for ArenaWalls {
+    fn default() -> Self {
+        ArenaWalls { height_m: 1.0, side_m: 10.0, thickness_m: 0.1, goal_clearance_m: 0.5 }
+    }
+}
+
+impl ArenaWalls {
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, v) in [("height_m", self.height_m), ("side_m", self.side_m), ("thickness_m", self.thickness_m)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("env.walls.{name} must be a finite number > 0, got {v}"));
+            }
+        }
+        let c = self.goal_clearance_m;
+        if !(c.is_finite() && c >= 0.0 && 2.0 * c < self.side_m) {
+            return Err(format!("env.walls.goal_clearance_m must be ≥ 0 and under half of side_m ({}), got {c}", self.side_m));
+        }
+        Ok(())
+    }
+
+    /// The four wall boxes around `centre` (x, y), m.
+    pub fn boxes(&self, centre: [f64; 2]) -> Vec<WallBox> {
+        let (h, t) = (0.5 * self.side_m, self.thickness_m);
+        let [cx, cy] = centre;
+        let wall = |min: [f64; 2], max: [f64; 2]| WallBox { min, max, height_m: self.height_m };
+        vec![
+            wall([cx - h - t, cy - h - t], [cx + h + t, cy - h]),
+            wall([cx - h - t, cy + h], [cx + h + t, cy + h + t]),
+            wall([cx - h - t, cy - h], [cx - h, cy + h]),
+            wall([cx + h, cy - h], [cx + h + t, cy + h]),
+        ]
+    }
+
+    /// Whether a goal at (x, y) keeps its clearance inside the arena around `centre`.
+    fn clear(&self, centre: [f64; 2], x: f64, y: f64) -> bool {
+        let half = 0.5 * self.side_m - self.goal_clearance_m;
+        (x - centre[0]).abs() <= half && (y - centre[1]).abs() <= half
+    }
 }
 
 /// Domain randomisation (SPEC §8): each training episode draws its robot
@@ -87,7 +149,8 @@ pub struct DomainRandomization {
     pub friction_scale: Option<[f64; 2]>,
     /// Multiplies every link's mass (one factor per episode): [min, max].
     pub mass_scale: Option<[f64; 2]>,
-    /// Motor torque limit, N·m (the simulator's clamp and the PID's): [min, max].
+    /// Motor torque limit, N·m (the robot's, which the simulator clamps at
+    /// and the PIDs saturate at): [min, max].
     pub torque_limit_nm: Option<[f64; 2]>,
     /// Terrain specs (SPEC §8); each episode takes one, uniformly, with its
     /// own seed. Empty: the task's own `sim.terrain`.
@@ -119,11 +182,11 @@ impl DomainRandomization {
         Ok(())
     }
 
-    /// The robot and gait layer of the episode with `seed`.
-    pub fn draw(&self, sim: &SimConfig, gait: &GaitConfig, seed: u64) -> (SimConfig, GaitConfig) {
+    /// The robot and ground of the episode with `seed`.
+    pub fn draw(&self, sim: &SimConfig, seed: u64) -> SimConfig {
         let mut rng = StdRng::seed_from_u64(seed ^ 0xD0_4A1D);
         let mut pick = |r: Option<[f64; 2]>| r.map(|[a, b]| if b > a { rng.random_range(a..=b) } else { a });
-        let (mut sim, mut gait) = (sim.clone(), gait.clone());
+        let mut sim = sim.clone();
         if let Some(f) = pick(self.friction_scale) {
             sim.ground.mu_static *= f;
             sim.ground.mu_coulomb *= f;
@@ -134,13 +197,12 @@ impl DomainRandomization {
         }
         if let Some(t) = pick(self.torque_limit_nm) {
             sim.robot.torque_limit_nm = t;
-            gait.pid.torque_limit_nm = t;
         }
         if !self.terrains.is_empty() {
             sim.terrain = self.terrains[rng.random_range(0..self.terrains.len())].clone();
             sim.terrain_seed = seed;
         }
-        (sim, gait)
+        sim
     }
 }
 
@@ -158,15 +220,32 @@ impl Default for LocalNavConfig {
             settle_s: 0.5,
             displacement_scale: 0.25,
             randomize: DomainRandomization::default(),
+            walls: None,
         }
     }
 }
 
 impl LocalNavConfig {
+    /// The config checked, without what only older files carry (the PID's
+    /// copy of the motor limit, once checked against the robot's).
+    pub fn validated(mut self) -> Result<LocalNavConfig, String> {
+        self.validate()?;
+        self.gait.pid.legacy_torque_limit_nm = None;
+        Ok(self)
+    }
+
     /// Checks every field, naming the first bad one.
     pub fn validate(&self) -> Result<(), String> {
         self.sim.validate().map_err(|e| e.to_string())?;
         self.gait.validate().map_err(|e| e.to_string())?;
+        if let Some(old) = self.gait.pid.legacy_torque_limit_nm
+            && old != self.sim.robot.torque_limit_nm
+        {
+            return Err(format!(
+                "env.gait.pid.torque_limit_nm ({old}) differs from env.sim.robot.torque_limit_nm ({}): the motor limit is the robot's; drop the first",
+                self.sim.robot.torque_limit_nm
+            ));
+        }
         let positive = [
             ("decision_s", self.decision_s),
             ("goal_square_m", self.goal_square_m),
@@ -193,6 +272,9 @@ impl LocalNavConfig {
         if self.episode_decisions == 0 {
             return Err("env.episode_decisions must be ≥ 1".into());
         }
+        if let Some(w) = &self.walls {
+            w.validate()?;
+        }
         self.randomize.validate()
     }
 }
@@ -216,7 +298,7 @@ pub fn observation(robot: &Robot, cfg: &LocalNavConfig, goal: Goal) -> Vec<f32> 
     let frame = robot.frame(cfg.frame);
     let mut obs = Vec::with_capacity(OBS_DIM);
     obs.extend(robot.sim.state.joint_pos.iter().map(|&q| q as f32));
-    obs.extend(robot.imu_mean().iter().map(|&f| (f / 9.81) as f32));
+    obs.extend(robot.imu_mean().iter().map(|&f| (f / slither_sim::STANDARD_GRAVITY_MPS2) as f32));
     let to_goal = Vec3::new(goal.x - frame.origin.x, goal.y - frame.origin.y, 0.0);
     let local = frame.rot.transpose() * to_goal;
     obs.extend(local.iter().map(|&d| (d * cfg.displacement_scale) as f32));
@@ -246,6 +328,11 @@ pub struct LocalNavEnv {
     spawns: u64,
     /// Simulator divergences caught (each ends its episode).
     pub divergences: u64,
+    /// Decisions that ended with the body on top of an arena wall (each
+    /// ends its episode; see [`ArenaWalls`]).
+    pub over_walls: u64,
+    /// Centre of the arena, (x, y) m, when the task has walls.
+    arena_centre: Option<[f64; 2]>,
     /// A discrete action head: when set, an action scores these gaits and
     /// the best-scoring one is held (see [`LocalNavEnv::with_head`]).
     pub head: Option<Vec<[f32; ACTION_DIM]>>,
@@ -256,6 +343,13 @@ impl LocalNavEnv {
     pub fn new(cfg: LocalNavConfig) -> anyhow::Result<LocalNavEnv> {
         cfg.validate().map_err(anyhow::Error::msg)?;
         let mut start = Robot::new(&cfg.sim, &cfg.gait, vec![])?;
+        let arena_centre = cfg.walls.as_ref().map(|_| {
+            let c = start.sim.com();
+            [c.x, c.y]
+        });
+        if let (Some(walls), Some(centre)) = (&cfg.walls, arena_centre) {
+            start = Robot::new(&cfg.sim, &cfg.gait, walls.boxes(centre))?;
+        }
         start.settle(cfg.settle_s)?;
         let mut env = LocalNavEnv {
             robot: start.clone(),
@@ -268,6 +362,8 @@ impl LocalNavEnv {
             episode_seed: 0,
             spawns: 0,
             divergences: 0,
+            over_walls: 0,
+            arena_centre,
             head: None,
             cfg,
         };
@@ -310,7 +406,16 @@ impl LocalNavEnv {
         self.prev_distance = self.distance();
     }
 
-    /// A new goal uniform in the square around the robot (not already reached).
+    /// The walls of this episode's robot.
+    fn arena(&self) -> Vec<WallBox> {
+        match (&self.cfg.walls, self.arena_centre) {
+            (Some(walls), Some(centre)) => walls.boxes(centre),
+            _ => vec![],
+        }
+    }
+
+    /// A new goal uniform in the square around the robot (not already
+    /// reached; inside the arena's clear square when there are walls).
     fn spawn_goal(&mut self) {
         let mut rng = StdRng::seed_from_u64(self.episode_seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(self.spawns));
         self.spawns += 1;
@@ -318,7 +423,11 @@ impl LocalNavEnv {
         let half = 0.5 * self.cfg.goal_square_m;
         loop {
             let (x, y) = (o.x + rng.random_range(-half..half), o.y + rng.random_range(-half..half));
-            if ((x - o.x).powi(2) + (y - o.y).powi(2)).sqrt() > self.cfg.reach_m {
+            let inside = match (&self.cfg.walls, self.arena_centre) {
+                (Some(walls), Some(centre)) => walls.clear(centre, x, y),
+                _ => true,
+            };
+            if inside && ((x - o.x).powi(2) + (y - o.y).powi(2)).sqrt() > self.cfg.reach_m {
                 self.set_goal(x, y, None);
                 return;
             }
@@ -423,8 +532,8 @@ impl Env for LocalNavEnv {
     fn reset(&mut self, seed: u64) -> Vec<f32> {
         if !self.cfg.randomize.is_off() {
             // This episode's robot and ground, settled like the nominal one.
-            let (sim, gait) = self.cfg.randomize.draw(&self.cfg.sim, &self.cfg.gait, seed);
-            if let Ok(mut start) = Robot::new(&sim, &gait, vec![])
+            let sim = self.cfg.randomize.draw(&self.cfg.sim, seed);
+            if let Ok(mut start) = Robot::new(&sim, &self.cfg.gait, self.arena())
                 && start.settle(self.cfg.settle_s).is_ok()
             {
                 self.start = start;
@@ -463,6 +572,13 @@ impl LocalNavEnv {
             self.robot = self.start.clone();
             return Step { obs: self.observe(), reward: 0.0, terminated: true, truncated: false, successes: 0 };
         }
+        if self.arena_centre.is_some() && self.robot.sim.wall_report().over_wall {
+            // The mazes' rule: a body on top of a wall has left the task.
+            self.over_walls += 1;
+            let d = self.distance();
+            self.prev_distance = d;
+            return Step { obs: self.observe(), reward: 0.0, terminated: true, truncated: false, successes: 0 };
+        }
         let d = self.distance();
         let w = &self.cfg.reward;
         let scaled = RewardWeights { proximity: w.proximity * time_scale, smoothness: w.smoothness * time_scale, ..w.clone() };
@@ -498,25 +614,63 @@ pub struct LookaheadTeacher {
     pub horizon: u32,
 }
 
+/// Which signs of phase lag the look-ahead teacher's gaits take.
+///
+/// (ω, θ) and (−ω, −θ) are mirror gaits of equal speed. With both signs the
+/// labels of like states ask for either, and an actor that regresses on
+/// them averages the two into slow θ ≈ 0 gaits; with one sign the two ω
+/// signs still travel about 175° apart and δ_yaw steers, so every heading
+/// stays reachable.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LagSigns {
+    /// θ = ±lag: SPEC §4's 12 gaits (and what a config without the key meant).
+    #[default]
+    Both,
+    /// θ = +lag only: half the gaits, no mirror pairs.
+    Positive,
+}
+
+impl LagSigns {
+    fn signs(self) -> &'static [f64] {
+        match self {
+            LagSigns::Both => &[-1.0, 1.0],
+            LagSigns::Positive => &[1.0],
+        }
+    }
+}
+
 impl Default for LookaheadTeacher {
     /// The 12 gaits of SPEC §4: R_yaw 1.0, R_pitch 0.5, ω ±max, θ ±1 rad,
     /// δ_yaw ∈ {−0.1, 0, 0.1}.
     fn default() -> Self {
+        LookaheadTeacher::with_gaits(&[1.0], LagSigns::Both)
+    }
+}
+
+impl LookaheadTeacher {
+    /// The teacher whose candidates are R_yaw 1.0, R_pitch 0.5, ω ±max,
+    /// θ = each sign of `signs` times each of `lags_rad` (θ_yaw = θ_pitch),
+    /// δ_yaw ∈ {−0.1, 0, 0.1}; no tie, the student's action not tried, one
+    /// decision of look-ahead.
+    pub fn with_gaits(lags_rad: &[f64], signs: LagSigns) -> Self {
         let mut candidates = Vec::new();
         for omega in [-0.1, 0.1] {
-            for lag in [-1.0, 1.0] {
-                for offset in [-0.1, 0.0, 0.1] {
-                    let p = CpgParams {
-                        amplitude_yaw: 1.0,
-                        amplitude_pitch: 0.5,
-                        omega_rad_per_tick: omega,
-                        lag_yaw: lag,
-                        lag_pitch: lag,
-                        offset_yaw: offset,
-                        offset_pitch: 0.0,
-                    };
-                    let a = p.to_action();
-                    candidates.push(std::array::from_fn(|k| a[k] as f32));
+            for &sign in signs.signs() {
+                for &lag in lags_rad {
+                    for offset in [-0.1, 0.0, 0.1] {
+                        let p = CpgParams {
+                            amplitude_yaw: 1.0,
+                            amplitude_pitch: 0.5,
+                            omega_rad_per_tick: omega,
+                            lag_yaw: sign * lag,
+                            lag_pitch: sign * lag,
+                            offset_yaw: offset,
+                            offset_pitch: 0.0,
+                        };
+                        let a = p.to_action();
+                        candidates.push(std::array::from_fn(|k| a[k] as f32));
+                    }
                 }
             }
         }

@@ -44,7 +44,8 @@ pub fn run_open_loop(
 ) -> Result<GaitRun> {
     let mut sim = Sim::new(sim_config.clone(), vec![]).context("building the simulator")?;
     let nj = sim.model().n_joints();
-    let mut gait = GaitController::new(gait_config.clone(), nj).context("building the gait controller")?;
+    let mut gait =
+        GaitController::new(gait_config.clone(), nj, sim_config.robot.torque_limit_nm).context("building the gait controller")?;
     let dt = sim_config.dt_s;
     let zero = vec![0.0; nj];
     for _ in 0..(0.5 / dt).round() as usize {
@@ -150,7 +151,7 @@ pub fn time_gait_layer(steps: usize) -> Result<f64> {
     let config = SimConfig::default();
     let dt = config.dt_s;
     let mut sim = Sim::new(config, vec![])?;
-    let mut gait = GaitController::new(GaitConfig::default(), sim.model().n_joints())?;
+    let mut gait = GaitController::new(GaitConfig::default(), sim.model().n_joints(), sim.model().config.robot.torque_limit_nm)?;
     gait.set_params(CpgParams::SIDEWIND);
     let mut total = 0.0;
     let mut torques = vec![0.0; sim.model().n_joints()];

@@ -38,6 +38,14 @@ impl PolicySource {
     }
 }
 
+impl PolicySource {
+    /// A policy that is a Python callable (`slither.navigate(policy=…)`):
+    /// no file to hash.
+    pub fn python_callable() -> PolicySource {
+        PolicySource { path: "python callable".into(), sha256: String::new(), kind: "continuous".into(), method: None }
+    }
+}
+
 /// Everything that identifies a run or an evaluation.
 #[derive(Clone, Debug, Serialize)]
 pub struct Provenance {
@@ -67,6 +75,16 @@ impl Provenance {
             policy,
             params: params.clone(),
         }
+    }
+
+    /// `result` as JSON with this provenance under `"provenance"` and every
+    /// float rounded to 6 significant digits: the form of every JSON result
+    /// (summary.json, eval, eval --local, Python's navigate and evaluate).
+    pub fn attach(&self, result: &impl Serialize) -> serde_json::Value {
+        let mut value = serde_json::to_value(result).expect("results serialise");
+        value["provenance"] = serde_json::to_value(self).expect("provenance serialises");
+        round_floats(&mut value, 6);
+        value
     }
 
     /// For a run in one world.

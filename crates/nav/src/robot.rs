@@ -48,7 +48,7 @@ impl Robot {
     /// The robot lying straight with its head at the origin facing +x.
     pub fn new(sim: &SimConfig, gait: &GaitConfig, walls: Vec<WallBox>) -> anyhow::Result<Robot> {
         let sim = Sim::new(sim.clone(), walls)?;
-        let gait = GaitController::new(gait.clone(), sim.model().n_joints())?;
+        let gait = GaitController::new(gait.clone(), sim.model().n_joints(), sim.model().config.robot.torque_limit_nm)?;
         Ok(Robot { sim, gait, imu_sum: Vec3::zeros(), imu_samples: 0 })
     }
 
@@ -103,9 +103,14 @@ impl Robot {
     }
 
     /// Mean IMU specific force over the last `hold` (head frame, m/s²);
-    /// gravity alone before any.
+    /// before any, what the IMU reads lying level under the configured gravity.
     pub fn imu_mean(&self) -> Vec3 {
-        if self.imu_samples == 0 { Vec3::new(0.0, 0.0, 9.81) } else { self.imu_sum / self.imu_samples as f64 }
+        if self.imu_samples == 0 {
+            let g = self.sim.model().config.gravity_mps2;
+            Vec3::new(0.0, 0.0, (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt())
+        } else {
+            self.imu_sum / self.imu_samples as f64
+        }
     }
 
     /// The ego-centric frame of `kind`.

@@ -39,10 +39,10 @@ pub fn load_policy_with_source(path: Option<&Path>) -> anyhow::Result<(Policy, c
 pub fn nav_config_for(policy: &Policy) -> anyhow::Result<crate::NavConfig> {
     let mut cfg = crate::NavConfig::default();
     if let Some(env) = policy.header.extra.get("config").and_then(|c| c.get("env")) {
-        cfg.local = serde_json::from_value(env.clone()).map_err(|e| {
+        let local: crate::LocalNavConfig = serde_json::from_value(env.clone()).map_err(|e| {
             anyhow::anyhow!("the policy's header has an environment config this build cannot read ({e}); retrain or use a matching slither")
         })?;
-        cfg.local.validate().map_err(|e| anyhow::anyhow!("the policy's stored environment config is invalid: {e}"))?;
+        cfg.local = local.validated().map_err(|e| anyhow::anyhow!("the policy's stored environment config is invalid: {e}"))?;
     }
     Ok(cfg)
 }

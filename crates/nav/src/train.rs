@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use slither_learn::checkpoint::Policy;
 use slither_learn::{Agent, AgentConfig, Algo, Dagger, LoopConfig, OffPolicy, Progress, Replay};
 
-use crate::local::{LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, local_eval};
+use crate::local::{LagSigns, LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, local_eval};
 
 /// How the policy is trained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -157,6 +157,17 @@ pub struct TrainConfig {
     pub teacher_accepts_student: bool,
     /// Look-ahead teacher: decisions each candidate is held for.
     pub teacher_horizon: u32,
+    /// Look-ahead teacher of a continuous actor: the signs of phase lag its
+    /// gaits take (see [`LagSigns`]). A file without the key means `both`,
+    /// what every run before the key trained with; the shipped recipe uses
+    /// `positive`. A discrete head always scores SPEC §4's 12 gaits.
+    #[serde(default)]
+    pub teacher_lag_signs: LagSigns,
+    /// Look-ahead teacher of a continuous actor: the magnitudes of phase lag
+    /// its gaits take, rad (SPEC §4's gaits: 1; about 1.5 climbs slopes
+    /// that 1 cannot).
+    #[serde(default = "spec_lags_rad")]
+    pub teacher_lags_rad: Vec<f64>,
     /// Imitation methods: the policy scores the teacher's 12 gaits and holds
     /// the best (a discrete head), instead of regressing on the 7 values —
     /// regression averages between equally good but distant gaits.
@@ -182,17 +193,32 @@ impl Default for TrainConfig {
             teacher_tie_m: 0.2,
             teacher_accepts_student: false,
             teacher_horizon: 1,
+            teacher_lag_signs: LagSigns::Positive,
+            teacher_lags_rad: spec_lags_rad(),
             discrete_head: true,
         }
     }
 }
 
+/// The phase-lag magnitude of SPEC §4's teacher gaits, rad.
+fn spec_lags_rad() -> Vec<f64> {
+    vec![1.0]
+}
+
 impl TrainConfig {
+    /// Reads a training config file (TOML), or the defaults for `None`.
+    pub fn load(path: Option<&Path>) -> anyhow::Result<TrainConfig> {
+        let Some(p) = path else { return Ok(TrainConfig::default()) };
+        let text = std::fs::read_to_string(p).map_err(|e| anyhow::anyhow!("cannot read config {}: {e}", p.display()))?;
+        TrainConfig::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e:#}", p.display()))
+    }
+
     /// Parses TOML, naming unknown or bad fields.
     pub fn from_toml(text: &str) -> anyhow::Result<TrainConfig> {
-        let cfg: TrainConfig =
+        let mut cfg: TrainConfig =
             toml::from_str(text).map_err(|e| anyhow::anyhow!("bad training config: {}", crate::params::toml_error(text, &e)))?;
         cfg.validate()?;
+        cfg.env = cfg.env.validated().map_err(|e| anyhow::anyhow!("bad training config: env: {e}"))?;
         Ok(cfg)
     }
 
@@ -215,6 +241,14 @@ impl TrainConfig {
         if self.teacher_horizon == 0 || self.teacher_horizon > 10 {
             return Err(bad("teacher_horizon", format!("must be in 1..=10, got {}", self.teacher_horizon)));
         }
+        if self.teacher_lags_rad.is_empty()
+            || self.teacher_lags_rad.iter().any(|l| !(l.is_finite() && (0.0..=std::f64::consts::PI).contains(l)))
+        {
+            return Err(bad(
+                "teacher_lags_rad",
+                format!("must be one or more lags in [0, {}] rad, got {:?}", std::f64::consts::PI, self.teacher_lags_rad),
+            ));
+        }
         if !s.stop_success.is_finite() {
             return Err(bad("schedule", "stop_success must be finite".into()));
         }
@@ -235,8 +269,9 @@ impl TrainConfig {
     }
 }
 
-/// One row of `metrics.csv`, written at every evaluation.
-#[derive(Clone, Debug, Serialize)]
+/// One row of `metrics.csv`, written at every evaluation; its fields are
+/// the file's columns (through [`slither_learn::csv`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MetricsRow {
     /// Env decisions so far.
     pub env_steps: u64,
@@ -263,49 +298,64 @@ pub struct MetricsRow {
 }
 
 impl MetricsRow {
-    /// CSV header.
-    pub const HEADER: &'static str =
-        "env_steps,wall_s,updates,labels,episodes,episode_return,goals_per_episode,success_rate,median_time_s,loss,divergences";
-
-    /// Parses a line written by [`MetricsRow::csv`].
-    pub fn parse_csv(line: &str) -> Result<MetricsRow, String> {
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 11 {
-            return Err(format!("expected 11 fields, got {}", f.len()));
-        }
-        let int = |k: usize| f[k].trim().parse::<u64>().map_err(|e| format!("field {}: {e}", k + 1));
-        let real = |k: usize| f[k].trim().parse::<f64>().map_err(|e| format!("field {}: {e}", k + 1));
-        Ok(MetricsRow {
-            env_steps: int(0)?,
-            wall_s: real(1)?,
-            updates: int(2)?,
-            labels: int(3)?,
-            episodes: int(4)?,
-            episode_return: real(5)?,
-            goals_per_episode: real(6)?,
-            success_rate: real(7)?,
-            median_time_s: real(8)?,
-            loss: real(9)?,
-            divergences: int(10)?,
-        })
+    /// Reads a `metrics.csv` text (columns by name, so files of every
+    /// earlier session read).
+    pub fn read_csv(text: &str) -> Result<Vec<MetricsRow>, slither_learn::csv::CsvError> {
+        slither_learn::csv::read(text, "metrics")
     }
 
-    /// CSV line.
-    pub fn csv(&self) -> String {
-        format!(
-            "{},{:.2},{},{},{},{:.4},{:.4},{:.4},{:.3},{:.6},{}",
-            self.env_steps,
-            self.wall_s,
-            self.updates,
-            self.labels,
-            self.episodes,
-            self.episode_return,
-            self.goals_per_episode,
-            self.success_rate,
-            self.median_time_s,
-            self.loss,
-            self.divergences
-        )
+    /// The metrics of a run: `RUN/metrics.csv` for a training directory,
+    /// the `NAME-metrics.csv` committed beside a policy file
+    /// (`policies/local-nav.safetensors` → `policies/local-nav-metrics.csv`),
+    /// or a CSV file itself.
+    pub fn read_run(run: &Path) -> anyhow::Result<Vec<MetricsRow>> {
+        let path = match run.extension().and_then(|e| e.to_str()) {
+            Some("csv") => run.to_path_buf(),
+            Some("safetensors") => {
+                let stem = run.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+                run.with_file_name(format!("{stem}-metrics.csv"))
+            }
+            _ => run.join("metrics.csv"),
+        };
+        let text = std::fs::read_to_string(&path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+        MetricsRow::read_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+    }
+
+    /// Several seeds of one recipe as one curve: at each evaluation (seeds
+    /// evaluate at the same decisions, so their k-th rows line up; the
+    /// shortest run sets the length), x is the median of `x` over the seeds
+    /// and the success rate's median, minimum and maximum. Returns the
+    /// median line and the (x, min, max) band.
+    #[allow(clippy::type_complexity)]
+    pub fn seed_band(seeds: &[Vec<MetricsRow>], x: impl Fn(&MetricsRow) -> f64) -> (Vec<(f64, f64)>, Vec<(f64, f64, f64)>) {
+        let n = seeds.iter().map(|s| s.len()).min().unwrap_or(0);
+        let median = |mut v: Vec<f64>| -> f64 {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        (0..n)
+            .map(|k| {
+                let ys: Vec<f64> = seeds.iter().map(|s| s[k].success_rate).collect();
+                let xm = median(seeds.iter().map(|s| x(&s[k])).collect());
+                let (lo, hi) = ys.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
+                ((xm, median(ys)), (xm, lo, hi))
+            })
+            .unzip()
+    }
+
+    /// The row with each float at the precision the log keeps (wall time
+    /// to 10 ms, rates and returns to 1e-4, times to 1 ms, the loss to 1e-6).
+    fn rounded(self) -> MetricsRow {
+        let r = |x: f64, decimals: i32| if x.is_finite() { (x * 10f64.powi(decimals)).round() / 10f64.powi(decimals) } else { x };
+        MetricsRow {
+            wall_s: r(self.wall_s, 2),
+            episode_return: r(self.episode_return, 4),
+            goals_per_episode: r(self.goals_per_episode, 4),
+            success_rate: r(self.success_rate, 4),
+            median_time_s: r(self.median_time_s, 3),
+            loss: r(self.loss, 6),
+            ..self
+        }
     }
 }
 
@@ -348,6 +398,7 @@ impl Tally {
             loss: if self.loss_n > 0 { self.loss / self.loss_n as f64 } else { f64::NAN },
             divergences,
         }
+        .rounded()
     }
 
     fn add(&mut self, p: &Progress) {
@@ -535,12 +586,12 @@ impl Setup<'_> {
 
     fn teacher(&self) -> LookaheadTeacher {
         let cfg = self.cfg;
-        LookaheadTeacher {
-            tie_m: cfg.teacher_tie_m,
-            accept_student: cfg.teacher_accepts_student,
-            horizon: cfg.teacher_horizon,
-            ..LookaheadTeacher::default()
-        }
+        // The discrete head scores SPEC §4's 12 gaits, so its teacher does too.
+        let gaits = match &self.head {
+            Some(_) => LookaheadTeacher::default(),
+            None => LookaheadTeacher::with_gaits(&cfg.teacher_lags_rad, cfg.teacher_lag_signs),
+        };
+        LookaheadTeacher { tie_m: cfg.teacher_tie_m, accept_student: cfg.teacher_accepts_student, horizon: cfg.teacher_horizon, ..gaits }
     }
 
     /// TD3+BC fine-tuning from `replay` (the labelled data).
@@ -596,7 +647,6 @@ impl Files {
         cfg: &TrainConfig,
         act_dim: usize,
         agent: &mut Agent,
-        csv: &mut String,
         rows: &mut Vec<MetricsRow>,
     ) -> anyhow::Result<(Counters, Saved)> {
         let name = self.state.display().to_string();
@@ -620,31 +670,21 @@ impl Files {
         let saved =
             Saved { replay: Some(load("replay")?), prior: if tensors.contains_key("prior.reward") { Some(load("prior")?) } else { None } };
         if let Ok(text) = std::fs::read_to_string(&self.metrics) {
-            for line in text.lines().skip(1) {
-                if let Ok(row) = MetricsRow::parse_csv(line)
-                    && row.env_steps <= c.env_steps
-                {
-                    csv.push_str(line);
-                    csv.push('\n');
-                    rows.push(row);
-                }
-            }
+            let read = MetricsRow::read_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", self.metrics.display()))?;
+            rows.extend(read.into_iter().filter(|row| row.env_steps <= c.env_steps));
         }
         Ok((c, saved))
     }
 
     /// After an evaluation: metrics.csv, last and best policy, and the state
     /// to resume from.
-    fn checkpoint(
-        &self,
-        setup: &Setup,
-        agent: &Agent,
-        phase: &mut Phase,
-        c: &mut Counters,
-        row: &MetricsRow,
-        csv: &str,
-    ) -> anyhow::Result<()> {
+    fn checkpoint(&self, setup: &Setup, agent: &Agent, phase: &mut Phase, c: &mut Counters, rows: &[MetricsRow]) -> anyhow::Result<()> {
         let cfg = setup.cfg;
+        let Some(row) = rows.last() else { return Ok(()) };
+        let mut csv = slither_learn::csv::header::<MetricsRow>() + "\n";
+        for r in rows {
+            csv += &(slither_learn::csv::row(r) + "\n");
+        }
         slither_learn::checkpoint::write_atomic(&self.metrics, csv.as_bytes())?;
         self.events.add_scalars(
             row.env_steps,
@@ -695,11 +735,10 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
     let setup = Setup::new(cfg);
     let mut agent = Agent::new(OBS_DIM, setup.act_dim, cfg.method.agent_config(cfg), cfg.seed)?;
     let files = Files::new(out)?;
-    let mut csv = format!("{}\n", MetricsRow::HEADER);
     let mut rows = Vec::new();
     let (mut c, mut saved) = if resume {
         // The envs start fresh episodes, seeded by the iteration reached.
-        files.resume(cfg, setup.act_dim, &mut agent, &mut csv, &mut rows)?
+        files.resume(cfg, setup.act_dim, &mut agent, &mut rows)?
     } else {
         (Counters { format: STATE_FORMAT.into(), next_eval: cfg.schedule.eval_every, best: -1.0, ..Counters::default() }, Saved::default())
     };
@@ -738,12 +777,10 @@ pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMu
         let eval = local_eval(&cfg.env, &act, cfg.schedule.eval_episodes, cfg.schedule.eval_seed, cfg.schedule.eval_seconds)?;
         let row = tally.row(&c, wall_before + start.elapsed().as_secs_f64(), &eval, divergences_before + phase.divergences());
         tally = Tally::default();
-        csv.push_str(&row.csv());
-        csv.push('\n');
         c.wall_s = wall_s;
-        files.checkpoint(&setup, &agent, &mut phase, &mut c, &row, &csv)?;
         let stop = row.success_rate >= cfg.schedule.stop_success;
         rows.push(row);
+        files.checkpoint(&setup, &agent, &mut phase, &mut c, &rows)?;
         on_eval(&rows);
         if stop || out_of_budget {
             break;

@@ -40,7 +40,7 @@ fn no_divergence_over_10000_random_parameter_sets() {
         .filter_map(|seed| {
             let mut rng = StdRng::seed_from_u64(seed);
             let mut sim = Sim::new(SimConfig::default(), vec![]).unwrap();
-            let mut gait = GaitController::new(GaitConfig::default(), 11).unwrap();
+            let mut gait = GaitController::new(GaitConfig::default(), 11, 10.0).unwrap();
             // Two random parameter sets of 0.5 s each: a switch between extremes included.
             for _ in 0..2 {
                 let action: Vec<f64> = (0..ACTION_DIM).map(|_| rng.random_range(-1.0..=1.0)).collect();

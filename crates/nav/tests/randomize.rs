@@ -14,22 +14,23 @@ fn ranges() -> DomainRandomization {
 }
 
 #[test]
-fn draws_stay_in_their_ranges_are_seeded_and_keep_the_two_torque_limits_equal() {
+fn draws_stay_in_their_ranges_are_seeded_and_the_pids_saturate_at_the_drawn_motor_limit() {
     let base = LocalNavConfig::default();
     let dr = ranges();
     let mut terrains = std::collections::BTreeSet::new();
     for seed in 0..40 {
-        let (sim, gait) = dr.draw(&base.sim, &base.gait, seed);
+        let sim = dr.draw(&base.sim, seed);
         let f = sim.ground.mu_coulomb / base.sim.ground.mu_coulomb;
         let m = sim.robot.link_mass_kg / base.sim.robot.link_mass_kg;
         assert!((0.7..=1.3).contains(&f) && (0.85..=1.15).contains(&m), "seed {seed}: friction ×{f}, mass ×{m}");
         assert!((sim.ground.mu_static / base.sim.ground.mu_static - f).abs() < 1e-12, "static friction scaled alike");
         assert!((sim.robot.end_mass_kg / base.sim.robot.end_mass_kg - m).abs() < 1e-12, "one mass factor for all links");
         assert!((8.0..=12.0).contains(&sim.robot.torque_limit_nm));
-        assert_eq!(sim.robot.torque_limit_nm, gait.pid.torque_limit_nm, "the simulator's clamp and the PID's move together");
+        let robot = slither_nav::Robot::new(&sim, &base.gait, vec![]).unwrap();
+        assert_eq!(robot.gait.torque_limit_nm(), sim.robot.torque_limit_nm, "the simulator's clamp and the PID's are one number");
         assert_eq!(sim.terrain_seed, seed);
         terrains.insert(sim.terrain.clone());
-        assert_eq!(dr.draw(&base.sim, &base.gait, seed), (sim, gait), "the same seed draws the same episode");
+        assert_eq!(dr.draw(&base.sim, seed), sim, "the same seed draws the same episode");
     }
     assert_eq!(terrains.len(), 3, "every terrain of the mix is drawn: {terrains:?}");
     assert!(DomainRandomization::default().is_off() && !dr.is_off());
@@ -52,4 +53,23 @@ fn episodes_differ_with_randomisation_and_a_bad_range_is_refused() {
         ..LocalNavConfig::default()
     };
     assert!(bad.validate().unwrap_err().contains("mass_scale"));
+}
+
+#[test]
+fn the_motor_limit_has_one_home_and_older_files_still_load() {
+    // Every policy file before the limit moved wrote it under gait.pid too.
+    let header: serde_json::Value = serde_json::from_str(include_str!("../../../policies/dagger-discrete.json")).unwrap();
+    let env = &header["extra"]["config"]["env"];
+    assert_eq!(env["gait"]["pid"]["torque_limit_nm"], 10.0, "the old key is in the old file");
+    let cfg: LocalNavConfig = serde_json::from_value(env.clone()).unwrap();
+    cfg.validate().unwrap();
+    assert!(LocalNavEnv::new(cfg.clone()).is_ok());
+    // Never written again.
+    let written = serde_json::to_value(&cfg).unwrap();
+    assert!(written["gait"]["pid"].get("torque_limit_nm").is_none(), "{}", written["gait"]["pid"]);
+    // A file whose two copies disagree is refused, naming both.
+    let mut other = cfg;
+    other.gait.pid.legacy_torque_limit_nm = Some(8.0);
+    let err = other.validate().unwrap_err();
+    assert!(err.contains("env.gait.pid.torque_limit_nm (8)") && err.contains("env.sim.robot.torque_limit_nm (10)"), "{err}");
 }

@@ -10,8 +10,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 use slither_learn::Env;
 use slither_nav::{
-    EvalWorlds, JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, Sample, World, evaluate as nav_evaluate, load_policy,
-    nav_config_for, navigate as nav_navigate,
+    EvalWorlds, JointSpaceEnv, LocalNavConfig, LocalNavEnv, NavConfig, PolicySource, Provenance, Sample, World,
+    evaluate as nav_evaluate, load_policy, load_policy_with_source, nav_config_for, navigate as nav_navigate,
 };
 use slither_plan::{Cell, Maze, MazeConfig, OccupancyGrid, plan};
 
@@ -122,8 +122,9 @@ fn f32_values(bytes: &[u8]) -> PyResult<Vec<f32>> {
     Ok(bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
 }
 
-/// obs (float32 bytes), reward, terminated, truncated, goals reached this step.
-type StepOut<'py> = (Bound<'py, PyBytes>, f32, bool, bool, u32);
+/// obs (float32 bytes), reward, terminated, truncated, goals reached this
+/// step, whether the step ended with the body on top of an arena wall.
+type StepOut<'py> = (Bound<'py, PyBytes>, f32, bool, bool, u32, bool);
 
 /// One env ("local-nav": SPEC §4, CPG parameters every 2 s; "joint-space":
 /// 11 joint targets at 50 Hz).
@@ -154,19 +155,23 @@ impl CoreEnv {
     fn step<'py>(&mut self, py: Python<'py>, action: &[u8]) -> PyResult<StepOut<'py>> {
         let action = f32_values(action)?;
         check_action(&action, self.env.act_dim())?;
+        let over_walls = self.env.task().over_walls;
         let s = self.env.step(&action);
-        Ok((f32_bytes(py, &s.obs), s.reward, s.terminated, s.truncated, s.successes))
+        let over_wall = self.env.task().over_walls > over_walls;
+        Ok((f32_bytes(py, &s.obs), s.reward, s.terminated, s.truncated, s.successes, over_wall))
     }
 
     /// What a top view draws: the link origins (head first), m, the goal
-    /// (x, y), m, and the ground height under each link origin, m.
+    /// (x, y), m, the ground height under each link origin, m, and the
+    /// arena's wall footprints as (x_min, y_min, x_max, y_max), m.
     #[allow(clippy::type_complexity)]
-    fn scene(&self) -> (Vec<[f64; 3]>, (f64, f64), Vec<f64>) {
+    fn scene(&self) -> (Vec<[f64; 3]>, (f64, f64), Vec<f64>, Vec<[f64; 4]>) {
         let task = self.env.task();
         let sim = &task.robot.sim;
         let links: Vec<[f64; 3]> = sim.link_frames().iter().map(|f| [f.pos.x, f.pos.y, f.pos.z]).collect();
         let ground = links.iter().map(|l| sim.ground_height(l[0], l[1])).collect();
-        (links, (task.goal.x, task.goal.y), ground)
+        let walls = sim.walls().iter().map(|w| [w.min[0], w.min[1], w.max[0], w.max[1]]).collect();
+        (links, (task.goal.x, task.goal.y), ground, walls)
     }
 }
 
@@ -480,10 +485,13 @@ fn navigate(
     } else {
         return Err(PyValueError::new_err("world must be a slither.Maze, a slither.OccupancyGrid or a map file path"));
     };
-    let file = load_policy(policy.as_deref()).map_err(value_error)?;
+    let (file, file_source) = load_policy_with_source(policy.as_deref()).map_err(value_error)?;
     // A Python actor runs on the default task (SPEC §4, as LocalNav-v0);
     // a policy file on the task its header records.
-    let cfg = if actor.is_some() { NavConfig::default() } else { nav_config_for(&file).map_err(value_error)? };
+    let (cfg, source) = match actor {
+        Some(_) => (NavConfig::default(), PolicySource::python_callable()),
+        None => (nav_config_for(&file).map_err(value_error)?, file_source),
+    };
     let ends = world.endpoints(seed, &cfg.plan, start, goal, true).map_err(value_error)?;
     let (start, goal) = (ends.start, ends.goal);
     let outcome = match actor {
@@ -498,7 +506,8 @@ fn navigate(
         None => py.allow_threads(|| nav_navigate(&cfg, &world, start, goal, &file)).map_err(value_error)?,
     };
     let rows = trajectory.then(|| outcome.trajectory.iter().map(Sample::row).collect());
-    Ok((outcome.summary_json().to_string(), rows))
+    let summary = Provenance::of_world(seed, &world, source, &cfg).attach(&outcome.summary_json());
+    Ok((summary.to_string(), rows))
 }
 
 /// A policy file (`slither train`'s, or the shipped one) as a Python
@@ -580,10 +589,10 @@ fn evaluate(
         Some(path) => EvalWorlds::Map(Box::new(World::map(&path, wall_height_m).map_err(value_error)?)),
         None => EvalWorlds::Mazes { min: sizes.0, max: sizes.1, wall_height_m },
     };
-    let policy = load_policy(policy.as_deref()).map_err(value_error)?;
+    let (policy, source) = load_policy_with_source(policy.as_deref()).map_err(value_error)?;
     let cfg = nav_config_for(&policy).map_err(value_error)?;
     let report = py.allow_threads(|| nav_evaluate(&cfg, &worlds, episodes, seed, &policy, &|| {})).map_err(value_error)?;
-    serde_json::to_string(&report).map_err(value_error)
+    Ok(Provenance::new(seed, worlds.source(), source, &cfg).attach(&report).to_string())
 }
 
 /// The simulator itself, for checking it against other engines
@@ -703,7 +712,12 @@ impl PyGait {
     /// θ_pitch, δ_yaw, δ_pitch; rad, rad/tick) for 11 joints.
     #[new]
     fn new(params: [f64; 7]) -> PyResult<Self> {
-        let mut gait = slither_gait::GaitController::new(slither_gait::GaitConfig::default(), 11).map_err(value_error)?;
+        let mut gait = slither_gait::GaitController::new(
+            slither_gait::GaitConfig::default(),
+            11,
+            slither_sim::SimConfig::default().robot.torque_limit_nm,
+        )
+        .map_err(value_error)?;
         gait.set_params(slither_gait::CpgParams::from_array(params));
         Ok(PyGait { gait })
     }

@@ -210,6 +210,46 @@ def test_bad_env_keywords_raise_value_error(kwargs, expect):
         slither.LocalNavEnv(**kwargs)
 
 
+def test_wall_height_puts_the_task_in_an_arena_and_a_run_over_a_wall_ends_the_episode():
+    sidewind = np.array([0.33, 0.33, 1.0, 0.32, 0.32, 0.0, 0.0], dtype=np.float32)
+    # The walls are drawn in the maps' wall colour where the view reaches them.
+    env = gym.make("slither/LocalNav-v0", render_mode="rgb_array", wall_height=1.0, walls={"side_m": 3.0})
+    env.reset(seed=0)
+    assert np.all(env.render() == (40, 40, 40), axis=-1).sum() > 100
+    plain = gym.make("slither/LocalNav-v0", render_mode="rgb_array")
+    plain.reset(seed=0)
+    assert np.all(plain.render() == (40, 40, 40), axis=-1).sum() == 0, "no walls without the keyword"
+    # 5 cm walls are climbed: the episode ends with info["over_wall"].
+    low = slither.LocalNavEnv(wall_height=0.05)
+    low.reset(seed=0)
+    ended = None
+    for k in range(40):
+        _, _, terminated, _, info = low.step(sidewind)
+        if terminated:
+            ended = info
+            break
+    assert ended is not None and ended["over_wall"]
+    # 1 m walls hold the same gait for 80 s.
+    high = slither.LocalNavEnv(wall_height=1.0)
+    high.reset(seed=0)
+    for _ in range(40):
+        _, _, terminated, _, info = high.step(sidewind)
+        assert not terminated and not info["over_wall"]
+    with pytest.raises(ValueError, match="height_m"):
+        slither.LocalNavEnv(wall_height=-1.0)
+
+
+def test_navigate_and_evaluate_carry_the_cli_provenance():
+    summary = slither.navigate(slither.Maze(2, 2, seed=1), seed=5)
+    p = summary["provenance"]
+    assert p["seed"] == 5 and p["policy"]["path"] == "shipped" and len(p["policy"]["sha256"]) == 64
+    assert p["world"]["kind"] == "maze" and "params" in p
+    by_callable = slither.navigate(slither.Maze(2, 2, seed=1), policy=slither.Policy())
+    assert by_callable["provenance"]["policy"]["path"] == "python callable"
+    r = slither.evaluate(2, sizes=(2, 2), seed=4)
+    assert r["provenance"]["world"] == {"kind": "mazes", "sides": [2, 2], "wall_height_m": 1.0}
+
+
 def test_rgb_array_render_draws_the_robot_and_record_video_writes_a_file(tmp_path):
     env = gym.make("slither/LocalNav-v0", render_mode="rgb_array")
     env.reset(seed=3)

@@ -111,11 +111,15 @@ pub struct SimConfig {
     pub terrain_seed: u64,
 }
 
+/// Standard gravity as the default world uses it, m/s² (also the unit "g"
+/// of the local observation's IMU block).
+pub const STANDARD_GRAVITY_MPS2: f64 = 9.81;
+
 impl Default for SimConfig {
     fn default() -> Self {
         Self {
             dt_s: 1.0e-3,
-            gravity_mps2: [0.0, 0.0, -9.81],
+            gravity_mps2: [0.0, 0.0, -STANDARD_GRAVITY_MPS2],
             robot: RobotConfig::default(),
             ground: ContactConfig::default(),
             // Walls are 5× stiffer than the ground: the whole body can run

@@ -32,7 +32,7 @@ pub mod spatial;
 pub mod terrain;
 pub mod walls;
 
-pub use config::{ContactConfig, RobotConfig, SimConfig};
+pub use config::{ContactConfig, RobotConfig, STANDARD_GRAVITY_MPS2, SimConfig};
 pub use model::{JointAxis, Model};
 pub use sensors::{LinkFrame, Sensors, WallReport};
 pub use sim::{Sim, State};

@@ -79,7 +79,7 @@ def _check_seed(seed):
     return int(seed)
 
 
-def env_overrides(terrain=None, terrain_seed=None, reward=None, frame=None, randomize=None):
+def env_overrides(terrain=None, terrain_seed=None, reward=None, frame=None, randomize=None, wall_height=None, walls=None):
     """The JSON the core takes for an env's keywords (None: the defaults).
 
     terrain: a SPEC §8 spec such as "rough:0.03+patches:0.3-1.0";
@@ -87,9 +87,19 @@ def env_overrides(terrain=None, terrain_seed=None, reward=None, frame=None, rand
     (proximity, progress, smoothness, reach_bonus); frame: "robot" or
     "head"; randomize: a dict of DomainRandomization fields
     (friction_scale, mass_scale, torque_limit_nm as [min, max], terrains).
+    wall_height: puts the task in a closed square arena with walls this
+    high, m (SPEC §4's task is open ground; a body on top of a wall ends
+    the episode, `info["over_wall"]`); walls: a dict of ArenaWalls fields
+    (height_m, side_m 10, thickness_m 0.1, goal_clearance_m 0.5), which
+    also turns the arena on.
     Unknown or bad values raise ValueError when the env is made.
     """
     over = {}
+    if walls is not None or wall_height is not None:
+        arena = dict(walls or {})
+        if wall_height is not None:
+            arena["height_m"] = float(wall_height)
+        over["walls"] = arena
     sim = {}
     if terrain is not None:
         sim["terrain"] = str(terrain)
@@ -106,10 +116,11 @@ def env_overrides(terrain=None, terrain_seed=None, reward=None, frame=None, rand
     return json.dumps(over) if over else None
 
 
-def top_view(links, goal, size_px=256, window_m=4.0):
-    """An H×W×3 uint8 top view centred on the body: a 1 m grid, the goal
-    (red), the links coloured by height above the ground (blue on it, red
-    lifted, the palette of the GIF and the replay page), the head dark."""
+def top_view(links, goal, size_px=256, window_m=4.0, walls=()):
+    """An H×W×3 uint8 top view centred on the body: a 1 m grid, wall
+    footprints (x_min, y_min, x_max, y_max) in the maps' wall colour, the
+    goal (red), the links coloured by height above the ground (blue on it,
+    red lifted, the palette of the GIF and the replay page), the head dark."""
     img = np.full((size_px, size_px, 3), 255, dtype=np.uint8)
     pts = np.asarray([l[0] for l in links], dtype=np.float64)
     lift = np.asarray([l[1] for l in links], dtype=np.float64)
@@ -124,6 +135,10 @@ def top_view(links, goal, size_px=256, window_m=4.0):
     wy = (size_px / 2 - yy) / scale + centre[1]
     on_grid = (np.abs(wx - np.round(wx)) < 0.5 / scale) | (np.abs(wy - np.round(wy)) < 0.5 / scale)
     img[on_grid] = (225, 225, 225)
+    for x0, y0, x1, y1 in walls:
+        # At least one pixel wide, so a 0.1 m wall shows at any scale.
+        pad = 0.5 / scale
+        img[(wx >= x0 - pad) & (wx <= x1 + pad) & (wy >= y0 - pad) & (wy <= y1 + pad)] = (40, 40, 40)
 
     def disc(p, r, colour):
         img[(xx - p[0]) ** 2 + (yy - p[1]) ** 2 <= r * r] = colour
@@ -163,21 +178,22 @@ class _CoreEnv(gym.Env):
         return _f32(self._env.reset(core_seed)), {}
 
     def step(self, action):
-        obs, reward, terminated, truncated, reached = self._env.step(_f32_bytes(action))
-        return _f32(obs), float(reward), bool(terminated), bool(truncated), {"goals_reached": reached}
+        obs, reward, terminated, truncated, reached, over_wall = self._env.step(_f32_bytes(action))
+        info = {"goals_reached": reached, "over_wall": bool(over_wall)}
+        return _f32(obs), float(reward), bool(terminated), bool(truncated), info
 
     def render(self):
         if self.render_mode != "rgb_array":
             return None
-        links, goal, ground = self._env.scene()
-        return top_view([(l, l[2] - g) for l, g in zip(links, ground)], goal)
+        links, goal, ground, walls = self._env.scene()
+        return top_view([(l, l[2] - g) for l, g in zip(links, ground)], goal, walls=walls)
 
 
 class LocalNavEnv(_CoreEnv):
     """SPEC §4: 21 observations, 7 CPG parameters in [-1, 1] held for 2 s,
     80 decisions per episode (the limit is `truncated`). Keywords:
     `render_mode` ("rgb_array") and those of `env_overrides` (terrain,
-    terrain_seed, reward, frame, randomize)."""
+    terrain_seed, reward, frame, randomize, wall_height, walls)."""
 
     def __init__(self, render_mode=None, **kwargs):
         super().__init__("local-nav", render_mode=render_mode, **kwargs)
