@@ -3,7 +3,7 @@
 use std::io::IsTerminal;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde_json::json;
 use slither_nav::{Method, MetricsRow, OBS_DIM, TrainConfig, local_eval};
 use slither_viz::{LinePlot, Series, save_grid, write_atomic};
@@ -57,8 +57,6 @@ pub fn train(
         anyhow::bail!("--resume: no checkpoint at {}; train without --resume first", state.display());
     }
     crate::commands::create_dir(out)?;
-    let effective = toml::to_string(&cfg).context("serialising the config")?;
-    write_atomic(&out.join("config.toml"), effective.as_bytes()).with_context(|| format!("cannot write into {}", out.display()))?;
     let tty = std::io::stderr().is_terminal();
     let bar = tty.then(|| {
         let bar = indicatif::ProgressBar::new((cfg.schedule.max_minutes * 60.0) as u64);
@@ -188,7 +186,16 @@ pub fn curves(runs: &[std::path::PathBuf], out: &Path, title: &str) -> Result<()
 }
 
 /// `slither compare`: RL over CPG parameters vs RL in joint space (paper Fig. 22).
-pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, eval_episodes: usize, n_step: usize) -> Result<()> {
+#[allow(clippy::too_many_arguments)]
+pub fn compare(
+    budget_minutes: f64,
+    seed: u64,
+    out: &Path,
+    evaluations: usize,
+    eval_episodes: usize,
+    n_step: usize,
+    shipped_cpg_agent: bool,
+) -> Result<()> {
     use slither_nav::{CompareConfig, CompareRow};
     if evaluations == 0 || eval_episodes == 0 || n_step == 0 {
         anyhow::bail!("--evaluations, --eval-episodes and --n-step must be ≥ 1");
@@ -196,6 +203,10 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
     let mut cfg = CompareConfig { budget_minutes, seed, evaluations, eval_episodes, ..CompareConfig::default() };
     cfg.rollout.n_step = n_step;
     crate::commands::create_dir(out)?;
+    if shipped_cpg_agent {
+        // Its evaluations come every 2,000 decisions (the recipe's), not `evaluations` times.
+        cfg.cpg_recipe = Some((TrainConfig::default(), out.join("rl-cpg-train")));
+    }
     let total = 2 * cfg.evaluations as u64;
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(total));
     eprintln!("training both agents with TD3 ({n_step}-step returns), {budget_minutes} min of training each (evaluations not counted)");
@@ -222,7 +233,9 @@ pub fn compare(budget_minutes: f64, seed: u64, out: &Path, evaluations: usize, e
     write_atomic(
         &out.join("compare.json"),
         serde_json::to_string_pretty(
-            &json!({"budget_minutes": budget_minutes, "seed": seed, "algorithm": "td3", "n_step": n_step, "agents": summaries}),
+            &json!({"budget_minutes": budget_minutes, "seed": seed, "algorithm": "td3", "n_step": n_step,
+                "cpg_agent": if shipped_cpg_agent { "shipped recipe (rlpd, slither train's default)" } else { "td3, as the joint-space agent" },
+                "agents": summaries}),
         )?
         .as_bytes(),
     )?;

@@ -132,20 +132,14 @@ enum Command {
         out: PathBuf,
         #[arg(long)]
         json: bool,
-        /// Height of the simulated walls, m (default 1.0, SPEC §5; a body that gets on top of a wall fails `over_wall`).
-        #[arg(long, value_parser = parse_height, allow_hyphen_values = true)]
-        wall_height: Option<f64>,
-        /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
-        #[arg(long)]
-        params: Option<PathBuf>,
+        #[command(flatten)]
+        world: WorldArgs,
         /// Also write run.gif (an animation of the run).
         #[arg(long)]
         gif: bool,
         /// Also plot the CoM path, joint angles and the CPG parameters the policy chose.
         #[arg(long)]
         plots: bool,
-        #[command(flatten)]
-        terrain: TerrainArg,
     },
     /// Zero-shot evaluation over random mazes or map start/goal pairs; `--local` runs SPEC §4's local evaluation.
     Eval {
@@ -168,14 +162,8 @@ enum Command {
         policy: Option<PathBuf>,
         #[arg(long)]
         json: bool,
-        /// Height of the simulated walls, m (default 1.0, SPEC §5).
-        #[arg(long, value_parser = parse_height, allow_hyphen_values = true)]
-        wall_height: Option<f64>,
-        /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
-        #[arg(long)]
-        params: Option<PathBuf>,
         #[command(flatten)]
-        terrain: TerrainArg,
+        world: WorldArgs,
     },
     /// RL over CPG parameters vs RL in joint space, same algorithm and budget (paper Fig. 22).
     Compare {
@@ -192,10 +180,15 @@ enum Command {
         /// Goals per evaluation.
         #[arg(long, default_value_t = 50)]
         eval_episodes: usize,
-        /// n of the n-step returns both agents learn from (1 = plain TD3;
+        /// n of the n-step returns the TD3 agents learn from (1 = plain TD3;
         /// docs/compare was made with 3).
         #[arg(long, default_value_t = 1)]
         n_step: usize,
+        /// The CPG agent: `shipped` (the shipped recipe, `slither train`'s
+        /// default; its budget includes its own evaluations) or `td3` (the same
+        /// TD3 as the joint-space agent: the paper's same-algorithm comparison).
+        #[arg(long, default_value = "shipped")]
+        cpg_agent: CpgAgent,
     },
     /// Overlay the learning curves of several `slither train` runs (one run: redraw its learning curve).
     Curves {
@@ -243,6 +236,25 @@ enum Command {
     },
 }
 
+/// The world settings of navigate and eval: walls, params file, ground.
+#[derive(Args)]
+struct WorldArgs {
+    /// Height of the simulated walls, m (default 1.0, SPEC §5; a body that gets on top of a wall fails `over_wall`).
+    #[arg(long, value_parser = parse_height, allow_hyphen_values = true)]
+    wall_height: Option<f64>,
+    /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
+    #[arg(long)]
+    params: Option<PathBuf>,
+    #[command(flatten)]
+    terrain: TerrainArg,
+}
+
+impl WorldArgs {
+    fn flags(&self) -> (Option<&std::path::Path>, WorldFlags) {
+        (self.params.as_deref(), WorldFlags { wall_height_m: self.wall_height, terrain: self.terrain.terrain.clone() })
+    }
+}
+
 /// The ground (SPEC §8).
 #[derive(Args)]
 struct TerrainArg {
@@ -271,6 +283,14 @@ struct Target {
     /// Random seed (maze layout, random start/goal).
     #[arg(long, default_value_t = 0)]
     seed: u64,
+}
+
+#[derive(Clone, Copy, PartialEq, ValueEnum)]
+enum CpgAgent {
+    /// The shipped recipe (rlpd).
+    Shipped,
+    /// TD3, as the joint-space agent.
+    Td3,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -365,7 +385,7 @@ fn main() {
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Navigate { target: t, policy, out, json, wall_height, params, gif, plots, terrain } => navigation::navigate_cmd(
+        Command::Navigate { target: t, policy, out, json, world, gif, plots } => navigation::navigate_cmd(
             t.maze.as_deref(),
             t.map.as_deref(),
             t.start,
@@ -374,23 +394,16 @@ fn main() {
             policy.as_deref(),
             &out,
             json,
-            (params.as_deref(), WorldFlags { wall_height_m: wall_height, terrain: terrain.terrain }),
+            world.flags(),
             gif,
             plots,
         ),
         Command::Eval { local: true, episodes, seed, policy, json, .. } => learning::eval_local(policy.as_deref(), episodes, seed, json),
-        Command::Eval { episodes, size, sizes, map, seed, policy, json, wall_height, params, terrain, .. } => navigation::eval_cmd(
-            episodes,
-            size.as_deref(),
-            sizes.as_deref(),
-            map.as_deref(),
-            seed,
-            policy.as_deref(),
-            json,
-            (params.as_deref(), WorldFlags { wall_height_m: wall_height, terrain: terrain.terrain }),
-        ),
-        Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step } => {
-            learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step)
+        Command::Eval { episodes, size, sizes, map, seed, policy, json, world, .. } => {
+            navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json, world.flags())
+        }
+        Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step, cpg_agent } => {
+            learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step, cpg_agent == CpgAgent::Shipped)
         }
         Command::Figures { out, policy, compare, seed } => figures::figures(&out, policy.as_deref(), &compare, seed),
         Command::Export { format, out, policy } => {

@@ -294,8 +294,19 @@ fn train_writes_metrics_policy_and_curve_then_resumes() {
 #[test]
 fn compare_smoke_run_writes_both_agents_curves() {
     let dir = temp("compare");
-    let (ok, stdout, stderr) =
-        slither(&["compare", "--budget-minutes", "0.02", "--evaluations", "2", "--eval-episodes", "2", "--out", dir.to_str().unwrap()]);
+    let (ok, stdout, stderr) = slither(&[
+        "compare",
+        "--budget-minutes",
+        "0.02",
+        "--evaluations",
+        "2",
+        "--eval-episodes",
+        "2",
+        "--cpg-agent",
+        "td3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(ok, "{stdout}\n{stderr}");
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("compare.json")).unwrap()).unwrap();
     let agents = json["agents"].as_array().unwrap();
@@ -310,5 +321,24 @@ fn compare_smoke_run_writes_both_agents_curves() {
     assert_eq!(csv.lines().filter(|l| l.starts_with("rl-cpg")).count(), 2);
     assert_eq!(csv.lines().filter(|l| l.starts_with("joint-space")).count(), 2);
     assert!(dir.join("compare.png").metadata().unwrap().len() > 1000);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn compare_trains_the_cpg_agent_with_the_shipped_recipe_by_default() {
+    let dir = temp("compare-shipped");
+    let (ok, stdout, stderr) =
+        slither(&["compare", "--budget-minutes", "0.02", "--evaluations", "2", "--eval-episodes", "2", "--out", dir.to_str().unwrap()]);
+    assert!(ok, "{stdout}\n{stderr}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("compare.json")).unwrap()).unwrap();
+    assert!(json["cpg_agent"].as_str().unwrap().contains("shipped recipe"), "{json}");
+    // The CPG agent is a `slither train` run of the default recipe in OUT/rl-cpg-train.
+    let config = std::fs::read_to_string(dir.join("rl-cpg-train/config.toml")).unwrap();
+    assert!(config.contains("method = \"rlpd\"") && config.contains("teacher_lag_signs = \"positive\""), "{config}");
+    let metrics = std::fs::read_to_string(dir.join("rl-cpg-train/metrics.csv")).unwrap();
+    let csv = std::fs::read_to_string(dir.join("compare.csv")).unwrap();
+    let cpg_rows = csv.lines().filter(|l| l.starts_with("rl-cpg")).count();
+    assert!(cpg_rows >= 1 && cpg_rows == metrics.lines().count() - 1, "one compare row per evaluation of the run:\n{csv}\n{metrics}");
+    assert_eq!(csv.lines().filter(|l| l.starts_with("joint-space")).count(), 2);
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,6 +1,8 @@
 //! `slither compare` (paper Fig. 22): RL over CPG parameters against RL in
-//! joint space, the same algorithm (TD3, same hyper-parameters, discount per
-//! unit of simulated time) and the same wall-clock budget each.
+//! joint space with the same wall-clock budget each. The joint-space agent
+//! is TD3; the CPG agent is either the same TD3 (same hyper-parameters,
+//! discount per unit of simulated time: the paper's same-algorithm
+//! comparison) or the shipped recipe (`slither train`'s default).
 
 use std::time::Instant;
 
@@ -28,6 +30,12 @@ pub struct CompareConfig {
     pub agent: AgentConfig,
     /// Data collection both agents use.
     pub rollout: LoopConfig,
+    /// The CPG agent's recipe and the directory its training run writes
+    /// to; None: the same TD3 as the joint-space agent. A recipe's budget
+    /// includes its own evaluations (`slither train` times the whole run),
+    /// a small handicap against the TD3 agents, whose evaluations are not
+    /// counted.
+    pub cpg_recipe: Option<(crate::TrainConfig, std::path::PathBuf)>,
 }
 
 impl Default for CompareConfig {
@@ -42,6 +50,7 @@ impl Default for CompareConfig {
             // Plain TD3 at one update per env step: the fastest TD3 setting
             // measured on the CPG task (docs/BENCHMARKS.md, method table).
             rollout: LoopConfig::default(),
+            cpg_recipe: None,
         }
     }
 }
@@ -155,6 +164,33 @@ fn run_agent<E: LocalTask + 'static>(
     Ok(rows)
 }
 
+/// Trains the CPG agent with `recipe` for the budget, evaluating as `cfg` says.
+fn run_recipe(
+    recipe: &crate::TrainConfig,
+    dir: &std::path::Path,
+    cfg: &CompareConfig,
+    on_row: &mut dyn FnMut(&CompareRow),
+) -> anyhow::Result<Vec<CompareRow>> {
+    let mut recipe = recipe.clone();
+    recipe.seed = cfg.seed;
+    recipe.env = cfg.env.clone();
+    let s = &mut recipe.schedule;
+    (s.max_minutes, s.max_decisions, s.eval_episodes, s.eval_seed) = (cfg.budget_minutes, u64::MAX, cfg.eval_episodes, 424_242);
+    let as_row = |m: &crate::MetricsRow| CompareRow {
+        agent: "rl-cpg".into(),
+        env_steps: m.env_steps,
+        updates: m.updates,
+        wall_s: m.wall_s,
+        success_rate: m.success_rate,
+    };
+    let outcome = crate::train(&recipe, dir, false, |rows| {
+        if let Some(last) = rows.last() {
+            on_row(&as_row(last));
+        }
+    })?;
+    Ok(outcome.rows.iter().map(as_row).collect())
+}
+
 /// Runs both agents; returns every evaluation and a summary of each.
 pub fn compare(cfg: &CompareConfig, mut on_row: impl FnMut(&CompareRow)) -> anyhow::Result<(Vec<CompareRow>, Vec<AgentSummary>)> {
     cfg.env.validate().map_err(anyhow::Error::msg)?;
@@ -168,7 +204,10 @@ pub fn compare(cfg: &CompareConfig, mut on_row: impl FnMut(&CompareRow)) -> anyh
     // The same discount per second of simulated time for both.
     let per_step = (joint.control_s / cfg.env.decision_s) as f32;
     let joint_gamma = cfg.agent.gamma.powf(per_step);
-    let mut rows = run_agent("rl-cpg", cpg, cfg.agent.gamma, cfg, &mut on_row)?;
+    let mut rows = match &cfg.cpg_recipe {
+        None => run_agent("rl-cpg", cpg, cfg.agent.gamma, cfg, &mut on_row)?,
+        Some((recipe, dir)) => run_recipe(recipe, dir, cfg, &mut on_row)?,
+    };
     rows.extend(run_agent("joint-space", joint, joint_gamma, cfg, &mut on_row)?);
     let summaries = vec![
         summarise("rl-cpg", &rows.iter().filter(|r| r.agent == "rl-cpg").cloned().collect::<Vec<_>>()),

@@ -724,7 +724,8 @@ impl Files {
     }
 }
 
-/// Trains per `cfg`, writing into `out`: `metrics.csv` (a row per
+/// Trains per `cfg`, writing into `out`: `config.toml` (the effective
+/// config), `metrics.csv` (a row per
 /// evaluation), `policy.safetensors` (+ `.json`: the best evaluation so far),
 /// `last.safetensors` and `state.safetensors` (everything needed to resume).
 /// With `resume`, continues from `out/state.safetensors`. `on_eval` sees the
@@ -732,6 +733,9 @@ impl Files {
 pub fn train(cfg: &TrainConfig, out: &Path, resume: bool, mut on_eval: impl FnMut(&[MetricsRow])) -> anyhow::Result<TrainOutcome> {
     cfg.validate()?;
     std::fs::create_dir_all(out).map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out.display()))?;
+    let effective = toml::to_string(cfg).map_err(|e| anyhow::anyhow!("serialising the config: {e}"))?;
+    slither_learn::checkpoint::write_atomic(&out.join("config.toml"), effective.as_bytes())
+        .map_err(|e| anyhow::anyhow!("cannot write into {}: {e}", out.display()))?;
     let setup = Setup::new(cfg);
     let mut agent = Agent::new(OBS_DIM, setup.act_dim, cfg.method.agent_config(cfg), cfg.seed)?;
     let files = Files::new(out)?;
