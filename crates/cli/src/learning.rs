@@ -209,7 +209,10 @@ pub fn compare(
     }
     let total = 2 * cfg.evaluations as u64;
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(total));
-    eprintln!("training both agents with TD3 ({n_step}-step returns), {budget_minutes} min of training each (evaluations not counted)");
+    let cpg = if shipped_cpg_agent { "the shipped recipe (its evaluations counted)" } else { "TD3 as well" };
+    eprintln!(
+        "training the joint-space agent with TD3 ({n_step}-step returns, evaluations not counted) and the CPG agent with {cpg}, {budget_minutes} min each"
+    );
     // Rewritten after every evaluation so a long run leaves its partial curve behind.
     let mut partial = Vec::new();
     let (rows, summaries) = slither_nav::compare(&cfg, |r: &CompareRow| {

@@ -220,7 +220,7 @@ pub fn eval_cmd(
     let worlds = match map {
         Some(p) => EvalWorlds::Map(Box::new(world(None, Some(p), seed, wall_height_m)?)),
         None => EvalWorlds::mazes(size.map(parse_size).transpose()?, sizes, wall_height_m)
-            .map_err(|e| anyhow::anyhow!("{} expects A-B or one side: {e}", if size.is_some() { "--size" } else { "--sizes" }))?,
+            .map_err(|e| anyhow::anyhow!("{} expects {e}", if size.is_some() { "--size" } else { "--sizes" }))?,
     };
     let bar = std::io::stderr().is_terminal().then(|| indicatif::ProgressBar::new(episodes as u64));
     let tick = || {

@@ -80,6 +80,21 @@ pub fn row<T: Serialize + DeserializeOwned>(record: &T) -> String {
         .join(",")
 }
 
+/// A whole CSV text: the header and one line per record.
+pub fn write<T: Serialize + DeserializeOwned>(records: &[T]) -> String {
+    let mut text = header::<T>() + "\n";
+    for r in records {
+        text += &(row(r) + "\n");
+    }
+    text
+}
+
+/// `x` to `decimals` decimal places (non-finite values as they are): what
+/// a log keeps of a measured number.
+pub fn round_to(x: f64, decimals: i32) -> f64 {
+    if x.is_finite() { (x * 10f64.powi(decimals)).round() / 10f64.powi(decimals) } else { x }
+}
+
 /// Reads a whole CSV text of `T` rows; `what` names the record in errors.
 pub fn read<T: DeserializeOwned>(text: &str, what: &'static str) -> Result<Vec<T>, CsvError> {
     let mut lines = text.lines();
@@ -192,7 +207,7 @@ mod tests {
     fn rows_round_trip_under_the_field_names() {
         assert_eq!(header::<Sample>(), "name,steps,rate");
         let rows = [Sample { name: "a".into(), steps: 3, rate: 0.25 }, Sample { name: "b".into(), steps: 4, rate: f64::NAN }];
-        let text = format!("{}\n{}\n{}\n", header::<Sample>(), row(&rows[0]), row(&rows[1]));
+        let text = write(&rows);
         assert_eq!(text, "name,steps,rate\na,3,0.25\nb,4,NaN\n");
         let back: Vec<Sample> = read(&text, "sample").unwrap();
         assert_eq!(back[0], rows[0]);

@@ -74,13 +74,12 @@ pub struct CompareRow {
 impl CompareRow {
     /// `compare.csv` of `rows` (wall time to 10 ms, success to 1e-4).
     pub fn csv(rows: &[CompareRow]) -> String {
-        let mut text = slither_learn::csv::header::<CompareRow>() + "\n";
-        for r in rows {
-            let rounded =
-                CompareRow { wall_s: (r.wall_s * 100.0).round() / 100.0, success_rate: (r.success_rate * 1e4).round() / 1e4, ..r.clone() };
-            text += &(slither_learn::csv::row(&rounded) + "\n");
-        }
-        text
+        use slither_learn::csv::round_to;
+        let rounded: Vec<CompareRow> = rows
+            .iter()
+            .map(|r| CompareRow { wall_s: round_to(r.wall_s, 2), success_rate: round_to(r.success_rate, 4), ..r.clone() })
+            .collect();
+        slither_learn::csv::write(&rounded)
     }
 
     /// Reads a `compare.csv` text.

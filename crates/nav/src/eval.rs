@@ -27,18 +27,19 @@ pub enum EvalWorlds {
 }
 
 impl EvalWorlds {
-    /// Random square mazes from `slither eval`'s flags: `size` "N" or
-    /// "NxN" (one side), or `sides` "A-B" (sides uniform in A..=B), else
-    /// 4-8; sides 2..=200.
+    /// Random square mazes from `slither eval`'s flags: `size` (one side,
+    /// square), or `sides` "A-B" (sides uniform in A..=B), else 4-8; sides
+    /// 2..=200. An error says what was expected ("a square maze …",
+    /// "A-B with …"), for the caller to name its flag.
     pub fn mazes(size: Option<(usize, usize)>, sides: Option<&str>, wall_height_m: f64) -> anyhow::Result<EvalWorlds> {
         let (min, max) = match (size, sides) {
-            (Some((w, h)), _) if w != h => anyhow::bail!("eval draws square N×N mazes; give one side, got {w}×{h}"),
+            (Some((w, h)), _) if w != h => anyhow::bail!("a square maze (eval draws N×N mazes), got {w}×{h}"),
             (Some((w, _)), _) => (w, w),
             (None, Some(r)) => {
                 let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|&n| (2..=200).contains(&n));
                 match r.split_once('-').map(|(a, b)| (parse(a), parse(b))) {
                     Some((Some(a), Some(b))) if a <= b => (a, b),
-                    _ => anyhow::bail!("maze sides must be A-B with 2 ≤ A ≤ B ≤ 200 (e.g. 4-8), got '{r}'"),
+                    _ => anyhow::bail!("A-B with 2 ≤ A ≤ B ≤ 200 (e.g. 4-8), got '{r}'"),
                 }
             }
             (None, None) => (4, 8),

@@ -406,12 +406,9 @@ impl LocalNavEnv {
         self.prev_distance = self.distance();
     }
 
-    /// The walls of this episode's robot.
-    fn arena(&self) -> Vec<WallBox> {
-        match (&self.cfg.walls, self.arena_centre) {
-            (Some(walls), Some(centre)) => walls.boxes(centre),
-            _ => vec![],
-        }
+    /// The arena and its centre, when the task has walls.
+    fn arena(&self) -> Option<(&ArenaWalls, [f64; 2])> {
+        self.cfg.walls.as_ref().zip(self.arena_centre)
     }
 
     /// A new goal uniform in the square around the robot (not already
@@ -423,10 +420,7 @@ impl LocalNavEnv {
         let half = 0.5 * self.cfg.goal_square_m;
         loop {
             let (x, y) = (o.x + rng.random_range(-half..half), o.y + rng.random_range(-half..half));
-            let inside = match (&self.cfg.walls, self.arena_centre) {
-                (Some(walls), Some(centre)) => walls.clear(centre, x, y),
-                _ => true,
-            };
+            let inside = self.arena().is_none_or(|(walls, centre)| walls.clear(centre, x, y));
             if inside && ((x - o.x).powi(2) + (y - o.y).powi(2)).sqrt() > self.cfg.reach_m {
                 self.set_goal(x, y, None);
                 return;
@@ -533,7 +527,8 @@ impl Env for LocalNavEnv {
         if !self.cfg.randomize.is_off() {
             // This episode's robot and ground, settled like the nominal one.
             let sim = self.cfg.randomize.draw(&self.cfg.sim, seed);
-            if let Ok(mut start) = Robot::new(&sim, &self.cfg.gait, self.arena())
+            let walls = self.arena().map(|(walls, centre)| walls.boxes(centre)).unwrap_or_default();
+            if let Ok(mut start) = Robot::new(&sim, &self.cfg.gait, walls)
                 && start.settle(self.cfg.settle_s).is_ok()
             {
                 self.start = start;

@@ -346,7 +346,7 @@ impl MetricsRow {
     /// The row with each float at the precision the log keeps (wall time
     /// to 10 ms, rates and returns to 1e-4, times to 1 ms, the loss to 1e-6).
     fn rounded(self) -> MetricsRow {
-        let r = |x: f64, decimals: i32| if x.is_finite() { (x * 10f64.powi(decimals)).round() / 10f64.powi(decimals) } else { x };
+        let r = slither_learn::csv::round_to;
         MetricsRow {
             wall_s: r(self.wall_s, 2),
             episode_return: r(self.episode_return, 4),
@@ -681,11 +681,7 @@ impl Files {
     fn checkpoint(&self, setup: &Setup, agent: &Agent, phase: &mut Phase, c: &mut Counters, rows: &[MetricsRow]) -> anyhow::Result<()> {
         let cfg = setup.cfg;
         let Some(row) = rows.last() else { return Ok(()) };
-        let mut csv = slither_learn::csv::header::<MetricsRow>() + "\n";
-        for r in rows {
-            csv += &(slither_learn::csv::row(r) + "\n");
-        }
-        slither_learn::checkpoint::write_atomic(&self.metrics, csv.as_bytes())?;
+        slither_learn::checkpoint::write_atomic(&self.metrics, slither_learn::csv::write(rows).as_bytes())?;
         self.events.add_scalars(
             row.env_steps,
             &[
