@@ -36,9 +36,7 @@ impl PolicySource {
             method: policy.header.extra.get("method").and_then(|m| m.as_str()).map(str::to_string),
         }
     }
-}
 
-impl PolicySource {
     /// A policy that is a Python callable (`slither.navigate(policy=…)`):
     /// no file to hash.
     pub fn python_callable() -> PolicySource {
