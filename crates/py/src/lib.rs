@@ -223,9 +223,11 @@ struct CoreVecEnv {
 }
 
 /// Every env's step: all observations (float32 bytes, n × obs_dim), rewards
-/// (float32 bytes), terminated, truncated, goals reached, and the final
-/// observations of the episodes that ended (float32 bytes or None).
-type VecStepOut<'py> = (Bound<'py, PyBytes>, Bound<'py, PyBytes>, Vec<bool>, Vec<bool>, Vec<u32>, Vec<Option<Bound<'py, PyBytes>>>);
+/// (float32 bytes), terminated, truncated, goals reached, the final
+/// observations of the episodes that ended (float32 bytes or None), and
+/// whether each step ended with the body on top of an arena wall.
+type VecStepOut<'py> =
+    (Bound<'py, PyBytes>, Bound<'py, PyBytes>, Vec<bool>, Vec<bool>, Vec<u32>, Vec<Option<Bound<'py, PyBytes>>>, Vec<bool>);
 
 #[pymethods]
 impl CoreVecEnv {
@@ -265,7 +267,10 @@ impl CoreVecEnv {
         for a in &actions {
             check_action(a, dim)?;
         }
+        // The counters survive resets, so a step's own climbs are the difference.
+        let over_walls: Vec<u64> = batch.envs.iter().map(|e| e.task().over_walls).collect();
         let (steps, _) = py.allow_threads(|| batch.step(&actions));
+        let over_wall = batch.envs.iter().zip(&over_walls).map(|(e, &before)| e.task().over_walls > before).collect();
         let done = |s: &slither_learn::Step| s.terminated || s.truncated;
         let rewards: Vec<f32> = steps.iter().map(|s| s.step.reward).collect();
         Ok((
@@ -275,6 +280,7 @@ impl CoreVecEnv {
             steps.iter().map(|s| s.step.truncated).collect(),
             steps.iter().map(|s| s.step.successes).collect(),
             steps.iter().map(|s| done(&s.step).then(|| f32_bytes(py, &s.step.obs))).collect(),
+            over_wall,
         ))
     }
 

@@ -237,6 +237,15 @@ def test_wall_height_puts_the_task_in_an_arena_and_a_run_over_a_wall_ends_the_ep
         assert not terminated and not info["over_wall"]
     with pytest.raises(ValueError, match="height_m"):
         slither.LocalNavEnv(wall_height=-1.0)
+    # The vector env reports it per env too.
+    vec = slither.VectorLocalNavEnv(2, wall_height=0.05)
+    vec.reset(seed=0)
+    climbed = np.zeros(2, dtype=bool)
+    for _ in range(40):
+        _, _, terminated, _, info = vec.step(np.stack([sidewind, sidewind]))
+        assert np.array_equal(info["over_wall"], info["over_wall"] & terminated), "an over_wall step ends its episode"
+        climbed |= info["over_wall"]
+    assert climbed.any()
 
 
 def test_navigate_and_evaluate_carry_the_cli_provenance():

@@ -246,12 +246,12 @@ class _CoreVectorEnv(VectorEnv):
         a = np.asarray(actions, dtype=np.float32)
         if a.ndim == 0 or a.shape[0] != self.num_envs:
             raise ValueError(f"one action per env: {self.num_envs} envs, got actions of shape {a.shape}")
-        obs, rewards, terminated, truncated, reached, finals = self._env.step(_f32_bytes(a))
+        obs, rewards, terminated, truncated, reached, finals, over_wall = self._env.step(_f32_bytes(a))
         obs = _f32(obs).reshape(self.num_envs, -1)
         rewards = _f32(rewards).astype(np.float64)
         terminated = np.asarray(terminated, dtype=bool)
         truncated = np.asarray(truncated, dtype=bool)
-        info = {"goals_reached": np.asarray(reached, dtype=np.int64)}
+        info = {"goals_reached": np.asarray(reached, dtype=np.int64), "over_wall": np.asarray(over_wall, dtype=bool)}
         ended = terminated | truncated
         if ended.any():
             final = np.empty(self.num_envs, dtype=object)
