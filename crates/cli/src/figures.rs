@@ -4,12 +4,12 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde_json::json;
 use slither_nav::figures::{FigureRun, corner_turn, corridor, layouts};
-use slither_nav::{World, load_params, load_policy_with_source};
-use slither_plan::{OccupancyGrid, plan_on};
-use slither_viz::runs::{ComparePoint, compare, cpg_params, joint_tracks};
+use slither_nav::{RunSetup, World};
+use slither_plan::OccupancyGrid;
+use slither_viz::runs::{compare, cpg_params, yaw_and_pitch_tracks};
 use slither_viz::{LinePlot, MapFigure, SchemeLayer, save_grid, save_map_panels, save_scheme, write_atomic};
 
 use crate::commands::create_dir;
@@ -23,82 +23,29 @@ fn both(out: &Path, name: &str, draw: impl Fn(&Path) -> Result<()>) -> Result<Ve
     Ok(files.to_vec())
 }
 
-/// The paper's Fig. 1 with the crate of each layer.
-fn scheme_layers() -> Vec<SchemeLayer> {
-    let layer = |name: &str, home: &str, detail: &str, rate: &str, hands_down: &str| SchemeLayer {
-        name: name.into(),
-        home: home.into(),
-        detail: detail.into(),
-        rate: rate.into(),
-        hands_down: hands_down.into(),
-    };
-    vec![
-        layer(
-            "Global planning",
-            "crates/plan",
-            "A* on the inflated occupancy grid → waypoints 1–2.5 m apart",
-            "once, and on each replan",
-            "next waypoint (x, y, heading)",
-        ),
-        layer(
-            "Local navigation (RL)",
-            "crates/nav + crates/learn",
-            "actor 21 → 7 CPG parameters (TD3 with prior data; DDPG preset)",
-            "0.5 Hz: one decision per 2 s",
-            "R, ω, θ, δ for yaw and pitch",
-        ),
-        layer(
-            "Gait generation",
-            "crates/gait",
-            "two CPGs (pitch, yaw) → 11 joint targets; PID → torques",
-            "50 Hz CPG, PID every physics step",
-            "joint torques",
-        ),
-        layer("Physics", "crates/sim", "12 rigid links, compliant ground, Stribeck friction, walls", "1 kHz (dt 1 ms)", ""),
-    ]
-}
-
 /// Yaw joints are odd, pitch joints even (1-based); three of each.
 fn joint_panels(run: &FigureRun, what: &str) -> Vec<LinePlot> {
-    let o = &run.outcome;
-    let t0 = o.trajectory.first().map_or(0.0, |s| s.t);
     let (a, b) = run.window_s;
-    let samples: Vec<(f64, &[f64], &[f64])> =
-        o.trajectory.iter().map(|s| (s.t - t0, s.joints.as_slice(), s.targets.as_slice())).filter(|s| s.0 >= a && s.0 <= b).collect();
-    [("yaw", [1, 5, 9]), ("pitch", [2, 6, 10])]
+    let mut samples = run.outcome.joint_samples();
+    samples.retain(|s| s.0 >= a && s.0 <= b);
+    yaw_and_pitch_tracks(|kind| format!("{kind} joints, {what}: target (wide) and measured"), &samples)
         .into_iter()
-        .map(|(kind, joints)| {
-            let mut p = joint_tracks(&format!("{kind} joints, {what}: target (wide) and measured"), &samples, &joints);
+        .map(|(_, mut p)| {
             p.size = (900, 420);
             p
         })
         .collect()
 }
 
-fn com_trace(run: &FigureRun) -> Vec<(f64, f64)> {
-    run.outcome.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect()
-}
-
-/// Reads `slither compare`'s CSV (agent, env_steps, updates, wall_s, success_rate).
-fn read_compare(path: &Path) -> Result<Vec<ComparePoint>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let rows = slither_nav::CompareRow::read_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    Ok(rows
-        .into_iter()
-        .map(|r| ComparePoint { agent: r.agent, env_steps: r.env_steps, wall_s: r.wall_s, success_rate: r.success_rate })
-        .collect())
-}
-
 /// `slither figures`.
 pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64) -> Result<()> {
-    let (policy, source) = load_policy_with_source(policy)?;
-    let (cfg, wall_height_m) = load_params(None, &policy, &slither_nav::WorldFlags::default())?;
+    let RunSetup { policy, source, cfg, wall_height_m } = RunSetup::load(policy, None, &slither_nav::WorldFlags::default(), seed)?;
     create_dir(out)?;
     let mut written = Vec::new();
     let mut numbers = serde_json::Map::new();
 
     // Fig. 1: the four layers.
-    let layers = scheme_layers();
+    let layers = SchemeLayer::slither();
     let feedback = "IMU + joint encoders\n→ observation;\nCoM → progress\nmonitor, replan";
     written.extend(both(out, "scheme", |p| save_scheme(p, "slither: the paper's four-layer hierarchy", &layers, feedback, 1))?);
     numbers.insert(
@@ -108,11 +55,10 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
 
     // The maze scenario and its A* path, with the planner's inflation shading.
     let world = World::maze(8, 8, seed, wall_height_m);
-    let ends = world.endpoints(seed, &cfg.plan, None, None, true)?;
-    let costs = world.costs(&cfg.plan);
-    let plan = plan_on(&world.grid, &costs, ends.start, ends.goal, &cfg.plan)?;
+    let route = world.route(seed, &cfg.plan, None, None)?;
+    let plan = &route.plan;
     let title = format!("{}: A* plan {:.1} m, {} waypoints", world.label, plan.length_m, plan.waypoints.len());
-    let fig = MapFigure::of_plan(title, &plan, &costs);
+    let fig = MapFigure::of_plan(title, plan, &route.costs);
     written.extend(both(out, "maze_plan", |p| save_map_panels(p, &[(&world.grid, fig.clone())], 1, (1000, 990)))?);
     numbers.insert(
         "maze_plan".into(),
@@ -143,7 +89,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
     let map = MapFigure {
         title: format!("sidewinding under the policy: {}, {:.1} m in {:.0} s", o.reason.name(), o.path_length_m, o.sim_time_s),
         path: o.path.clone(),
-        trace: com_trace(&straight),
+        trace: straight.outcome.com_xy(),
         start: Some(o.start),
         goal: Some(o.goal),
         ..Default::default()
@@ -165,7 +111,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
         ),
         path: o.path.clone(),
         waypoints: o.plans.first().cloned().unwrap_or_default(),
-        trace: com_trace(&turn.run),
+        trace: turn.run.outcome.com_xy(),
         start: Some(o.start),
         goal: Some(o.goal),
         highlight: Some(("corner cell".into(), turn.corner)),
@@ -178,23 +124,14 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
     let params = cpg_params(&o.decisions, o.sim_time_s);
     written.extend(both(out, "turn_cpg_params", |p| save_grid(p, &params, 2))?);
 
-    let figure_run = |r: &FigureRun| {
-        json!({
-            "world": r.label, "summary": r.outcome.summary_json(), "window_s": r.window_s,
-            "mean_speed_mps": r.mean_speed_mps, "primitives": r.primitives,
-            "decisions": r.outcome.decisions,
-            // The CoM every 0.1 s (the figures draw every CPG tick).
-            "com": com_trace(r).into_iter().step_by(5).collect::<Vec<_>>(),
-        })
-    };
-    numbers.insert("sidewind".into(), figure_run(&straight));
-    let mut turn_json = figure_run(&turn.run);
+    numbers.insert("sidewind".into(), straight.json());
+    let mut turn_json = turn.run.json();
     turn_json["corner"] = json!(turn.corner);
     turn_json["headings_deg"] = json!(turn.headings_deg);
     numbers.insert("turn".into(), turn_json);
 
     // RL-CPG vs joint space, from the committed comparison run.
-    match read_compare(compare_csv) {
+    match slither_nav::CompareRow::read(compare_csv).map(|rows| crate::learning::compare_points(&rows)) {
         Ok(points) => {
             let plots = compare(&points, "TD3, from compare.csv");
             written.extend(both(out, "compare", |p| save_grid(p, &plots, 2))?);

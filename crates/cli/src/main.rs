@@ -238,20 +238,20 @@ enum Command {
 
 /// The world settings of navigate and eval: walls, params file, ground.
 #[derive(Args)]
-struct WorldArgs {
+pub struct WorldArgs {
     /// Height of the simulated walls, m (default 1.0, SPEC §5; a body that gets on top of a wall fails `over_wall`).
     #[arg(long, value_parser = parse_height, allow_hyphen_values = true)]
-    wall_height: Option<f64>,
+    pub wall_height: Option<f64>,
     /// Planner, navigator and world settings (TOML; see crates/nav/src/params.rs).
     #[arg(long)]
-    params: Option<PathBuf>,
+    pub params: Option<PathBuf>,
     #[command(flatten)]
     terrain: TerrainArg,
 }
 
 impl WorldArgs {
-    fn flags(&self) -> (Option<&std::path::Path>, WorldFlags) {
-        (self.params.as_deref(), WorldFlags { wall_height_m: self.wall_height, terrain: self.terrain.terrain.clone() })
+    fn flags(&self) -> WorldFlags {
+        WorldFlags { wall_height_m: self.wall_height, terrain: self.terrain.terrain.clone() }
     }
 }
 
@@ -267,22 +267,22 @@ struct TerrainArg {
 /// Where to plan or navigate: a maze or a map, start, goal, seed.
 #[derive(Args)]
 #[command(group = clap::ArgGroup::new("world").required(true).multiple(false).args(["maze", "map"]))]
-struct Target {
+pub struct Target {
     /// A random Kruskal maze of W×H cells (e.g. 8x8).
     #[arg(long)]
-    maze: Option<String>,
+    pub maze: Option<String>,
     /// A ROS map_server YAML file.
     #[arg(long)]
-    map: Option<PathBuf>,
+    pub map: Option<PathBuf>,
     /// Start x,y in metres (default: first cell's centre, or a random free point on a map).
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-    start: Option<(f64, f64)>,
+    pub start: Option<(f64, f64)>,
     /// Goal x,y in metres (default: last cell's centre, or a random free point on a map).
     #[arg(long, value_parser = parse_point, allow_hyphen_values = true)]
-    goal: Option<(f64, f64)>,
+    pub goal: Option<(f64, f64)>,
     /// Random seed (maze layout, random start/goal).
     #[arg(long, default_value_t = 0)]
-    seed: u64,
+    pub seed: u64,
 }
 
 #[derive(Clone, Copy, PartialEq, ValueEnum)]
@@ -302,7 +302,7 @@ enum ExportFormat {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum BenchWhat {
+pub enum BenchWhat {
     /// Physics step time.
     Sim,
     /// Maze generation and A* time.
@@ -330,6 +330,37 @@ macro_rules! say {
     ($json:expr, $($arg:tt)*) => {
         if $json { eprintln!($($arg)*) } else { println!($($arg)*) }
     };
+}
+
+/// Progress on stderr: a bar on a terminal, each line printed otherwise.
+pub struct Progress(Option<indicatif::ProgressBar>);
+
+impl Progress {
+    /// A bar of `len` steps, drawn with indicatif's `template`.
+    pub fn new(len: u64, template: &str) -> Progress {
+        let style = indicatif::ProgressStyle::with_template(template).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        Progress(std::io::IsTerminal::is_terminal(&std::io::stderr()).then(|| indicatif::ProgressBar::new(len).with_style(style)))
+    }
+
+    /// Moves to `position` (one step on for `None`) and shows `line`.
+    pub fn show(&self, position: Option<u64>, line: String) {
+        match &self.0 {
+            Some(bar) => {
+                position.map_or_else(|| bar.inc(1), |p| bar.set_position(p));
+                bar.set_message(line);
+            }
+            None if !line.is_empty() => eprintln!("{line}"),
+            None => {}
+        }
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        if let Some(bar) = &self.0 {
+            bar.finish_and_clear();
+        }
+    }
 }
 
 /// A run whose robot did not reach the goal: exit status 1 (bad input is 2).
@@ -379,28 +410,16 @@ fn main() {
         Command::Gait { preset, params, seconds, out, json, terrain, .. } => {
             commands::gait(&preset, params, seconds, &out, json, terrain.terrain.as_deref())
         }
-        Command::Plan { target: t, out, json, params } => {
-            commands::plan(t.maze.as_deref(), t.map.as_deref(), t.start, t.goal, t.seed, &out, json, params.as_deref())
-        }
+        Command::Plan { target, out, json, params } => commands::plan(&target, &out, json, params.as_deref()),
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Navigate { target: t, policy, out, json, world, gif, plots } => navigation::navigate_cmd(
-            t.maze.as_deref(),
-            t.map.as_deref(),
-            t.start,
-            t.goal,
-            t.seed,
-            policy.as_deref(),
-            &out,
-            json,
-            world.flags(),
-            gif,
-            plots,
-        ),
+        Command::Navigate { target, policy, out, json, world, gif, plots } => {
+            navigation::navigate_cmd(&target, policy.as_deref(), &out, json, &world, gif, plots)
+        }
         Command::Eval { local: true, episodes, seed, policy, json, .. } => learning::eval_local(policy.as_deref(), episodes, seed, json),
         Command::Eval { episodes, size, sizes, map, seed, policy, json, world, .. } => {
-            navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json, world.flags())
+            navigation::eval_cmd(episodes, size.as_deref(), sizes.as_deref(), map.as_deref(), seed, policy.as_deref(), json, &world)
         }
         Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step, cpg_agent } => {
             learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step, cpg_agent == CpgAgent::Shipped)
@@ -410,9 +429,7 @@ fn main() {
             commands::export(matches!(format, ExportFormat::Mjcf), out.as_deref(), policy.as_deref())
         }
         Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
-        Command::Bench { what: BenchWhat::Sim, json } => commands::bench_sim(json),
-        Command::Bench { what: BenchWhat::Plan, json } => commands::bench_plan(json),
-        Command::Bench { what: BenchWhat::Learn, json } => learning::bench_learn(json),
+        Command::Bench { what, json } => commands::bench(what, json),
     };
     if let Err(e) = result {
         eprintln!("error: {}", format!("{e:#}").replace('\n', " "));

@@ -70,6 +70,14 @@ impl CpgParams {
         CpgParams::PRESETS.iter().find(|(n, _)| *n == name).map(|(_, p)| *p)
     }
 
+    /// A preset by name, or an error listing the presets.
+    pub fn named(name: &str) -> Result<CpgParams, String> {
+        CpgParams::preset(name).ok_or_else(|| {
+            let names: Vec<&str> = CpgParams::PRESETS.iter().map(|(n, _)| *n).collect();
+            format!("unknown preset '{name}'; choose one of {}", names.join(", "))
+        })
+    }
+
     /// Parameters from a normalised action (each entry clamped to [-1, 1]).
     pub fn from_action(action: &[f64]) -> CpgParams {
         assert_eq!(action.len(), ACTION_DIM, "a CPG action has {ACTION_DIM} entries");

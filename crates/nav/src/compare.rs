@@ -86,6 +86,37 @@ impl CompareRow {
     pub fn read_csv(text: &str) -> Result<Vec<CompareRow>, slither_learn::csv::CsvError> {
         slither_learn::csv::read(text, "compare")
     }
+
+    /// Reads a `compare.csv` file.
+    pub fn read(path: &std::path::Path) -> anyhow::Result<Vec<CompareRow>> {
+        let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+        CompareRow::read_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+    }
+}
+
+/// `compare.json`: the run's settings and each agent's summary.
+pub fn compare_json(cfg: &CompareConfig, summaries: &[AgentSummary]) -> serde_json::Value {
+    let cpg_agent =
+        if cfg.cpg_recipe.is_some() { "shipped recipe (rlpd, slither train's default)" } else { "td3, as the joint-space agent" };
+    serde_json::json!({"budget_minutes": cfg.budget_minutes, "seed": cfg.seed, "algorithm": "td3", "n_step": cfg.rollout.n_step,
+        "cpg_agent": cpg_agent, "agents": summaries})
+}
+
+impl AgentSummary {
+    /// One line for people: steps, updates, time, when it reached 50 % and 90 %, final success.
+    pub fn text(&self) -> String {
+        let minutes = |v: &serde_json::Value| v.as_f64().map(|s| format!("{:.1} min", s / 60.0)).unwrap_or_else(|| "not reached".into());
+        format!(
+            "{}: {} env steps, {} updates, {:.1} min; 50 % at {}, 90 % at {}; final success {:.2}",
+            self.agent,
+            self.env_steps,
+            self.updates,
+            self.wall_time_s / 60.0,
+            minutes(&self.time_to_50),
+            minutes(&self.time_to_90),
+            self.final_success
+        )
+    }
 }
 
 /// Summary of one agent's run.

@@ -272,3 +272,42 @@ pub fn evaluate(
         runs,
     })
 }
+
+/// `slither eval --local`: SPEC §4's local evaluation of a policy file on
+/// the task its header records (60 s per goal).
+#[derive(Clone, Debug, Serialize)]
+pub struct LocalReport {
+    /// Goals.
+    pub episodes: usize,
+    /// Fraction reached.
+    pub success_rate: f64,
+    /// Median time to reach, s, over the reached goals.
+    pub median_time_s: Option<f64>,
+    /// Wall time of the evaluation, s.
+    pub wall_time_s: f64,
+}
+
+impl LocalReport {
+    /// Runs `episodes` goals from `seed`.
+    pub fn run(policy: &slither_learn::checkpoint::Policy, episodes: usize, seed: u64) -> anyhow::Result<LocalReport> {
+        let nav = crate::nav_config_for(policy)?;
+        let started = std::time::Instant::now();
+        let e = crate::local::local_eval(&nav.local, &|obs: &[f32]| policy.act(obs), episodes, seed, 60.0)?;
+        let wall_time_s = started.elapsed().as_secs_f64();
+        Ok(LocalReport { episodes: e.episodes, success_rate: e.success_rate, median_time_s: e.median_time_s, wall_time_s })
+    }
+
+    /// The task as provenance records it.
+    pub fn task() -> serde_json::Value {
+        serde_json::json!({"kind": "local", "task": "SPEC §4: open ground, goals 1–4 m away, 60 s each"})
+    }
+
+    /// One line for people.
+    pub fn text(&self) -> String {
+        let median = self.median_time_s.map_or_else(|| "–".to_string(), |t| format!("{t:.1} s"));
+        format!(
+            "local evaluation: {} goals 1–4 m away, 60 s each: success rate {:.2}, median time {median}",
+            self.episodes, self.success_rate
+        )
+    }
+}

@@ -62,6 +62,20 @@ pub struct FigureRun {
     pub primitives: Vec<Primitive>,
 }
 
+impl FigureRun {
+    /// The numbers behind its figures (figures.json): the world, the run's
+    /// summary, the window, speed, primitives, decisions, the CoM every 0.1 s.
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "world": self.label, "summary": self.outcome.summary_json(), "window_s": self.window_s,
+            "mean_speed_mps": self.mean_speed_mps, "primitives": self.primitives,
+            "decisions": self.outcome.decisions,
+            // The figures draw every CPG tick (0.02 s).
+            "com": self.outcome.com_xy().into_iter().step_by(5).collect::<Vec<_>>(),
+        })
+    }
+}
+
 /// The corner-turn run: a [`FigureRun`] through the corner cell of a 2×2
 /// maze, with that cell.
 #[derive(Clone, Debug, Serialize)]

@@ -33,19 +33,19 @@ pub mod shipped;
 pub mod train;
 pub mod world;
 
-pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, time_gait_layer};
+pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, sweep_csv, sweep_text, time_gait_layer};
 
-pub use compare::{AgentSummary, CompareConfig, CompareRow, compare};
-pub use eval::{EvalReport, EvalWorlds, evaluate};
+pub use compare::{AgentSummary, CompareConfig, CompareRow, compare, compare_json};
+pub use eval::{EvalReport, EvalWorlds, LocalReport, evaluate};
 pub use joint_space::JointSpaceEnv;
 pub use local::{
     ArenaWalls, DomainRandomization, LagSigns, LocalEval, LocalNavConfig, LocalNavEnv, LocalTask, LookaheadTeacher, OBS_DIM, RewardWeights,
-    local_eval, local_eval_in,
+    TeacherGait, local_eval, local_eval_in,
 };
 pub use navigator::{LocalPolicy, NavConfig, NavOutcome, Reason, Sample, navigate};
-pub use params::{WorldFlags, load_params};
+pub use params::{RunSetup, WorldFlags, load_params};
 pub use provenance::{PolicySource, Provenance, round_floats, sha256_hex};
 pub use robot::{Frame, FrameKind, Robot};
 pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source, nav_config_for};
 pub use train::{Method, MetricsRow, PriorConfig, ScheduleConfig, TrainConfig, TrainOutcome, machine_description, train};
-pub use world::{Endpoints, World, grid_walls, maze_walls};
+pub use world::{Endpoints, Route, World, grid_walls, maze_walls, parse_maze_size};

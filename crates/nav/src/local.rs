@@ -639,27 +639,75 @@ impl Default for LookaheadTeacher {
     /// The 12 gaits of SPEC §4: R_yaw 1.0, R_pitch 0.5, ω ±max, θ ±1 rad,
     /// δ_yaw ∈ {−0.1, 0, 0.1}.
     fn default() -> Self {
-        LookaheadTeacher::with_gaits(&[1.0], LagSigns::Both)
+        LookaheadTeacher::with_gaits(&[TeacherGait::SPEC], LagSigns::Both)
+    }
+}
+
+/// The shape of a look-ahead teacher's gait: amplitudes and phase-lag
+/// magnitudes (TOML `[R_yaw, R_pitch, θ_yaw, θ_pitch]`, rad); the teacher
+/// adds both ω signs, the lag signs of [`LagSigns`] and three δ_yaw.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "[f64; 4]", into = "[f64; 4]")]
+pub struct TeacherGait {
+    /// R_yaw, rad.
+    pub amplitude_yaw: f64,
+    /// R_pitch, rad.
+    pub amplitude_pitch: f64,
+    /// |θ_yaw|, rad.
+    pub lag_yaw: f64,
+    /// |θ_pitch|, rad.
+    pub lag_pitch: f64,
+}
+
+impl TeacherGait {
+    /// SPEC §4's gait: R_yaw 1.0, R_pitch 0.5, θ 1 rad on both CPGs.
+    pub const SPEC: TeacherGait = TeacherGait::equal_lags(1.0);
+
+    /// R_yaw 1.0, R_pitch 0.5 and this lag on both CPGs, rad.
+    pub const fn equal_lags(lag_rad: f64) -> TeacherGait {
+        TeacherGait { amplitude_yaw: 1.0, amplitude_pitch: 0.5, lag_yaw: lag_rad, lag_pitch: lag_rad }
+    }
+
+    /// Checks that the amplitudes are in SPEC §4's [0, 1.5] and the lags in [0, π].
+    pub fn validate(&self) -> Result<(), String> {
+        let [ry, rp, ly, lp] = <[f64; 4]>::from(*self);
+        let within = |v: f64, max: f64| v.is_finite() && (0.0..=max).contains(&v);
+        if within(ry, 1.5) && within(rp, 1.5) && within(ly, std::f64::consts::PI) && within(lp, std::f64::consts::PI) {
+            Ok(())
+        } else {
+            Err(format!("[R_yaw, R_pitch, θ_yaw, θ_pitch] needs amplitudes in [0, 1.5] and lags in [0, π] rad, got {:?}", [ry, rp, ly, lp]))
+        }
+    }
+}
+
+impl From<[f64; 4]> for TeacherGait {
+    fn from([amplitude_yaw, amplitude_pitch, lag_yaw, lag_pitch]: [f64; 4]) -> Self {
+        TeacherGait { amplitude_yaw, amplitude_pitch, lag_yaw, lag_pitch }
+    }
+}
+
+impl From<TeacherGait> for [f64; 4] {
+    fn from(g: TeacherGait) -> Self {
+        [g.amplitude_yaw, g.amplitude_pitch, g.lag_yaw, g.lag_pitch]
     }
 }
 
 impl LookaheadTeacher {
-    /// The teacher whose candidates are R_yaw 1.0, R_pitch 0.5, ω ±max,
-    /// θ = each sign of `signs` times each of `lags_rad` (θ_yaw = θ_pitch),
-    /// δ_yaw ∈ {−0.1, 0, 0.1}; no tie, the student's action not tried, one
-    /// decision of look-ahead.
-    pub fn with_gaits(lags_rad: &[f64], signs: LagSigns) -> Self {
+    /// The teacher whose candidates are each of `gaits` with ω ±max, its
+    /// lags times each sign of `signs`, δ_yaw ∈ {−0.1, 0, 0.1}; no tie, the
+    /// student's action not tried, one decision of look-ahead.
+    pub fn with_gaits(gaits: &[TeacherGait], signs: LagSigns) -> Self {
         let mut candidates = Vec::new();
         for omega in [-0.1, 0.1] {
             for &sign in signs.signs() {
-                for &lag in lags_rad {
+                for gait in gaits {
                     for offset in [-0.1, 0.0, 0.1] {
                         let p = CpgParams {
-                            amplitude_yaw: 1.0,
-                            amplitude_pitch: 0.5,
+                            amplitude_yaw: gait.amplitude_yaw,
+                            amplitude_pitch: gait.amplitude_pitch,
                             omega_rad_per_tick: omega,
-                            lag_yaw: sign * lag,
-                            lag_pitch: sign * lag,
+                            lag_yaw: sign * gait.lag_yaw,
+                            lag_pitch: sign * gait.lag_pitch,
                             offset_yaw: offset,
                             offset_pitch: 0.0,
                         };

@@ -221,6 +221,60 @@ impl NavOutcome {
         // The struct's own serde form: every field but the bulky ones it skips.
         serde_json::to_value(self).expect("a NavOutcome serialises")
     }
+
+    /// One line for people: reached or failed, why, times, lengths, waypoints, replans.
+    pub fn text(&self) -> String {
+        format!(
+            "{}: {} — {:.1} s simulated ({:.1} s wall), plan {:.1} m, travelled {:.1} m, {} waypoints, {} replans",
+            if self.reached { "reached" } else { "failed" },
+            self.detail,
+            self.sim_time_s,
+            self.wall_time_s,
+            self.path_length_m,
+            self.travelled_m,
+            self.waypoints,
+            self.replans
+        )
+    }
+
+    /// (time from the start, measured, target) joint angles of every
+    /// sample, as the joint plots take them.
+    pub fn joint_samples(&self) -> Vec<(f64, &[f64], &[f64])> {
+        let t0 = self.trajectory.first().map_or(0.0, |s| s.t);
+        self.trajectory.iter().map(|s| (s.t - t0, s.joints.as_slice(), s.targets.as_slice())).collect()
+    }
+
+    /// The CoM's (x, y) at every sample, m: the trace the map figures draw.
+    pub fn com_xy(&self) -> Vec<(f64, f64)> {
+        self.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect()
+    }
+
+    /// `trajectory.csv`: a [`Sample`] per CPG tick, time to the
+    /// millisecond, pose and joints to 10 µm / 10 µrad, the waypoint whole.
+    pub fn trajectory_csv(&self) -> String {
+        use std::fmt::Write as _;
+        let joints = self.trajectory.first().map_or(0, |s| s.joints.len());
+        let mut csv = Sample::columns(joints).join(",") + "\n";
+        for s in &self.trajectory {
+            let row = s.row();
+            let _ = write!(csv, "{:.3}", row[0]);
+            for v in &row[1..row.len() - 1] {
+                let _ = write!(csv, ",{v:.5}");
+            }
+            let _ = writeln!(csv, ",{}", s.waypoint);
+        }
+        csv
+    }
+
+    /// `decisions.csv`: the 7 CPG parameters the policy chose, a row per decision.
+    pub fn decisions_csv(&self) -> String {
+        let mut csv =
+            String::from("t_s,R_yaw_rad,R_pitch_rad,omega_rad_per_tick,lag_yaw_rad,lag_pitch_rad,offset_yaw_rad,offset_pitch_rad\n");
+        for (t, p) in &self.decisions {
+            csv += &format!("{t:.3},{}\n", p.as_array().map(|x| format!("{x:.5}")).join(","));
+        }
+        csv
+    }
 }
 
 /// Something that maps an observation to an action.

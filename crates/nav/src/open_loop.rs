@@ -1,5 +1,7 @@
 //! Open-loop gaits: fixed CPG parameters driving the simulated robot.
 
+use std::fmt::Write as _;
+
 use anyhow::{Context, Result};
 use serde::Serialize;
 use slither_gait::{CpgParams, GaitConfig, GaitController};
@@ -20,6 +22,75 @@ pub struct GaitRun {
     pub summary: GaitSummary,
 }
 
+impl GaitRun {
+    /// `com.csv`: time and CoM, a row per sample.
+    pub fn com_csv(&self) -> String {
+        let mut csv = String::from("time_s,x_m,y_m,z_m\n");
+        for (t, c) in self.times.iter().zip(&self.com) {
+            let _ = writeln!(csv, "{t:.3},{:.5},{:.5},{:.5}", c.x, c.y, c.z);
+        }
+        csv
+    }
+
+    /// (time, measured angles, target angles) per sample, as the joint plots take them.
+    pub fn joint_samples(&self) -> Vec<(f64, &[f64], &[f64])> {
+        self.times
+            .iter()
+            .zip(&self.joint_pos)
+            .zip(&self.joint_target)
+            .map(|((&t, q), target)| (t, q.as_slice(), target.as_slice()))
+            .collect()
+    }
+
+    /// `joints.csv`: time, every joint's target, then every joint's measured angle.
+    pub fn joints_csv(&self) -> String {
+        let nj = self.joint_pos.first().map_or(0, Vec::len);
+        let mut csv = String::from("time_s");
+        for kind in ["target", "measured"] {
+            for j in 1..=nj {
+                let _ = write!(csv, ",{kind}_{j}_rad");
+            }
+        }
+        csv.push('\n');
+        for ((t, target), measured) in self.times.iter().zip(&self.joint_target).zip(&self.joint_pos) {
+            let _ = write!(csv, "{t:.3}");
+            for v in target.iter().chain(measured) {
+                let _ = write!(csv, ",{v:.5}");
+            }
+            csv.push('\n');
+        }
+        csv
+    }
+}
+
+/// The `count` fastest gaits of [`sweep`], a line each.
+pub fn sweep_text(results: &[(CpgParams, GaitSummary)], count: usize) -> String {
+    let mut text = String::new();
+    for (p, s) in results.iter().take(count) {
+        let _ = writeln!(
+            text,
+            "  R_yaw {:.2} R_pitch {:.2} θ {:.2}: {:.3} m/s, heading {:+.0}°",
+            p.amplitude_yaw, p.amplitude_pitch, p.lag_yaw, s.mean_speed_mps, s.heading_change_deg
+        );
+    }
+    text
+}
+
+/// `sweep.csv`: the 7 parameters and the figures of merit of each gait of [`sweep`].
+pub fn sweep_csv(results: &[(CpgParams, GaitSummary)]) -> String {
+    let mut csv =
+        String::from("r_yaw,r_pitch,omega,lag_yaw,lag_pitch,offset_yaw,offset_pitch,distance_m,mean_speed_mps,heading_change_deg\n");
+    for (p, s) in results {
+        let v = p.as_array();
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.1}",
+            v[0], v[1], v[2], v[3], v[4], v[5], v[6], s.distance_m, s.mean_speed_mps, s.heading_change_deg
+        );
+    }
+    csv
+}
+
 /// The `slither gait --json` fields (SPEC §7).
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct GaitSummary {
@@ -32,6 +103,16 @@ pub struct GaitSummary {
     pub heading_change_deg: f64,
     /// Gait duration, s.
     pub seconds: f64,
+}
+
+impl GaitSummary {
+    /// One line for people about the gait called `name`.
+    pub fn text(&self, name: &str) -> String {
+        format!(
+            "{name}: {:.2} m in {:.0} s ({:.3} m/s), heading of travel {:+.1}°",
+            self.distance_m, self.seconds, self.mean_speed_mps, self.heading_change_deg
+        )
+    }
 }
 
 /// Lets the robot settle for 0.5 s, then runs `params` for `seconds`.

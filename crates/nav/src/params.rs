@@ -73,6 +73,31 @@ pub struct WorldFlags {
     pub terrain: Option<String>,
 }
 
+/// What a navigation run starts from (navigate, demo, eval, figures): the
+/// policy and where it came from, the navigator's settings and the wall
+/// height, the terrain seeded by the run's seed.
+pub struct RunSetup {
+    /// The local policy.
+    pub policy: slither_learn::checkpoint::Policy,
+    /// Where it came from (provenance).
+    pub source: crate::PolicySource,
+    /// Planner, navigator and local-task settings.
+    pub cfg: NavConfig,
+    /// Height of the walls, m.
+    pub wall_height_m: f64,
+}
+
+impl RunSetup {
+    /// Loads the policy (the shipped one for `None`), then the settings as
+    /// [`load_params`] does; the terrain takes `seed`.
+    pub fn load(policy: Option<&Path>, params: Option<&Path>, flags: &WorldFlags, seed: u64) -> anyhow::Result<RunSetup> {
+        let (policy, source) = crate::load_policy_with_source(policy)?;
+        let (mut cfg, wall_height_m) = load_params(params, &policy, flags)?;
+        cfg.local.sim.terrain_seed = seed;
+        Ok(RunSetup { policy, source, cfg, wall_height_m })
+    }
+}
+
 /// The navigator settings and wall height for a run with `policy`: the
 /// defaults, the policy's local task, then the params file at `path`, then
 /// explicit flags (a flag that contradicts the file is refused). The

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use slither_learn::checkpoint::Policy;
 use slither_learn::{Agent, AgentConfig, Algo, Dagger, LoopConfig, OffPolicy, Progress, Replay};
 
-use crate::local::{LagSigns, LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, local_eval};
+use crate::local::{LagSigns, LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, TeacherGait, local_eval};
 
 /// How the policy is trained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -163,11 +163,16 @@ pub struct TrainConfig {
     /// `positive`. A discrete head always scores SPEC §4's 12 gaits.
     #[serde(default)]
     pub teacher_lag_signs: LagSigns,
-    /// Look-ahead teacher of a continuous actor: the magnitudes of phase lag
-    /// its gaits take, rad (SPEC §4's gaits: 1; about 1.5 climbs slopes
-    /// that 1 cannot).
-    #[serde(default = "spec_lags_rad")]
-    pub teacher_lags_rad: Vec<f64>,
+    /// Look-ahead teacher of a continuous actor: the shapes of its gaits,
+    /// each `[R_yaw, R_pitch, θ_yaw, θ_pitch]` (rad; see [`TeacherGait`]).
+    /// Default: SPEC §4's `[1.0, 0.5, 1.0, 1.0]`.
+    #[serde(default = "spec_gaits")]
+    pub teacher_gaits: Vec<TeacherGait>,
+    /// Read only (configs before `teacher_gaits`): lag magnitudes, each the
+    /// gait `[1.0, 0.5, lag, lag]`; [`TrainConfig::from_toml`] turns them
+    /// into `teacher_gaits`.
+    #[serde(default, skip_serializing)]
+    pub teacher_lags_rad: Option<Vec<f64>>,
     /// Imitation methods: the policy scores the teacher's 12 gaits and holds
     /// the best (a discrete head), instead of regressing on the 7 values —
     /// regression averages between equally good but distant gaits.
@@ -194,18 +199,40 @@ impl Default for TrainConfig {
             teacher_accepts_student: false,
             teacher_horizon: 1,
             teacher_lag_signs: LagSigns::Positive,
-            teacher_lags_rad: spec_lags_rad(),
+            teacher_gaits: spec_gaits(),
+            teacher_lags_rad: None,
             discrete_head: true,
         }
     }
 }
 
-/// The phase-lag magnitude of SPEC §4's teacher gaits, rad.
-fn spec_lags_rad() -> Vec<f64> {
-    vec![1.0]
+/// SPEC §4's teacher gait.
+fn spec_gaits() -> Vec<TeacherGait> {
+    vec![TeacherGait::SPEC]
 }
 
 impl TrainConfig {
+    /// The config of a `slither train` run into `out`: the file at `path`
+    /// (the defaults for `None`; a resumed run keeps `out/config.toml`
+    /// unless given one), then `method`, `seed` and `minutes` where given.
+    pub fn for_run(
+        path: Option<&Path>,
+        out: &Path,
+        resume: bool,
+        method: Option<Method>,
+        seed: Option<u64>,
+        minutes: Option<f64>,
+    ) -> anyhow::Result<TrainConfig> {
+        let saved = out.join("config.toml");
+        let path = if resume && path.is_none() && saved.exists() { Some(saved.as_path()) } else { path };
+        let mut cfg = TrainConfig::load(path)?;
+        cfg.method = method.unwrap_or(cfg.method);
+        cfg.seed = seed.unwrap_or(cfg.seed);
+        cfg.schedule.max_minutes = minutes.unwrap_or(cfg.schedule.max_minutes);
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
     /// Reads a training config file (TOML), or the defaults for `None`.
     pub fn load(path: Option<&Path>) -> anyhow::Result<TrainConfig> {
         let Some(p) = path else { return Ok(TrainConfig::default()) };
@@ -217,6 +244,12 @@ impl TrainConfig {
     pub fn from_toml(text: &str) -> anyhow::Result<TrainConfig> {
         let mut cfg: TrainConfig =
             toml::from_str(text).map_err(|e| anyhow::anyhow!("bad training config: {}", crate::params::toml_error(text, &e)))?;
+        if let Some(lags) = cfg.teacher_lags_rad.take() {
+            if cfg.teacher_gaits != spec_gaits() {
+                anyhow::bail!("bad training config: give teacher_gaits or the older teacher_lags_rad, not both");
+            }
+            cfg.teacher_gaits = lags.into_iter().map(TeacherGait::equal_lags).collect();
+        }
         cfg.validate()?;
         cfg.env = cfg.env.validated().map_err(|e| anyhow::anyhow!("bad training config: env: {e}"))?;
         Ok(cfg)
@@ -241,13 +274,11 @@ impl TrainConfig {
         if self.teacher_horizon == 0 || self.teacher_horizon > 10 {
             return Err(bad("teacher_horizon", format!("must be in 1..=10, got {}", self.teacher_horizon)));
         }
-        if self.teacher_lags_rad.is_empty()
-            || self.teacher_lags_rad.iter().any(|l| !(l.is_finite() && (0.0..=std::f64::consts::PI).contains(l)))
-        {
-            return Err(bad(
-                "teacher_lags_rad",
-                format!("must be one or more lags in [0, {}] rad, got {:?}", std::f64::consts::PI, self.teacher_lags_rad),
-            ));
+        if self.teacher_gaits.is_empty() {
+            return Err(bad("teacher_gaits", "needs at least one gait".into()));
+        }
+        for gait in &self.teacher_gaits {
+            gait.validate().map_err(|e| bad("teacher_gaits", e))?;
         }
         if !s.stop_success.is_finite() {
             return Err(bad("schedule", "stop_success must be finite".into()));
@@ -319,6 +350,29 @@ impl MetricsRow {
         };
         let text = std::fs::read_to_string(&path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
         MetricsRow::read_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+    }
+
+    /// A `slither curves` argument: a run (named by its last path
+    /// component) or `NAME=RUN1,RUN2,…`, several seeds of one recipe.
+    pub fn read_named_runs(arg: &str) -> anyhow::Result<(String, Vec<Vec<MetricsRow>>)> {
+        let (name, runs): (String, Vec<&str>) = match arg.split_once('=') {
+            Some((name, runs)) => (name.to_string(), runs.split(',').collect()),
+            None => (Path::new(arg).file_name().map_or_else(|| arg.to_string(), |n| n.to_string_lossy().into_owned()), vec![arg]),
+        };
+        Ok((name, runs.iter().map(|r| MetricsRow::read_run(Path::new(r))).collect::<anyhow::Result<_>>()?))
+    }
+
+    /// One line for people: decisions, minutes, local success, return, loss.
+    pub fn progress_line(&self) -> String {
+        format!(
+            "{} decisions, {:.1} min: local success {:.2} (median {:.1} s), return {:.1}, loss {:.4}",
+            self.env_steps,
+            self.wall_s / 60.0,
+            self.success_rate,
+            self.median_time_s,
+            self.episode_return,
+            self.loss
+        )
     }
 
     /// Several seeds of one recipe as one curve: at each evaluation (seeds
@@ -449,6 +503,10 @@ struct Counters {
     iteration: u64,
     next_eval: u64,
     best: f64,
+    /// The best evaluation's median time to a goal, s (none before a goal
+    /// is reached, and in checkpoints from before the tie-break).
+    #[serde(default)]
+    best_median_s: Option<f64>,
     wall_s: f64,
     fine_tuning: bool,
     divergences: u64,
@@ -589,7 +647,7 @@ impl Setup<'_> {
         // The discrete head scores SPEC §4's 12 gaits, so its teacher does too.
         let gaits = match &self.head {
             Some(_) => LookaheadTeacher::default(),
-            None => LookaheadTeacher::with_gaits(&cfg.teacher_lags_rad, cfg.teacher_lag_signs),
+            None => LookaheadTeacher::with_gaits(&cfg.teacher_gaits, cfg.teacher_lag_signs),
         };
         LookaheadTeacher { tie_m: cfg.teacher_tie_m, accept_student: cfg.teacher_accepts_student, horizon: cfg.teacher_horizon, ..gaits }
     }
@@ -702,8 +760,14 @@ impl Files {
         });
         let policy = setup.policy(agent, provenance);
         policy.save(&self.last)?;
-        if row.success_rate > c.best {
+        // The best evaluation: the highest success rate, and among equal
+        // rates the fastest (evaluations of 100 goals often tie at 0.99–1.00
+        // while their median times differ by a third).
+        let median_s = Some(row.median_time_s).filter(|t| !t.is_nan());
+        let faster = median_s.unwrap_or(f64::INFINITY) < c.best_median_s.unwrap_or(f64::INFINITY);
+        if row.success_rate > c.best || (row.success_rate == c.best && faster) {
             c.best = row.success_rate;
+            c.best_median_s = median_s;
             policy.save(&self.policy)?;
         }
         c.divergences = row.divergences;

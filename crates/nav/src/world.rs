@@ -28,7 +28,59 @@ pub struct World {
     costs: std::sync::OnceLock<(PlanConfig, std::sync::Arc<CostMap>)>,
 }
 
+/// Parses a maze size "WxH" (cells, each 1 to 200).
+pub fn parse_maze_size(s: &str) -> anyhow::Result<(usize, usize)> {
+    let (w, h) = s.split_once(['x', 'X']).with_context(|| format!("maze size must look like 8x8, got '{s}'"))?;
+    let parse = |v: &str| v.trim().parse::<usize>().ok().filter(|&n| (1..=200).contains(&n));
+    match (parse(w), parse(h)) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => anyhow::bail!("maze size must be two whole numbers from 1 to 200 like 8x8, got '{s}'"),
+    }
+}
+
+/// A global plan made in a [`World`], with the cost map it was made on.
+#[derive(Clone, Debug)]
+pub struct Route {
+    /// The A* path and its waypoints.
+    pub plan: slither_plan::Plan,
+    /// The inflated cost map (the world's cached one).
+    pub costs: std::sync::Arc<CostMap>,
+    /// Time A* took, ms.
+    pub plan_ms: f64,
+}
+
+impl Route {
+    /// `slither plan --json`'s object: start, goal, length, waypoints, time.
+    pub fn summary_json(&self) -> serde_json::Value {
+        let p = &self.plan;
+        serde_json::json!({"start": p.start, "goal": p.goal, "path_length_m": p.length_m, "waypoints": p.waypoints, "plan_ms": self.plan_ms})
+    }
+}
+
 impl World {
+    /// The world a maze size ("WxH", see [`parse_maze_size`]) or a map file
+    /// names, the maze drawn with `seed`.
+    pub fn of(maze: Option<&str>, map: Option<&Path>, seed: u64, wall_height_m: f64) -> anyhow::Result<World> {
+        match (maze, map) {
+            (Some(size), _) => {
+                let (w, h) = parse_maze_size(size)?;
+                Ok(World::maze(w, h, seed, wall_height_m))
+            }
+            (None, Some(path)) => World::map(path, wall_height_m),
+            (None, None) => anyhow::bail!("give a maze size (WxH) or a map file (YAML)"),
+        }
+    }
+
+    /// The global plan from [`World::endpoints`]' start and goal (a maze's
+    /// corners, a map's random pair, unless given) on the cached cost map.
+    pub fn route(&self, seed: u64, plan: &PlanConfig, start: Option<(f64, f64)>, goal: Option<(f64, f64)>) -> anyhow::Result<Route> {
+        let ends = self.endpoints(seed, plan, start, goal, true)?;
+        let costs = self.costs(plan);
+        let started = std::time::Instant::now();
+        let p = plan_on(&self.grid, &costs, ends.start, ends.goal, plan)?;
+        Ok(Route { plan: p, costs, plan_ms: started.elapsed().as_secs_f64() * 1e3 })
+    }
+
     /// A `width` × `height` Kruskal maze (SPEC §5) with walls `wall_height_m` tall.
     pub fn maze(width: usize, height: usize, seed: u64, wall_height_m: f64) -> World {
         let maze = Maze::kruskal(width, height, seed, MazeConfig { wall_height_m, ..MazeConfig::default() });

@@ -50,3 +50,42 @@ fn twelve_gait_baseline_keeps_the_session_3_recipe() {
     assert_eq!(cfg.rollout.student_noise, 0.0);
     assert_eq!((cfg.schedule.eval_every, cfg.schedule.max_decisions, cfg.schedule.max_minutes), (500, 1_000_000, 15.0));
 }
+
+#[test]
+fn teacher_gaits_take_any_shape_and_older_lag_lists_still_load() {
+    use slither_nav::{LagSigns, LookaheadTeacher, TeacherGait};
+    // configs/terrain-dr.toml predates teacher_gaits: its lags become gaits of SPEC §4's amplitudes.
+    let old = load("configs/terrain-dr.toml");
+    assert_eq!(old.teacher_gaits, vec![TeacherGait::equal_lags(1.0), TeacherGait::equal_lags(1.5)]);
+    assert!(!toml::to_string(&old).unwrap().contains("teacher_lags_rad"), "written configs name only teacher_gaits");
+    let shaped = TrainConfig::from_toml("teacher_gaits = [[1.5, 0.5, 1.0, 0.5]]").unwrap();
+    let g = shaped.teacher_gaits[0];
+    assert_eq!((g.amplitude_yaw, g.amplitude_pitch, g.lag_yaw, g.lag_pitch), (1.5, 0.5, 1.0, 0.5));
+    // The round trip keeps the shape.
+    assert_eq!(TrainConfig::from_toml(&toml::to_string(&shaped).unwrap()).unwrap().teacher_gaits, shaped.teacher_gaits);
+    for (bad, names) in [
+        ("teacher_gaits = [[1.5, 0.5, 1.0, 0.5]]\nteacher_lags_rad = [1.0]", "not both"),
+        ("teacher_gaits = [[2.0, 0.5, 1.0, 0.5]]", "teacher_gaits"),
+        ("teacher_gaits = [[1.0, 0.5, 4.0, 0.5]]", "teacher_gaits"),
+        ("teacher_gaits = []", "teacher_gaits"),
+    ] {
+        let e = TrainConfig::from_toml(bad).map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains(names), "{bad}: {e}");
+    }
+    // Each gait: both ω signs, each lag sign, three δ_yaw; the lags carry their sign to both CPGs.
+    let teacher = LookaheadTeacher::with_gaits(&shaped.teacher_gaits, LagSigns::Both);
+    assert_eq!(teacher.candidates.len(), 2 * 2 * 3);
+    let lags: Vec<(f64, f64)> = teacher
+        .candidates
+        .iter()
+        .map(|a| {
+            let p = slither_gait::CpgParams::from_action(&a.map(f64::from));
+            (p.lag_yaw, p.lag_pitch)
+        })
+        .collect();
+    assert!(
+        lags.iter().all(|&(y, p)| (y.abs() - 1.0).abs() < 1e-6 && (p.abs() - 0.5).abs() < 1e-6 && y.signum() == p.signum()),
+        "{lags:?}"
+    );
+    assert_eq!(LookaheadTeacher::with_gaits(&shaped.teacher_gaits, LagSigns::Positive).candidates.len(), 6);
+}

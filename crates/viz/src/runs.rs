@@ -33,6 +33,45 @@ pub fn joint_tracks(title: &str, samples: &[(f64, &[f64], &[f64])], joints: &[us
     plot
 }
 
+/// One evaluation of a training run, as [`learning_curve`] draws it.
+#[derive(Clone, Copy, Debug)]
+pub struct CurvePoint {
+    /// Training wall time so far, min.
+    pub wall_min: f64,
+    /// Env decisions so far.
+    pub decisions: f64,
+    /// Local success rate.
+    pub success_rate: f64,
+    /// Mean training return.
+    pub episode_return: f64,
+}
+
+/// A training run's success and return against wall time and decisions,
+/// four panels for [`crate::save_grid`] (two columns).
+pub fn learning_curve(title: &str, points: &[CurvePoint]) -> Vec<LinePlot> {
+    let pts = |x: fn(&CurvePoint) -> f64, y: fn(&CurvePoint) -> f64| points.iter().map(|p| (x(p), y(p))).collect::<Vec<_>>();
+    let panel = |t: &str, xl: &str, yl: &str, s: Series| {
+        let mut p = LinePlot::new(format!("{title}: {t}"), xl, yl).with(s);
+        p.size = (700, 450);
+        p
+    };
+    let (minutes, decisions) = (|p: &CurvePoint| p.wall_min, |p: &CurvePoint| p.decisions);
+    let (success, ret) = (|p: &CurvePoint| p.success_rate, |p: &CurvePoint| p.episode_return);
+    vec![
+        panel("local success", "wall time, min", "success rate (SPEC §4 eval)", Series::new("success", pts(minutes, success))),
+        panel("local success", "env decisions", "success rate (SPEC §4 eval)", Series::new("success", pts(decisions, success))),
+        panel("episode return", "wall time, min", "mean training return", Series::new("return", pts(minutes, ret)).colored(1)),
+        panel("episode return", "env decisions", "mean training return", Series::new("return", pts(decisions, ret)).colored(1)),
+    ]
+}
+
+/// Three yaw joints (1, 5, 9: odd, 1-based) and three pitch joints (2, 6,
+/// 10) as two [`joint_tracks`] plots, `("yaw", …)` then `("pitch", …)`,
+/// each titled `title(kind)`.
+pub fn yaw_and_pitch_tracks(title: impl Fn(&str) -> String, samples: &[(f64, &[f64], &[f64])]) -> [(&'static str, LinePlot); 2] {
+    [("yaw", [1, 5, 9]), ("pitch", [2, 6, 10])].map(|(kind, joints)| (kind, joint_tracks(&title(kind), samples, &joints)))
+}
+
 /// The 7 CPG parameters held at each decision as step curves, in four
 /// panels (amplitudes, frequency, lags, offsets) ending at `end_s`.
 pub fn cpg_params(decisions: &[(f64, CpgParams)], end_s: f64) -> Vec<LinePlot> {

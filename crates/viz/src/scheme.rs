@@ -25,6 +25,44 @@ pub struct SchemeLayer {
     pub hands_down: String,
 }
 
+impl SchemeLayer {
+    /// The paper's Fig. 1 as slither builds it, top to bottom, with the
+    /// crate of each layer.
+    pub fn slither() -> Vec<SchemeLayer> {
+        let layer = |name: &str, home: &str, detail: &str, rate: &str, hands_down: &str| SchemeLayer {
+            name: name.into(),
+            home: home.into(),
+            detail: detail.into(),
+            rate: rate.into(),
+            hands_down: hands_down.into(),
+        };
+        vec![
+            layer(
+                "Global planning",
+                "crates/plan",
+                "A* on the inflated occupancy grid → waypoints 1–2.5 m apart",
+                "once, and on each replan",
+                "next waypoint (x, y, heading)",
+            ),
+            layer(
+                "Local navigation (RL)",
+                "crates/nav + crates/learn",
+                "actor 21 → 7 CPG parameters (TD3 with prior data; DDPG preset)",
+                "0.5 Hz: one decision per 2 s",
+                "R, ω, θ, δ for yaw and pitch",
+            ),
+            layer(
+                "Gait generation",
+                "crates/gait",
+                "two CPGs (pitch, yaw) → 11 joint targets; PID → torques",
+                "50 Hz CPG, PID every physics step",
+                "joint torques",
+            ),
+            layer("Physics", "crates/sim", "12 rigid links, compliant ground, Stribeck friction, walls", "1 kHz (dt 1 ms)", ""),
+        ]
+    }
+}
+
 /// Writes the diagram of `layers`, with `feedback` labelling the arrow from
 /// the last layer back to layer `feedback_to` (0-based); `.svg` gives SVG.
 pub fn save_scheme(path: &Path, title: &str, layers: &[SchemeLayer], feedback: &str, feedback_to: usize) -> Result<()> {
