@@ -158,6 +158,18 @@ pub struct DomainRandomization {
 }
 
 impl DomainRandomization {
+    /// The shipped recipe's: friction ×0.8–1.2, link masses ×0.9–1.1,
+    /// motor limit 9–11 N·m, and a terrain mix of flat ground (twice), rough
+    /// ground (σ 3 and 5 cm), friction patches and 5° and 10° slopes.
+    pub fn shipped() -> DomainRandomization {
+        DomainRandomization {
+            friction_scale: Some([0.8, 1.2]),
+            mass_scale: Some([0.9, 1.1]),
+            torque_limit_nm: Some([9.0, 11.0]),
+            terrains: ["flat", "flat", "rough:0.03", "rough:0.05", "patches:0.3-1.0", "slope:5", "slope:10"].map(String::from).to_vec(),
+        }
+    }
+
     /// Whether anything is randomised.
     pub fn is_off(&self) -> bool {
         self.friction_scale.is_none() && self.mass_scale.is_none() && self.torque_limit_nm.is_none() && self.terrains.is_empty()

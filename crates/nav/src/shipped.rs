@@ -43,6 +43,9 @@ pub fn nav_config_for(policy: &Policy) -> anyhow::Result<crate::NavConfig> {
             anyhow::anyhow!("the policy's header has an environment config this build cannot read ({e}); retrain or use a matching slither")
         })?;
         cfg.local = local.validated().map_err(|e| anyhow::anyhow!("the policy's stored environment config is invalid: {e}"))?;
+        // Training's domain randomisation is not part of the task: every
+        // run and evaluation is on the nominal robot and ground.
+        cfg.local.randomize = crate::DomainRandomization::default();
     }
     Ok(cfg)
 }

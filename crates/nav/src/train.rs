@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use slither_learn::checkpoint::Policy;
 use slither_learn::{Agent, AgentConfig, Algo, Dagger, LoopConfig, OffPolicy, Progress, Replay};
 
-use crate::local::{LagSigns, LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, TeacherGait, local_eval};
+use crate::local::{DomainRandomization, LagSigns, LocalNavConfig, LocalNavEnv, LookaheadTeacher, OBS_DIM, TeacherGait, local_eval};
 
 /// How the policy is trained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -185,7 +185,9 @@ impl Default for TrainConfig {
         TrainConfig {
             method: Method::Rlpd,
             seed: 1,
-            env: LocalNavConfig::default(),
+            // Each training episode draws its robot and ground (SPEC §8:
+            // on in the shipped recipe; evaluations stay nominal).
+            env: LocalNavConfig { randomize: DomainRandomization::shipped(), ..LocalNavConfig::default() },
             // Layer norm in the critics: without it the critic, fitted on
             // the teacher's few gaits, extrapolated to the actor's actions
             // and fine-tuning fell to 0.8–0.9 (with the Q-filter, to 0).
@@ -193,13 +195,19 @@ impl Default for TrainConfig {
             // 2 learner updates per decision (4 was no better per decision);
             // the student explores with N(0, 0.1) while DAgger labels it.
             rollout: LoopConfig { updates_per_step: 2.0, student_noise: 0.1, ..LoopConfig::default() },
-            schedule: ScheduleConfig { max_decisions: 40_000, eval_every: 2000, ..ScheduleConfig::default() },
+            // Bounded by decisions (reproducible): 14–17 min here; the
+            // wall budget only stops a machine more than about 2× slower.
+            schedule: ScheduleConfig { max_minutes: 30.0, max_decisions: 40_000, eval_every: 2000, ..ScheduleConfig::default() },
             prior: PriorConfig::default(),
             teacher_tie_m: 0.2,
             teacher_accepts_student: false,
             teacher_horizon: 1,
             teacher_lag_signs: LagSigns::Positive,
-            teacher_gaits: spec_gaits(),
+            // Two fast shapes with the pitch lag half the yaw lag: 0.97 and
+            // 1.04 m/s on flat ground against SPEC §4's gait's 0.64, and
+            // the first keeps 0.69 m/s on rough:0.05 (the SPEC gait 0.25),
+            // the second climbs 10° slopes (docs/BENCHMARKS.md, "Terrain").
+            teacher_gaits: vec![TeacherGait::from([1.5, 0.5, 1.0, 0.5]), TeacherGait::from([1.5, 0.25, 1.0, 0.5])],
             teacher_lags_rad: None,
             discrete_head: true,
         }
@@ -507,6 +515,9 @@ struct Counters {
     /// is reached, and in checkpoints from before the tie-break).
     #[serde(default)]
     best_median_s: Option<f64>,
+    /// Whether the best policy so far is one RL has trained.
+    #[serde(default)]
+    best_trained_by_rl: bool,
     wall_s: f64,
     fine_tuning: bool,
     divergences: u64,
@@ -517,6 +528,17 @@ const STATE_FORMAT: &str = "slither-train-state-1";
 /// Everything method-specific, in one place: adding a method means a
 /// variant of [`Method`] and its arms here.
 impl Method {
+    /// Decisions of imitation before RL trains the actor: RLPD's prior
+    /// phase, DAgger+TD3BC's DAgger phase; 0 for the RL methods and for
+    /// those that only imitate (every policy of theirs is eligible as best).
+    fn imitation_decisions(self, cfg: &TrainConfig) -> u64 {
+        match self {
+            Method::Rlpd => cfg.prior.decisions,
+            Method::DaggerTd3bc => cfg.schedule.dagger_decisions,
+            _ => 0,
+        }
+    }
+
     /// The learner: DDPG or TD3 for the RL methods (RLPD with its BC weight
     /// on the prior half), the configured one for the imitation methods.
     fn agent_config(self, cfg: &TrainConfig) -> AgentConfig {
@@ -762,10 +784,16 @@ impl Files {
         policy.save(&self.last)?;
         // The best evaluation: the highest success rate, and among equal
         // rates the fastest (evaluations of 100 goals often tie at 0.99–1.00
-        // while their median times differ by a third).
+        // while their median times differ by a third). A method that starts
+        // by imitation picks only among policies RL has trained: the
+        // shipped policy is trained by RL (SPEC §4), not a clone.
         let median_s = Some(row.median_time_s).filter(|t| !t.is_nan());
         let faster = median_s.unwrap_or(f64::INFINITY) < c.best_median_s.unwrap_or(f64::INFINITY);
-        if row.success_rate > c.best || (row.success_rate == c.best && faster) {
+        // (Until RL has trained, the best clone stands in, so a run cut short still leaves a policy.)
+        let trained_by_rl = c.env_steps > cfg.method.imitation_decisions(cfg);
+        let better = row.success_rate > c.best || (row.success_rate == c.best && faster);
+        if (trained_by_rl && !c.best_trained_by_rl) || (trained_by_rl == c.best_trained_by_rl && better) {
+            c.best_trained_by_rl = trained_by_rl;
             c.best = row.success_rate;
             c.best_median_s = median_s;
             policy.save(&self.policy)?;

@@ -73,3 +73,19 @@ fn the_motor_limit_has_one_home_and_older_files_still_load() {
     let err = other.validate().unwrap_err();
     assert!(err.contains("env.gait.pid.torque_limit_nm (8)") && err.contains("env.sim.robot.torque_limit_nm (10)"), "{err}");
 }
+
+#[test]
+fn the_shipped_recipe_randomises_and_its_policy_runs_on_the_nominal_task() {
+    // SPEC §8: on in the shipped recipe, off in a plain task.
+    let recipe = slither_nav::TrainConfig::default();
+    assert_eq!(recipe.env.randomize, DomainRandomization::shipped());
+    let r = &recipe.env.randomize;
+    assert!(r.friction_scale.is_some() && r.mass_scale.is_some() && r.torque_limit_nm.is_some() && r.terrains.len() > 1);
+    assert!(LocalNavConfig::default().randomize.is_off());
+    // The shipped policy was trained that way (its header says so), yet
+    // navigation and evaluation read a nominal task from it.
+    let policy = slither_nav::load_policy(None).unwrap();
+    let trained_on = &policy.header.extra["config"]["env"]["randomize"];
+    assert_eq!(trained_on["terrains"].as_array().map(Vec::len), Some(r.terrains.len()), "{trained_on}");
+    assert!(slither_nav::nav_config_for(&policy).unwrap().local.randomize.is_off());
+}
