@@ -79,6 +79,13 @@ pub struct Policy {
     pub header: PolicyHeader,
 }
 
+/// The row of a discrete head's action `table` that its `scores` select:
+/// the highest-scoring one. The one decoder of a discrete head, for
+/// policies and envs alike.
+pub fn head_action<'a, R: AsRef<[f32]>>(table: &'a [R], scores: &[f32]) -> &'a [f32] {
+    table[argmax(scores)].as_ref()
+}
+
 /// Index of the largest entry (the first of equals; 0 for an empty slice).
 pub fn argmax(v: &[f32]) -> usize {
     let mut best = 0;
@@ -145,7 +152,7 @@ impl Policy {
     pub fn act(&self, obs: &[f32]) -> Vec<f32> {
         let out = self.outputs(obs);
         match &self.action_table {
-            Some(t) => t[argmax(&out)].clone(),
+            Some(t) => head_action(t, &out).to_vec(),
             None => out,
         }
     }

@@ -393,7 +393,7 @@ impl LocalNavEnv {
     /// The 7 CPG action values an env action stands for.
     pub fn decode(&self, action: &[f32]) -> Vec<f32> {
         match &self.head {
-            Some(gaits) => gaits[slither_learn::checkpoint::argmax(action)].to_vec(),
+            Some(gaits) => slither_learn::checkpoint::head_action(gaits, action).to_vec(),
             None => action.to_vec(),
         }
     }

@@ -137,7 +137,11 @@ pub struct TrainConfig {
     pub method: Method,
     /// Seed of everything random.
     pub seed: u64,
-    /// The task.
+    /// The task. A file without `[env]` means the plain task, randomising
+    /// nothing (what every config before the shipped recipe randomised
+    /// meant); only `TrainConfig::default()`, `slither train` without a
+    /// config, is the shipped recipe's randomised one.
+    #[serde(default)]
     pub env: LocalNavConfig,
     /// Networks and learner.
     pub agent: AgentConfig,

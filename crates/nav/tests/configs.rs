@@ -89,3 +89,16 @@ fn teacher_gaits_take_any_shape_and_older_lag_lists_still_load() {
     );
     assert_eq!(LookaheadTeacher::with_gaits(&shaped.teacher_gaits, LagSigns::Positive).candidates.len(), 6);
 }
+
+#[test]
+fn a_config_file_randomises_only_when_it_says_so() {
+    // configs/td3.toml and the other baselines predate randomisation and say nothing of it.
+    for path in ["configs/td3.toml", "configs/ddpg.toml", "configs/ddpg-paper.toml", "configs/dagger-discrete.toml"] {
+        assert!(load(path).env.randomize.is_off(), "{path}");
+    }
+    assert!(TrainConfig::from_toml("method = \"rlpd\"").unwrap().env.randomize.is_off());
+    assert!(!load("configs/terrain-dr.toml").env.randomize.is_off());
+    // The shipped recipe states its randomisation, and so does the default it equals.
+    assert!(!load("policies/local-nav.toml").env.randomize.is_off());
+    assert!(!TrainConfig::default().env.randomize.is_off());
+}
