@@ -62,9 +62,9 @@ pub fn train(
 /// `slither eval --local`, on the task the policy's header records.
 pub fn eval_local(policy: Option<&Path>, episodes: usize, seed: u64, json_out: bool) -> Result<()> {
     let (policy, source) = slither_nav::load_policy_with_source(policy)?;
-    let report = LocalReport::run(&policy, episodes, seed)?;
+    let nav = slither_nav::nav_config_for(&policy)?;
+    let report = LocalReport::run(&policy, &nav, episodes, seed)?;
     if json_out {
-        let nav = slither_nav::nav_config_for(&policy)?;
         println!("{}", slither_nav::Provenance::new(seed, LocalReport::task(), source, &nav).attach(&report));
     } else {
         println!("{}", report.text());

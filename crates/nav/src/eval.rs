@@ -288,9 +288,9 @@ pub struct LocalReport {
 }
 
 impl LocalReport {
-    /// Runs `episodes` goals from `seed`.
-    pub fn run(policy: &slither_learn::checkpoint::Policy, episodes: usize, seed: u64) -> anyhow::Result<LocalReport> {
-        let nav = crate::nav_config_for(policy)?;
+    /// Runs `episodes` goals from `seed` on `nav`'s local task (for a
+    /// policy file, [`crate::nav_config_for`] it).
+    pub fn run(policy: &slither_learn::checkpoint::Policy, nav: &NavConfig, episodes: usize, seed: u64) -> anyhow::Result<LocalReport> {
         let started = std::time::Instant::now();
         let e = crate::local::local_eval(&nav.local, &|obs: &[f32]| policy.act(obs), episodes, seed, 60.0)?;
         let wall_time_s = started.elapsed().as_secs_f64();
