@@ -23,14 +23,16 @@
 pub mod bench;
 pub mod grid;
 pub mod mapfile;
+pub mod mapping;
 pub mod maze;
 pub mod planner;
 pub mod size;
 
 pub use grid::{Cell, OccupancyGrid};
 pub use mapfile::{load_map, map_from_bytes, read_map, save_map};
+pub use mapping::{MapAccuracy, MapConfig, MapUpdate, OnlineMap};
 pub use maze::{Maze, MazeConfig, Rect};
-pub use planner::{CostMap, FreeComponents, Plan, PlanConfig, Waypoint, inflate, plan, plan_on};
+pub use planner::{CellRegion, CostMap, FreeComponents, Plan, PlanConfig, UnknownSpace, Waypoint, inflate, inflate_region, plan, plan_on};
 pub use size::{MAZE_SIDES, MazeSize, SideRange};
 
 /// Everything that can go wrong while planning.

@@ -121,26 +121,129 @@ impl CostMap {
     pub fn coarsen(&self, factor: usize) -> CostMap {
         let factor = factor.max(1);
         let (w, h) = (self.width.div_ceil(factor), self.height.div_ceil(factor));
-        let mut cost = vec![0u8; w * h];
-        for j in 0..self.height {
-            let row = &self.cost[j * self.width..(j + 1) * self.width];
-            let out = &mut cost[(j / factor) * w..(j / factor + 1) * w];
-            for (i, &c) in row.iter().enumerate() {
-                let o = &mut out[i / factor];
-                *o = (*o).max(c);
+        let mut coarse = CostMap { width: w, height: h, cost: vec![0u8; w * h] };
+        self.coarsen_region(factor, &mut coarse, CellRegion { lo: [0, 0], hi: [self.width, self.height] });
+        coarse
+    }
+
+    /// Recomputes the blocks of `coarse` (made by [`CostMap::coarsen`] with
+    /// `factor`) that hold a cell of `region`.
+    pub fn coarsen_region(&self, factor: usize, coarse: &mut CostMap, region: CellRegion) {
+        let factor = factor.max(1);
+        let (b_lo, b_hi) = ([region.lo[0] / factor, region.lo[1] / factor], [region.hi[0].div_ceil(factor), region.hi[1].div_ceil(factor)]);
+        for bj in b_lo[1]..b_hi[1].min(coarse.height) {
+            for bi in b_lo[0]..b_hi[0].min(coarse.width) {
+                let mut worst = 0u8;
+                for j in bj * factor..((bj + 1) * factor).min(self.height) {
+                    let row = &self.cost[j * self.width..(j + 1) * self.width];
+                    for &c in &row[bi * factor..((bi + 1) * factor).min(self.width)] {
+                        worst = worst.max(c);
+                    }
+                }
+                coarse.cost[bj * coarse.width + bi] = worst;
             }
         }
-        CostMap { width: w, height: h, cost }
     }
 }
 
 /// Inflates the obstacles (occupied and unknown cells) of `grid`.
 pub fn inflate(grid: &OccupancyGrid, cfg: &PlanConfig) -> CostMap {
-    let (w, h) = (grid.width, grid.height);
+    let mut costs = CostMap { width: grid.width, height: grid.height, cost: vec![0; grid.width * grid.height] };
+    inflate_region(grid, cfg, UnknownSpace::Obstacle, &mut costs, CellRegion::all(grid));
+    costs
+}
+
+/// How a cost map treats cells of unknown state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnknownSpace {
+    /// As obstacles: a map file's unknown cells (SPEC §5).
+    Obstacle,
+    /// As passable at this cost (0 … 252), neither inflated nor inflating:
+    /// the optimistic planning of a map being built (SPEC §9).
+    Passable(u8),
+}
+
+/// A rectangle of grid cells, `lo` inclusive, `hi` exclusive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CellRegion {
+    /// First column and row.
+    pub lo: [usize; 2],
+    /// One past the last column and row.
+    pub hi: [usize; 2],
+}
+
+impl CellRegion {
+    /// Every cell of `grid`.
+    pub fn all(grid: &OccupancyGrid) -> CellRegion {
+        CellRegion { lo: [0, 0], hi: [grid.width, grid.height] }
+    }
+
+    /// The single cell (i, j).
+    pub fn cell(i: usize, j: usize) -> CellRegion {
+        CellRegion { lo: [i, j], hi: [i + 1, j + 1] }
+    }
+
+    /// Whether it holds no cell.
+    pub fn is_empty(&self) -> bool {
+        self.lo[0] >= self.hi[0] || self.lo[1] >= self.hi[1]
+    }
+
+    /// The smallest region holding both.
+    pub fn union(self, other: CellRegion) -> CellRegion {
+        if self.is_empty() {
+            return other;
+        }
+        if other.is_empty() {
+            return self;
+        }
+        CellRegion {
+            lo: [self.lo[0].min(other.lo[0]), self.lo[1].min(other.lo[1])],
+            hi: [self.hi[0].max(other.hi[0]), self.hi[1].max(other.hi[1])],
+        }
+    }
+
+    /// Grown by `cells` on every side, clipped to a `width` × `height` grid.
+    pub fn grown(self, cells: usize, width: usize, height: usize) -> CellRegion {
+        CellRegion {
+            lo: [self.lo[0].saturating_sub(cells), self.lo[1].saturating_sub(cells)],
+            hi: [(self.hi[0] + cells).min(width), (self.hi[1] + cells).min(height)],
+        }
+    }
+}
+
+/// How far an obstacle's inflation reaches, in cells: beyond it the cost
+/// rounds to 0 (252·e^(−d/decay) < ½).
+pub fn inflation_reach_cells(cfg: &PlanConfig, resolution_m: f64) -> usize {
+    let reach_m = cfg.robot_half_width_m + cfg.margin_m + cfg.cost_decay_m.max(1e-6) * 504f64.ln();
+    (reach_m / resolution_m).ceil() as usize + 1
+}
+
+/// Recomputes the costs of the cells in `region` (the whole grid, or the
+/// cells around a change). A cell's cost depends only on obstacles within
+/// the inflation's reach, so the distance transform runs on `region` grown
+/// by that reach and gives the cells inside `region` exactly the values a
+/// transform of the whole grid gives them: the chamfer distance between two
+/// cells is a path inside the rectangle they span.
+pub fn inflate_region(grid: &OccupancyGrid, cfg: &PlanConfig, unknown: UnknownSpace, costs: &mut CostMap, region: CellRegion) {
+    let reach = inflation_reach_cells(cfg, grid.resolution_m);
+    let window = region.grown(reach, grid.width, grid.height);
+    let (w, h) = (window.hi[0] - window.lo[0], window.hi[1] - window.lo[1]);
+    if region.is_empty() || w == 0 || h == 0 {
+        return;
+    }
     let res = grid.resolution_m as f32;
     // Two-pass chamfer distance transform (3-4 weights scaled to metres).
     let (ortho, diag) = (res, res * std::f32::consts::SQRT_2);
-    let mut dist: Vec<f32> = grid.cells.iter().map(|&c| if c == Cell::Free { f32::INFINITY } else { 0.0 }).collect();
+    let is_obstacle = |c: Cell| c == Cell::Occupied || (c == Cell::Unknown && unknown == UnknownSpace::Obstacle);
+    let mut dist = vec![f32::INFINITY; w * h];
+    for j in 0..h {
+        let row = (window.lo[1] + j) * grid.width + window.lo[0];
+        for i in 0..w {
+            if is_obstacle(grid.cells[row + i]) {
+                dist[j * w + i] = 0.0;
+            }
+        }
+    }
     for j in 0..h {
         for i in 0..w {
             let k = j * w + i;
@@ -181,19 +284,23 @@ pub fn inflate(grid: &OccupancyGrid, cfg: &PlanConfig) -> CostMap {
     }
     let inscribed = (cfg.robot_half_width_m + cfg.margin_m) as f32;
     let decay = cfg.cost_decay_m.max(1e-6) as f32;
-    let cost = dist
-        .iter()
-        .map(|&d| {
-            if d == 0.0 {
+    for gj in region.lo[1]..region.hi[1] {
+        for gi in region.lo[0]..region.hi[0] {
+            let d = dist[(gj - window.lo[1]) * w + (gi - window.lo[0])];
+            let g = gj * grid.width + gi;
+            let inflation = if d == 0.0 {
                 LETHAL
             } else if d <= inscribed {
                 INSCRIBED
             } else {
                 (252.0 * (-(d - inscribed) / decay).exp()).round() as u8
-            }
-        })
-        .collect();
-    CostMap { width: w, height: h, cost }
+            };
+            costs.cost[g] = match (unknown, grid.cells[g]) {
+                (UnknownSpace::Passable(extra), Cell::Unknown) if inflation < INSCRIBED => inflation.max(extra.min(252)),
+                _ => inflation,
+            };
+        }
+    }
 }
 
 /// A waypoint: where to go and the direction of the path segment ending there.
@@ -234,7 +341,7 @@ fn snap(grid: &OccupancyGrid, costs: &CostMap, what: &str, x: f64, y: f64, toler
             grid.origin[1] + ey
         ))
     })?;
-    if grid.get(ci, cj) != Cell::Free {
+    if costs.cost[cj * grid.width + ci] == LETHAL {
         return Err(PlanError::Blocked(format!(
             "{what} ({x:.2}, {y:.2}) is inside an obstacle or unknown space; choose a point in open space"
         )));
@@ -326,10 +433,30 @@ pub fn plan(grid: &OccupancyGrid, start: (f64, f64), goal: (f64, f64), cfg: &Pla
 
 /// [`plan`] with a cost map already inflated (replanning reuses it).
 pub fn plan_on(grid: &OccupancyGrid, costs: &CostMap, start: (f64, f64), goal: (f64, f64), cfg: &PlanConfig) -> Result<Plan, PlanError> {
+    let factor = search_factor(grid, cfg);
+    let coarse = (factor > 1).then(|| costs.coarsen(factor));
+    plan_search(grid, costs, coarse.as_ref(), start, goal, cfg)
+}
+
+/// How many grid cells a side of an A* block spans (`search_resolution_m`).
+pub fn search_factor(grid: &OccupancyGrid, cfg: &PlanConfig) -> usize {
+    ((cfg.search_resolution_m / grid.resolution_m) + 1e-9).floor().max(1.0) as usize
+}
+
+/// [`plan_on`] with the blocks A* searches already made (`coarse`, from
+/// [`CostMap::coarsen`] with [`search_factor`]; None when the factor is 1).
+pub fn plan_search(
+    grid: &OccupancyGrid,
+    costs: &CostMap,
+    coarse: Option<&CostMap>,
+    start: (f64, f64),
+    goal: (f64, f64),
+    cfg: &PlanConfig,
+) -> Result<Plan, PlanError> {
     cfg.validate()?;
     let s = snap(grid, costs, "start", start.0, start.1, cfg.snap_tolerance_m)?;
     let g = snap(grid, costs, "goal", goal.0, goal.1, cfg.snap_tolerance_m)?;
-    let factor = ((cfg.search_resolution_m / grid.resolution_m) + 1e-9).floor().max(1.0) as usize;
+    let factor = search_factor(grid, cfg);
     let unreachable = || {
         PlanError::Unreachable(format!(
             "no path from ({:.2}, {:.2}) to ({:.2}, {:.2}) with {:.2} m clearance",
@@ -341,28 +468,30 @@ pub fn plan_on(grid: &OccupancyGrid, costs: &CostMap, start: (f64, f64), goal: (
         ))
     };
     let centre = |k: usize| grid.cell_centre(k % grid.width, k / grid.width);
-    let path: Vec<(f64, f64)> = if factor == 1 {
-        let (cells, _) = astar_cells(costs, s, g, cfg.cost_weight).ok_or_else(unreachable)?;
-        cells.into_iter().map(centre).collect()
-    } else {
-        let coarse = costs.coarsen(factor);
-        let block_of = |k: usize| nearest_passable_block(&coarse, (k % grid.width) / factor, (k / grid.width) / factor);
-        let (cs, cg) = (block_of(s).ok_or_else(unreachable)?, block_of(g).ok_or_else(unreachable)?);
-        let (blocks, _) = astar_cells(&coarse, cs, cg, cfg.cost_weight).ok_or_else(unreachable)?;
-        // A block's centre in world coordinates: the middle of its cells.
-        let block_centre = |b: usize| {
-            let (bi, bj) = (b % coarse.width, b / coarse.width);
-            let last_i = ((bi + 1) * factor).min(grid.width) - 1;
-            let last_j = ((bj + 1) * factor).min(grid.height) - 1;
-            let (x0, y0) = grid.cell_centre(bi * factor, bj * factor);
-            let (x1, y1) = grid.cell_centre(last_i, last_j);
-            (0.5 * (x0 + x1), 0.5 * (y0 + y1))
-        };
-        let mut path = vec![centre(s)];
-        path.extend(blocks.into_iter().map(block_centre));
-        path.push(centre(g));
-        path.dedup_by(|a, b| dist(*a, *b) < 1e-9);
-        path
+    let path: Vec<(f64, f64)> = match coarse {
+        None => {
+            let (cells, _) = astar_cells(costs, s, g, cfg.cost_weight).ok_or_else(unreachable)?;
+            cells.into_iter().map(centre).collect()
+        }
+        Some(coarse) => {
+            let block_of = |k: usize| nearest_passable_block(coarse, (k % grid.width) / factor, (k / grid.width) / factor);
+            let (cs, cg) = (block_of(s).ok_or_else(unreachable)?, block_of(g).ok_or_else(unreachable)?);
+            let (blocks, _) = astar_cells(coarse, cs, cg, cfg.cost_weight).ok_or_else(unreachable)?;
+            // A block's centre in world coordinates: the middle of its cells.
+            let block_centre = |b: usize| {
+                let (bi, bj) = (b % coarse.width, b / coarse.width);
+                let last_i = ((bi + 1) * factor).min(grid.width) - 1;
+                let last_j = ((bj + 1) * factor).min(grid.height) - 1;
+                let (x0, y0) = grid.cell_centre(bi * factor, bj * factor);
+                let (x1, y1) = grid.cell_centre(last_i, last_j);
+                (0.5 * (x0 + x1), 0.5 * (y0 + y1))
+            };
+            let mut path = vec![centre(s)];
+            path.extend(blocks.into_iter().map(block_centre));
+            path.push(centre(g));
+            path.dedup_by(|a, b| dist(*a, *b) < 1e-9);
+            path
+        }
     };
     let length_m = path.windows(2).map(|p| dist(p[0], p[1])).sum();
     let waypoints = waypoints(&path, cfg);
