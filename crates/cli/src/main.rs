@@ -63,6 +63,8 @@ enum Command {
         params: Option<PathBuf>,
         #[command(flatten)]
         terrain: TerrainArg,
+        #[command(flatten)]
+        knowledge: KnowledgeArg,
     },
     /// Open-loop gaits: CoM trajectory and joint plots.
     Gait {
@@ -247,12 +249,23 @@ pub struct WorldArgs {
     pub params: Option<PathBuf>,
     #[command(flatten)]
     terrain: TerrainArg,
+    #[command(flatten)]
+    knowledge: KnowledgeArg,
 }
 
 impl WorldArgs {
     fn flags(&self) -> WorldFlags {
-        WorldFlags { wall_height_m: self.wall_height, terrain: self.terrain.terrain.clone() }
+        WorldFlags { wall_height_m: self.wall_height, terrain: self.terrain.terrain.clone(), knowledge: self.knowledge.knowledge }
     }
+}
+
+/// What the robot knows before it moves (SPEC §9).
+#[derive(Args)]
+struct KnowledgeArg {
+    /// `full` (the true map), `none` (only the world's bounds) or `stale:K` (a map wrong in K places);
+    /// unless full, the robot maps with its range sensor as it goes and writes map_built.{yaml,pgm}.
+    #[arg(long, value_parser = |s: &str| flag_value::<slither_nav::Knowledge>("--knowledge", s))]
+    knowledge: Option<slither_nav::Knowledge>,
 }
 
 /// The ground (SPEC §8).
@@ -407,8 +420,9 @@ fn main() {
         FigureFormat::Svg => "svg",
     });
     let result = match cli.command {
-        Command::Demo { seed, out, policy, json, params, terrain } => {
-            navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref(), terrain.terrain)
+        Command::Demo { seed, out, policy, json, params, terrain, knowledge } => {
+            let flags = WorldFlags { wall_height_m: None, terrain: terrain.terrain, knowledge: knowledge.knowledge };
+            navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref(), &flags)
         }
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
         Command::Gait { preset, params, seconds, out, json, terrain, .. } => {

@@ -36,6 +36,10 @@ fn write_outputs(
         .map(|t| slither_viz::ground::ground_codes(&world.grid, &t, sim.ground.mu_coulomb));
     write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(summary)?.as_bytes())?;
     write_atomic(&out.join("trajectory.csv"), o.record.trajectory_csv().as_bytes())?;
+    if let Some(known) = &o.record.known_map {
+        // The map as built, trinary (unknown = 205): `--map map_built.yaml` loads it.
+        slither_plan::save_map(known, out, "map_built")?;
+    }
     let s = &o.summary;
     let title =
         format!("{}: {} in {:.0} s, {:.1} m plan, {} replans", world.label, s.reason.name(), s.sim_time_s, s.path_length_m, s.replans);
@@ -112,17 +116,9 @@ pub fn navigate_cmd(
 
 /// `slither demo`: a random maze, random start and goal, the shipped policy
 /// (or `policy`).
-pub fn demo(
-    seed: u64,
-    out: &Path,
-    policy: Option<&Path>,
-    json_out: bool,
-    params: Option<&Path>,
-    terrain: Option<slither_sim::TerrainSpec>,
-) -> Result<()> {
+pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params: Option<&Path>, flags: &WorldFlags) -> Result<()> {
     let name = policy.map(|p| format!("policy {}", p.display())).unwrap_or_else(|| "the shipped policy".into());
-    let RunSetup { policy, source, cfg, wall_height_m } =
-        RunSetup::load(policy, params, &WorldFlags { wall_height_m: None, terrain }, seed)?;
+    let RunSetup { policy, source, cfg, wall_height_m } = RunSetup::load(policy, params, flags, seed)?;
     let run = NavRun::demo(cfg, source, seed, wall_height_m)?;
     let (start, goal) = (run.start, run.goal);
     crate::say!(

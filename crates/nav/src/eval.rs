@@ -9,8 +9,9 @@ use serde::Serialize;
 
 use slither_plan::{MazeSize, SideRange};
 
+use crate::knowledge::Knowledge;
 use crate::navigator::{LocalPolicy, NavConfig, navigate};
-use crate::outcome::{NavOutcome, Reason};
+use crate::outcome::{NavOutcome, Reason, quantile};
 use crate::world::{World, WorldSource};
 
 /// Where the episodes run.
@@ -83,6 +84,32 @@ pub struct EvalEpisode {
     pub too_close_draws: u32,
     /// Deepest penetration of a contact sphere into a wall, m.
     pub max_wall_penetration_m: f64,
+    /// The same episode under full knowledge (None when it ran under full).
+    pub full: Option<FullKnowledgeRun>,
+    /// The built map's accuracy at the end (None under full knowledge).
+    pub map_accuracy: Option<f64>,
+    /// Replans by cause.
+    pub replans_by_cause: crate::outcome::ReplanCounts,
+    /// Every replan's search time, ms.
+    #[serde(skip)]
+    pub replan_ms: Vec<f64>,
+}
+
+/// An episode run again with the true map, to compare against.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct FullKnowledgeRun {
+    /// Whether it reached the goal.
+    pub reached: bool,
+    /// Simulated time, s.
+    pub sim_time_s: f64,
+}
+
+impl EvalEpisode {
+    /// This episode's time over the same episode's under full knowledge,
+    /// when both reached the goal.
+    pub fn time_ratio_to_full(&self) -> Option<f64> {
+        self.full.filter(|f| f.reached && self.reached).map(|f| self.sim_time_s / f.sim_time_s.max(1e-9))
+    }
 }
 
 /// A failed episode.
@@ -133,6 +160,21 @@ pub struct EvalReport {
     pub median_path_length_m: Option<f64>,
     /// Wall height, m.
     pub wall_height_m: f64,
+    /// What the robot knew before it moved (SPEC §9).
+    pub knowledge: String,
+    /// Success of the same episodes under full knowledge (None under full).
+    pub full_success_rate: Option<f64>,
+    /// Median, over episodes reached both ways, of the time over the same
+    /// episode's under full knowledge.
+    pub median_time_ratio_to_full: Option<f64>,
+    /// Lowest end-of-run map accuracy over the episodes (None under full).
+    pub min_map_accuracy: Option<f64>,
+    /// Replans by cause, over all episodes.
+    pub replans_by_cause: crate::outcome::ReplanCounts,
+    /// Median search time of every replan of every episode, ms.
+    pub replan_ms_median: Option<f64>,
+    /// 99th percentile of the same, ms.
+    pub replan_ms_p99: Option<f64>,
     /// Per maze size (empty on a map).
     pub by_size: Vec<SizeRow>,
     /// Every episode.
@@ -161,6 +203,21 @@ impl EvalReport {
             self.rejected_draws,
             self.too_close_draws,
         );
+        if let Some(full) = self.full_success_rate {
+            let ratio = self.median_time_ratio_to_full.map_or_else(|| "–".into(), |r| format!("{r:.2}×"));
+            let ms = |v: Option<f64>| v.map_or_else(|| "–".into(), |v| format!("{v:.1} ms"));
+            let _ = writeln!(
+                text,
+                "  knowledge {}: the same episodes with the true map succeed {full:.2}; median time {ratio} theirs; map accuracy ≥ {:.3}; replans {} blocked, {} stuck, {} recovery, search median {} (p99 {})",
+                self.knowledge,
+                self.min_map_accuracy.unwrap_or(1.0),
+                self.replans_by_cause.blocked,
+                self.replans_by_cause.stuck,
+                self.replans_by_cause.recovery,
+                ms(self.replan_ms_median),
+                ms(self.replan_ms_p99),
+            );
+        }
         if !self.by_size.is_empty() {
             text += "  size      episodes  success  median s/m\n";
             for row in &self.by_size {
@@ -237,7 +294,7 @@ pub fn evaluate(
         EvalWorlds::Mazes { wall_height_m, .. } => *wall_height_m,
         EvalWorlds::Map(w) => w.walls.first().map(|b| b.height_m).unwrap_or(0.0),
     };
-    Ok(EvalReport::of(runs, wall_height_m))
+    Ok(EvalReport::of(runs, wall_height_m, cfg.knowledge))
 }
 
 /// Episode `ep_seed`: its world, endpoints and terrain, driven by `policy`.
@@ -246,9 +303,21 @@ fn run_episode(cfg: &NavConfig, worlds: &EvalWorlds, ep_seed: u64, policy: &dyn 
     let ends = world.random_endpoints(ep_seed, &cfg.plan)?;
     // Each episode on its own draw of the terrain.
     let mut cfg = cfg.clone();
-    cfg.local.sim.terrain_seed = ep_seed;
+    cfg.seed_run(ep_seed);
     let o: NavOutcome = navigate(&cfg, &world, ends.start, ends.goal, policy)?;
+    let full = match cfg.knowledge {
+        Knowledge::Full => None,
+        _ => {
+            let full_cfg = NavConfig { knowledge: Knowledge::Full, ..cfg.clone() };
+            let f = navigate(&full_cfg, &world, ends.start, ends.goal, policy)?;
+            Some(FullKnowledgeRun { reached: f.summary.reached, sim_time_s: f.summary.sim_time_s })
+        }
+    };
     Ok(EvalEpisode {
+        full,
+        map_accuracy: o.summary.map_accuracy,
+        replans_by_cause: o.summary.replans_by_cause,
+        replan_ms: o.record.replans.iter().map(|r| r.latency_ms).collect(),
         seed: ep_seed,
         size,
         reached: o.summary.reached,
@@ -263,8 +332,10 @@ fn run_episode(cfg: &NavConfig, worlds: &EvalWorlds, ep_seed: u64, policy: &dyn 
 
 impl EvalReport {
     /// The summary of `runs` (overall, per maze size, failures).
-    fn of(runs: Vec<EvalEpisode>, wall_height_m: f64) -> EvalReport {
+    fn of(runs: Vec<EvalEpisode>, wall_height_m: f64, knowledge: Knowledge) -> EvalReport {
         let reached: Vec<&EvalEpisode> = runs.iter().filter(|e| e.reached).collect();
+        let mut replan_ms: Vec<f64> = runs.iter().flat_map(|e| e.replan_ms.iter().copied()).collect();
+        replan_ms.sort_by(f64::total_cmp);
         let mut sizes: Vec<usize> = runs.iter().filter_map(|e| e.size).collect();
         sizes.sort_unstable();
         sizes.dedup();
@@ -288,6 +359,18 @@ impl EvalReport {
             too_close_draws: runs.iter().map(|e| e.too_close_draws as u64).sum(),
             median_path_length_m: median(runs.iter().map(|e| e.path_length_m).collect()),
             wall_height_m,
+            knowledge: knowledge.to_string(),
+            full_success_rate: (knowledge != Knowledge::Full)
+                .then(|| runs.iter().filter(|e| e.full.is_some_and(|f| f.reached)).count() as f64 / runs.len() as f64),
+            median_time_ratio_to_full: median(runs.iter().filter_map(EvalEpisode::time_ratio_to_full).collect()),
+            min_map_accuracy: runs.iter().filter_map(|e| e.map_accuracy).reduce(f64::min),
+            replans_by_cause: runs.iter().fold(Default::default(), |sum, e| crate::outcome::ReplanCounts {
+                blocked: sum.blocked + e.replans_by_cause.blocked,
+                stuck: sum.stuck + e.replans_by_cause.stuck,
+                recovery: sum.recovery + e.replans_by_cause.recovery,
+            }),
+            replan_ms_median: quantile(&replan_ms, 0.5),
+            replan_ms_p99: quantile(&replan_ms, 0.99),
             by_size,
             runs,
         }

@@ -7,13 +7,19 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 use slither_gait::CpgParams;
-use slither_plan::{PlanConfig, PlanError, Waypoint, plan_on};
-use slither_sim::Sim;
+use slither_plan::{MapConfig, PlanConfig, PlanError, Waypoint, plan_on};
+use slither_sim::{RangeSensorConfig, Sim};
 
 use slither_task::{Goal, LocalNavConfig, NoObserver, Robot, TickObserver, observation};
 
-use crate::outcome::{NavOutcome, Reason, Sample, sample};
+use crate::knowledge::Knowledge;
+use crate::outcome::{NavOutcome, Reason, Replan, ReplanCause, Sample, sample};
+use crate::sensing::{Sensing, path_ahead};
 use crate::world::World;
+
+/// Newly occupied cells this close to the robot do not make it replan: it
+/// is steering through its own surroundings already, m.
+const BLOCKED_AHEAD_FROM_M: f64 = 1.0;
 
 /// Navigator settings (SPEC §6 defaults).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,6 +47,15 @@ pub struct NavConfig {
     pub time_per_m_s: f64,
     /// Trajectory sample period, s.
     pub sample_s: f64,
+    /// What the robot knows of the world before it moves (SPEC §9), set by
+    /// `--knowledge` or `[world] knowledge` in a params file.
+    #[serde(skip)]
+    pub knowledge: Knowledge,
+    /// The range sensor on the head (SPEC §9), used unless knowledge is
+    /// `full`; its seed is the run's.
+    pub sensor: RangeSensorConfig,
+    /// The map built from its scans (SPEC §9).
+    pub map: MapConfig,
 }
 
 impl Default for NavConfig {
@@ -56,15 +71,27 @@ impl Default for NavConfig {
             time_base_s: 120.0,
             time_per_m_s: 10.0,
             sample_s: 0.1,
+            knowledge: Knowledge::Full,
+            sensor: RangeSensorConfig::default(),
+            map: MapConfig::default(),
         }
     }
 }
 
 impl NavConfig {
+    /// Seeds what a run draws from its seed: the terrain, the sensor's
+    /// noise and a stale map's errors.
+    pub fn seed_run(&mut self, seed: u64) {
+        self.local.sim.terrain_seed = seed;
+        self.sensor.seed = seed;
+    }
+
     /// Checks the planner and navigator fields (the local task validates
     /// itself), naming the first bad one.
     pub fn validate(&self) -> Result<(), String> {
         self.plan.validate().map_err(|e| e.to_string())?;
+        self.map.validate().map_err(|e| e.to_string())?;
+        self.sensor.validate().map_err(|e| e.to_string())?;
         let positive = [
             ("switch_m", self.switch_m),
             ("goal_m", self.goal_m),
@@ -119,23 +146,31 @@ pub fn navigate(
     let wall_clock = Instant::now();
     let costs = world.costs(&cfg.plan);
     let mut outcome = NavOutcome::new(start, goal, world.walls.iter().map(|w| w.height_m).reduce(f64::max));
+    outcome.summary.knowledge = cfg.knowledge.to_string();
+    // The plan on the true map: the robot's own under full knowledge, and
+    // under any knowledge what the time limit and time per metre are
+    // measured against, so every mode is held to the same bar.
     let planning = Instant::now();
-    let first = plan_on(&world.grid, &costs, start, goal, &cfg.plan);
+    let truth = plan_on(&world.grid, &costs, start, goal, &cfg.plan);
     outcome.summary.plan_ms = planning.elapsed().as_secs_f64() * 1e3;
-    let first = match first {
+    let truth = match truth {
         Ok(p) => p,
-        Err(e) => {
-            outcome.summary.reason = match e {
-                PlanError::Unreachable(_) => Reason::Unreachable,
-                PlanError::Blocked(_) | PlanError::OutsideMap(_) => Reason::InvalidEndpoint,
-                PlanError::Config(_) | PlanError::Map(_) => return Err(e.into()),
-            };
-            outcome.summary.detail = e.to_string();
-            outcome.summary.wall_time_s = wall_clock.elapsed().as_secs_f64();
-            return Ok(outcome);
+        Err(e) => return planning_failed(outcome, e, wall_clock),
+    };
+    let mut sensing = Sensing::new(cfg, world, truth.start, truth.goal)?;
+    let first = match &sensing {
+        None => truth.clone(),
+        Some(s) => {
+            let planning = Instant::now();
+            let known = s.map.plan(truth.start, truth.goal).or_else(|_| s.map.plan_doubting_prior(truth.start, truth.goal));
+            outcome.summary.plan_ms = planning.elapsed().as_secs_f64() * 1e3;
+            match known {
+                Ok(p) => p,
+                Err(e) => return planning_failed(outcome, e, wall_clock),
+            }
         }
     };
-    outcome.summary.path_length_m = first.length_m;
+    outcome.summary.path_length_m = truth.length_m;
     outcome.summary.waypoints = first.waypoints.len();
     outcome.summary.start = first.start;
     outcome.summary.goal = first.goal;
@@ -154,16 +189,38 @@ pub fn navigate(
         policy,
         goal: first.goal,
         t0: robot.sim.state.time_s,
-        time_limit_s: cfg.time_base_s + cfg.time_per_m_s * first.length_m,
-        plan_length_m: first.length_m,
+        time_limit_s: cfg.time_base_s + cfg.time_per_m_s * truth.length_m,
+        plan_length_m: truth.length_m,
         sample_every: ((cfg.sample_s / robot.gait_tick_s()).round() as usize).max(1),
     };
-    let mut drive = Drive::new(robot, first.waypoints, outcome);
+    let mut drive = Drive::new(robot, first.waypoints, first.path, sensing.take(), outcome);
     drive.outcome.record.trajectory.push(sample(&drive.robot.sim, drive.robot.gait.targets(), 0));
     while drive.step(&run) {}
     let mut outcome = drive.outcome;
     outcome.record.trajectory.push(sample(&drive.robot.sim, drive.robot.gait.targets(), drive.wp));
     outcome.summary.sim_time_s = drive.robot.sim.state.time_s - run.t0;
+    if let Some(s) = drive.sensing {
+        let accuracy = s.map.accuracy(&world.grid);
+        outcome.summary.map_cells_observed = Some(accuracy.cells_observed);
+        outcome.summary.map_accuracy = Some(accuracy.accuracy);
+        outcome.record.known_map = Some(s.map.grid().clone());
+    }
+    let replans = std::mem::take(&mut outcome.record.replans);
+    outcome.summary.tally_replans(&replans);
+    outcome.record.replans = replans;
+    outcome.summary.wall_time_s = wall_clock.elapsed().as_secs_f64();
+    Ok(outcome)
+}
+
+/// The outcome of a run whose first plan failed: unreachable, or an
+/// endpoint in or off the map; a bad config is an error.
+fn planning_failed(mut outcome: NavOutcome, e: PlanError, wall_clock: Instant) -> crate::Result<NavOutcome> {
+    outcome.summary.reason = match e {
+        PlanError::Unreachable(_) => Reason::Unreachable,
+        PlanError::Blocked(_) | PlanError::OutsideMap(_) => Reason::InvalidEndpoint,
+        PlanError::Config(_) | PlanError::Map(_) => return Err(e.into()),
+    };
+    outcome.summary.detail = e.to_string();
     outcome.summary.wall_time_s = wall_clock.elapsed().as_secs_f64();
     Ok(outcome)
 }
@@ -214,6 +271,10 @@ struct Run<'a> {
 struct Drive {
     robot: Robot,
     waypoints: Vec<Waypoint>,
+    /// The current plan's path, m.
+    path: Vec<(f64, f64)>,
+    /// The sensor and the map it builds (None under full knowledge).
+    sensing: Option<Sensing>,
     /// The waypoint being driven to.
     wp: usize,
     /// CoM at the end of the last decision, m.
@@ -245,6 +306,12 @@ struct Watch<'a> {
     /// Offset into `ahead` of the farthest waypoint within reach.
     arrived: Option<usize>,
     over_wall: bool,
+    /// The sensor and map, scanning as the robot goes.
+    sensing: Option<&'a mut Sensing>,
+    /// The current plan's path, m.
+    path: &'a [(f64, f64)],
+    /// A scan found the plan ahead blocked.
+    blocked: bool,
 }
 
 impl TickObserver for Watch<'_> {
@@ -268,7 +335,26 @@ impl TickObserver for Watch<'_> {
             let r = if k == last { self.cfg.goal_m } else { self.cfg.switch_m };
             dist((o.x, o.y), (self.ahead[k].x, self.ahead[k].y)) < r
         });
-        self.arrived.is_some()
+        if self.arrived.is_some() {
+            return true;
+        }
+        if let Some(s) = self.sensing.as_deref_mut()
+            && s.poll(sim).is_some_and(|u| u.newly_blocked > 0)
+        {
+            let c = sim.com();
+            self.blocked = !s.map.path_clear(path_ahead(self.path, (c.x, c.y), BLOCKED_AHEAD_FROM_M));
+        }
+        self.blocked
+    }
+}
+
+/// Scans on, and nothing else, while a recovery manoeuvre is held.
+struct ScanOnly<'a>(&'a mut Sensing);
+
+impl TickObserver for ScanOnly<'_> {
+    fn after_tick(&mut self, sim: &Sim, _targets: &[f64]) -> bool {
+        self.0.poll(sim);
+        false
     }
 }
 
@@ -278,6 +364,8 @@ enum Held {
     Arrived(usize),
     /// The decision period ran out.
     Elapsed,
+    /// A scan found the plan ahead blocked.
+    Blocked,
     /// Part of the body got on top of a wall.
     OverWall,
     /// The simulation diverged.
@@ -285,11 +373,13 @@ enum Held {
 }
 
 impl Drive {
-    fn new(robot: Robot, waypoints: Vec<Waypoint>, outcome: NavOutcome) -> Drive {
+    fn new(robot: Robot, waypoints: Vec<Waypoint>, path: Vec<(f64, f64)>, sensing: Option<Sensing>, outcome: NavOutcome) -> Drive {
         let c = robot.sim.com();
         Drive {
             robot,
             waypoints,
+            path,
+            sensing,
             wp: 0,
             last_pos: (c.x, c.y),
             best_d: f64::INFINITY,
@@ -319,6 +409,10 @@ impl Drive {
             }
             Held::Diverged(e) => self.fail(Reason::Diverged, e.to_string()),
             Held::Arrived(reached) => self.pass(run, reached),
+            Held::Blocked => {
+                self.replan(run, ReplanCause::Blocked);
+                true
+            }
             Held::Elapsed => self.monitor(run),
         }
     }
@@ -356,9 +450,12 @@ impl Drive {
             trace: Vec::new(),
             arrived: None,
             over_wall: false,
+            sensing: self.sensing.as_mut(),
+            path: &self.path,
+            blocked: false,
         };
         let held = self.robot.hold(params, run.cfg.local.decision_s, &mut watch);
-        let Watch { prev, moved_m, max_penetration_m, trace, arrived, over_wall, .. } = watch;
+        let Watch { prev, moved_m, max_penetration_m, trace, arrived, over_wall, blocked, .. } = watch;
         self.outcome.record.trajectory.extend(trace);
         self.outcome.summary.travelled_m += moved_m;
         self.outcome.summary.max_wall_penetration_m = max_penetration_m;
@@ -367,6 +464,7 @@ impl Drive {
             (true, _, _) => Held::OverWall,
             (false, Err(e), _) => Held::Diverged(e),
             (false, Ok(_), Some(k)) => Held::Arrived(self.wp + k),
+            (false, Ok(_), None) if blocked => Held::Blocked,
             (false, Ok(_), None) => Held::Elapsed,
         }
     }
@@ -405,12 +503,12 @@ impl Drive {
             let n = self.replans_since_waypoint;
             return self.fail(Reason::Stuck, format!("no waypoint passed in {n} replans and recoveries in a row"));
         }
-        self.outcome.summary.replans += 1;
+        let cause = if self.replans_since_waypoint == 0 { ReplanCause::Stuck } else { ReplanCause::Recovery };
         self.replans_since_waypoint += 1;
         if let Err(e) = self.recover(run) {
             return self.fail(Reason::Diverged, e.to_string());
         }
-        self.replan(run);
+        self.replan(run, cause);
         true
     }
 
@@ -422,15 +520,38 @@ impl Drive {
         } else {
             CpgParams { omega_rad_per_tick: -0.1, lag_yaw: -1.0, lag_pitch: -1.0, ..CpgParams::SIDEWIND }
         };
-        self.robot.hold(escape, run.cfg.local.decision_s, &mut NoObserver)
+        match self.sensing.as_mut() {
+            Some(s) => self.robot.hold(escape, run.cfg.local.decision_s, &mut ScanOnly(s)),
+            None => self.robot.hold(escape, run.cfg.local.decision_s, &mut NoObserver),
+        }
     }
 
-    /// Replan from wherever the robot is; too close to a wall to plan from,
-    /// it keeps the old plan and lets the next stall try again.
-    fn replan(&mut self, run: &Run) {
+    /// Replan from wherever the robot is, on the map as known (a stale
+    /// map's unseen walls doubted when it closes every route); when no plan
+    /// is found (too close to a wall to plan from), it keeps the old plan
+    /// and lets the next stall try again. Each replan is recorded with its
+    /// cause and the search's wall time.
+    fn replan(&mut self, run: &Run, cause: ReplanCause) {
         let c = self.robot.sim.com();
-        if let Ok(p) = plan_on(&run.world.grid, &run.costs, (c.x, c.y), run.goal, &run.cfg.plan) {
+        let from = (c.x, c.y);
+        let searching = Instant::now();
+        let found = match &self.sensing {
+            None => plan_on(&run.world.grid, &run.costs, from, run.goal, &run.cfg.plan),
+            Some(s) => s.map.plan(from, run.goal).or_else(|e| match e {
+                PlanError::Unreachable(_) => s.map.plan_doubting_prior(from, run.goal),
+                other => Err(other),
+            }),
+        };
+        self.outcome.record.replans.push(Replan {
+            t_s: self.robot.sim.state.time_s - run.t0,
+            cause,
+            latency_ms: searching.elapsed().as_secs_f64() * 1e3,
+            found: found.is_ok(),
+        });
+        self.outcome.summary.replans += 1;
+        if let Ok(p) = found {
             self.waypoints = p.waypoints;
+            self.path = p.path;
             self.outcome.record.plans.push(self.waypoints.clone());
             self.wp = 0;
         }

@@ -118,6 +118,55 @@ pub struct NavSummary {
     pub start: (f64, f64),
     /// See `start`.
     pub goal: (f64, f64),
+    /// What the robot knew of the world before it moved (SPEC §9).
+    pub knowledge: String,
+    /// Cells of the built map that a beam reached and whose state is known
+    /// (None under `full` knowledge, where nothing is mapped).
+    pub map_cells_observed: Option<usize>,
+    /// The fraction of those whose state is the true world's.
+    pub map_accuracy: Option<f64>,
+    /// Replans by what caused them.
+    pub replans_by_cause: ReplanCounts,
+    /// Median wall time of a replan, ms (None without replans).
+    pub replan_ms_median: Option<f64>,
+    /// 99th percentile of the replans' wall times, ms.
+    pub replan_ms_p99: Option<f64>,
+}
+
+/// Why the navigator replanned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReplanCause {
+    /// The plan ahead crosses cells the sensor has just found occupied.
+    Blocked,
+    /// No progress for `stall_s`: the first replan since the last waypoint.
+    Stuck,
+    /// A further stall before the next waypoint, after a recovery manoeuvre.
+    Recovery,
+}
+
+/// Replans counted by cause.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct ReplanCounts {
+    /// See [`ReplanCause::Blocked`].
+    pub blocked: u32,
+    /// See [`ReplanCause::Stuck`].
+    pub stuck: u32,
+    /// See [`ReplanCause::Recovery`].
+    pub recovery: u32,
+}
+
+/// One replan.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Replan {
+    /// Simulated time since the robot settled, s.
+    pub t_s: f64,
+    /// What caused it.
+    pub cause: ReplanCause,
+    /// Wall time of the search, ms.
+    pub latency_ms: f64,
+    /// Whether it found a plan (else the old one is kept).
+    pub found: bool,
 }
 
 /// What a navigation run recorded as it went: what the figures, the
@@ -133,6 +182,10 @@ pub struct NavRecord {
     /// Every decision of the local policy: (simulated time it started, s;
     /// the CPG parameters it chose), for plots of what the policy did.
     pub decisions: Vec<(f64, CpgParams)>,
+    /// Every replan, in order.
+    pub replans: Vec<Replan>,
+    /// The map as the robot knew it at the end (None under `full` knowledge).
+    pub known_map: Option<slither_plan::OccupancyGrid>,
 }
 
 /// The result of one navigation run: its summary and its record.
@@ -168,6 +221,34 @@ impl NavSummary {
             self.replans
         )
     }
+}
+
+impl NavSummary {
+    /// Counts `replans` by cause and sets their latency's median and p99.
+    pub(crate) fn tally_replans(&mut self, replans: &[Replan]) {
+        let mut counts = ReplanCounts::default();
+        for r in replans {
+            *match r.cause {
+                ReplanCause::Blocked => &mut counts.blocked,
+                ReplanCause::Stuck => &mut counts.stuck,
+                ReplanCause::Recovery => &mut counts.recovery,
+            } += 1;
+        }
+        self.replans_by_cause = counts;
+        let mut ms: Vec<f64> = replans.iter().map(|r| r.latency_ms).collect();
+        ms.sort_by(f64::total_cmp);
+        self.replan_ms_median = quantile(&ms, 0.5);
+        self.replan_ms_p99 = quantile(&ms, 0.99);
+    }
+}
+
+/// The `q` quantile of sorted values (nearest rank), None when empty.
+pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    Some(sorted[rank - 1])
 }
 
 impl NavRecord {
@@ -230,6 +311,12 @@ impl NavOutcome {
             wall_height_m,
             start,
             goal,
+            knowledge: "full".into(),
+            map_cells_observed: None,
+            map_accuracy: None,
+            replans_by_cause: ReplanCounts::default(),
+            replan_ms_median: None,
+            replan_ms_p99: None,
         };
         NavOutcome { summary, record: NavRecord::default() }
     }

@@ -12,6 +12,11 @@
 //! [world]
 //! wall_height_m = 1.0
 //! terrain = "rough:0.03"  # SPEC §8 (the policy copes with it; the planner ignores it)
+//! knowledge = "none"      # SPEC §9: full, none or stale:K (the robot maps as it goes)
+//! [sensor]                # the range sensor (RangeSensorConfig), used unless knowledge is full
+//! max_range_m = 4.0
+//! [map]                   # the map built from its scans (MapConfig)
+//! unknown_cost = 42
 //! ```
 
 use std::path::Path;
@@ -19,6 +24,7 @@ use std::path::Path;
 use slither_learn::checkpoint::Policy;
 use slither_sim::TerrainSpec;
 
+use crate::knowledge::Knowledge;
 use crate::navigator::NavConfig;
 use crate::shipped::nav_config_for;
 
@@ -40,13 +46,15 @@ fn first_difference(prefix: &str, base: &toml::Table, over: &toml::Table) -> Opt
     None
 }
 
-/// World settings given on the command line (`--wall-height`, `--terrain`).
+/// World settings given on the command line (`--wall-height`, `--terrain`, `--knowledge`).
 #[derive(Clone, Debug, Default)]
 pub struct WorldFlags {
     /// Wall height, m.
     pub wall_height_m: Option<f64>,
     /// Terrain (SPEC §8).
     pub terrain: Option<TerrainSpec>,
+    /// What the robot knows before it moves (SPEC §9).
+    pub knowledge: Option<Knowledge>,
 }
 
 /// What a navigation run starts from (navigate, demo, eval, figures): the
@@ -80,9 +88,9 @@ pub fn callable_settings(params: Option<&Path>, flags: &WorldFlags, seed: u64) -
     Ok(seeded(load_settings(params, NavConfig::default(), flags)?, seed))
 }
 
-/// Settings with the run's seed as the terrain's.
+/// Settings with the run's seed as the terrain's and the sensor's.
 fn seeded((mut cfg, wall_height_m): (NavConfig, f64), seed: u64) -> (NavConfig, f64) {
-    cfg.local.sim.terrain_seed = seed;
+    cfg.seed_run(seed);
     (cfg, wall_height_m)
 }
 
@@ -98,8 +106,8 @@ pub fn load_params(path: Option<&Path>, policy: &Policy, flags: &WorldFlags) -> 
 /// [`load_params`] over `base` instead of a policy's task (a policy that is
 /// not a file, such as a Python callable, runs on the default task).
 pub fn load_settings(path: Option<&Path>, base: NavConfig, flags: &WorldFlags) -> crate::Result<(NavConfig, f64)> {
-    let (mut cfg, wall_height_m, terrain) = load_file(path, base, flags.wall_height_m)?;
-    let terrain = match (&flags.terrain, terrain) {
+    let (mut cfg, wall_height_m, world) = load_file(path, base, flags.wall_height_m)?;
+    let terrain = match (&flags.terrain, world.terrain) {
         (Some(flag), Some(file)) if *flag != file => {
             return Err(crate::error::input!("terrain {flag} contradicts world.terrain = \"{file}\" in the params file; give one"));
         }
@@ -108,19 +116,32 @@ pub fn load_settings(path: Option<&Path>, base: NavConfig, flags: &WorldFlags) -
     if let Some(spec) = terrain {
         cfg.local.sim.terrain = spec;
     }
+    cfg.knowledge = match (flags.knowledge, world.knowledge) {
+        (Some(flag), Some(file)) if flag != file => {
+            return Err(crate::error::input!("knowledge {flag} contradicts world.knowledge = \"{file}\" in the params file; give one"));
+        }
+        (flag, file) => flag.or(file).unwrap_or_default(),
+    };
     Ok((cfg, wall_height_m))
 }
 
-fn load_file(path: Option<&Path>, base: NavConfig, wall_height_flag: Option<f64>) -> crate::Result<(NavConfig, f64, Option<TerrainSpec>)> {
+/// The `[world]` keys of a params file other than the wall height.
+#[derive(Default)]
+struct FileWorld {
+    terrain: Option<TerrainSpec>,
+    knowledge: Option<Knowledge>,
+}
+
+fn load_file(path: Option<&Path>, base: NavConfig, wall_height_flag: Option<f64>) -> crate::Result<(NavConfig, f64, FileWorld)> {
     let Some(path) = path else {
-        return Ok((base, wall_height_flag.unwrap_or(slither_plan::MazeConfig::default().wall_height_m), None));
+        return Ok((base, wall_height_flag.unwrap_or(slither_plan::MazeConfig::default().wall_height_m), FileWorld::default()));
     };
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| crate::NavError::Io { path: format!("params file {name}"), source })?;
     let mut file: toml::Table =
         toml::from_str(&text).map_err(|e| crate::error::input!("params file {name}: {}", slither_io::toml_error(&text, &e)))?;
     let mut wall_height_m = None;
-    let mut terrain = None;
+    let mut found = FileWorld::default();
     if let Some(world) = file.remove("world") {
         let toml::Value::Table(world) = world else { return Err(crate::error::input!("params file {name}: [world] must be a table")) };
         for (key, value) in world {
@@ -130,15 +151,29 @@ fn load_file(path: Option<&Path>, base: NavConfig, wall_height_flag: Option<f64>
                     return Err(crate::error::input!("params file {name}: world.wall_height_m must be a number > 0, got {value}"));
                 }
                 ("terrain", _) => match value.as_str() {
-                    Some(spec) => terrain = Some(spec.parse().map_err(|e| crate::error::input!("params file {name}: world.{e}"))?),
+                    Some(spec) => found.terrain = Some(spec.parse().map_err(|e| crate::error::input!("params file {name}: world.{e}"))?),
                     None => {
                         return Err(crate::error::input!(
                             "params file {name}: world.terrain must be a string such as \"rough:0.03\", got {value}"
                         ));
                     }
                 },
+                ("knowledge", _) => {
+                    let parsed = value.as_str().map(str::parse::<Knowledge>);
+                    found.knowledge = Some(match parsed {
+                        Some(Ok(k)) => k,
+                        Some(Err(e)) => return Err(crate::error::input!("params file {name}: world.knowledge expects {e}")),
+                        None => {
+                            return Err(crate::error::input!(
+                                "params file {name}: world.knowledge must be a string (full, none or stale:K), got {value}"
+                            ));
+                        }
+                    });
+                }
                 (other, _) => {
-                    return Err(crate::error::input!("params file {name}: unknown key world.{other} (known: wall_height_m, terrain)"));
+                    return Err(crate::error::input!(
+                        "params file {name}: unknown key world.{other} (known: wall_height_m, terrain, knowledge)"
+                    ));
                 }
             }
         }
@@ -162,5 +197,5 @@ fn load_file(path: Option<&Path>, base: NavConfig, wall_height_flag: Option<f64>
         }
         (flag, file) => flag.or(file).unwrap_or(slither_plan::MazeConfig::default().wall_height_m),
     };
-    Ok((cfg, wall_height_m, terrain))
+    Ok((cfg, wall_height_m, found))
 }

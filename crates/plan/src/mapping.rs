@@ -240,15 +240,33 @@ impl OnlineMap {
         plan_search(&self.grid, &self.costs, self.coarse.as_ref(), start, goal, &self.plan)
     }
 
-    /// Whether a path may still go through every point of `path` (the
-    /// search blocks it was planned on, where the planner uses blocks).
+    /// [`OnlineMap::plan`] with every cell that the prior calls occupied
+    /// and no beam has reached taken as unknown: the way on when a stale
+    /// map closes every route (the robot goes to look).
+    pub fn plan_doubting_prior(&self, start: (f64, f64), goal: (f64, f64)) -> Result<Plan, PlanError> {
+        let mut grid = self.grid.clone();
+        for (k, c) in grid.cells.iter_mut().enumerate() {
+            if *c == Cell::Occupied && !self.seen[k] {
+                *c = Cell::Unknown;
+            }
+        }
+        let mut costs = CostMap { width: grid.width, height: grid.height, cost: vec![0; grid.cells.len()] };
+        inflate_region(&grid, &self.plan, UnknownSpace::Passable(self.cfg.unknown_cost), &mut costs, CellRegion::all(&grid));
+        let factor = search_factor(&grid, &self.plan);
+        let coarse = (factor > 1).then(|| costs.coarsen(factor));
+        plan_search(&grid, &costs, coarse.as_ref(), start, goal, &self.plan)
+    }
+
+    /// Whether a plan may still go through every point of `path` (on the
+    /// search blocks it was planned on; its last point, the goal, on its cell).
     pub fn path_clear(&self, path: &[(f64, f64)]) -> bool {
         let factor = search_factor(&self.grid, &self.plan);
-        path.iter().all(|&(x, y)| {
+        let last = path.len().saturating_sub(1);
+        path.iter().enumerate().all(|(n, &(x, y))| {
             let Some((i, j)) = self.grid.world_to_cell(x, y) else { return false };
             match &self.coarse {
-                Some(coarse) => coarse.passable((j / factor) * coarse.width + i / factor),
-                None => self.costs.passable(j * self.grid.width + i),
+                Some(coarse) if n < last => coarse.passable((j / factor) * coarse.width + i / factor),
+                _ => self.costs.passable(j * self.grid.width + i),
             }
         })
     }

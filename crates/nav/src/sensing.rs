@@ -1,0 +1,52 @@
+//! The robot's own view of a world it was not given whole (SPEC §9): the
+//! range sensor on its head and the map it builds, from the prior that the
+//! knowledge mode hands it.
+
+use slither_plan::{MapUpdate, OnlineMap};
+use slither_sim::{RangeSensor, Scan, Sim};
+
+use crate::navigator::NavConfig;
+use crate::world::World;
+
+/// The sensor and the map it feeds.
+pub(crate) struct Sensing {
+    /// The map as known now.
+    pub(crate) map: OnlineMap,
+    sensor: RangeSensor,
+    /// The last scan taken (the replay draws its beams).
+    pub(crate) last_scan: Option<Scan>,
+}
+
+impl Sensing {
+    /// The sensing for `cfg.knowledge` in `world` (None under `full`: the
+    /// navigator plans on the world itself), its prior's errors drawn from
+    /// the sensor's seed, which is the run's.
+    pub(crate) fn new(cfg: &NavConfig, world: &World, start: (f64, f64), goal: (f64, f64)) -> crate::Result<Option<Sensing>> {
+        let Some(prior) = crate::knowledge::prior(world, cfg.knowledge, cfg.sensor.seed, start, goal)? else {
+            return Ok(None);
+        };
+        let map = OnlineMap::new(&prior, cfg.map.clone(), cfg.plan.clone())?;
+        let sensor = RangeSensor::new(cfg.sensor.clone())?;
+        Ok(Some(Sensing { map, sensor, last_scan: None }))
+    }
+
+    /// Scans when one is due at `sim`'s time and folds it into the map.
+    pub(crate) fn poll(&mut self, sim: &Sim) -> Option<MapUpdate> {
+        let scan = self.sensor.poll(sim)?;
+        let cfg = self.sensor.config();
+        let beams = scan.ranges_m.iter().enumerate().map(|(k, &r)| (scan.heading_rad + cfg.beam_angle_rad(k), r));
+        let update = self.map.integrate(scan.origin, beams, cfg.max_range_m);
+        self.last_scan = Some(scan);
+        Some(update)
+    }
+}
+
+/// The part of `path` still ahead of a robot at `at`: from the path point
+/// nearest to it on, less the points within `skip_m` of it (the robot's
+/// own surroundings, where it is steering already).
+pub(crate) fn path_ahead(path: &[(f64, f64)], at: (f64, f64), skip_m: f64) -> &[(f64, f64)] {
+    let d = |p: &(f64, f64)| (p.0 - at.0).hypot(p.1 - at.1);
+    let nearest = (0..path.len()).min_by(|&a, &b| d(&path[a]).total_cmp(&d(&path[b]))).unwrap_or(0);
+    let first = (nearest..path.len()).find(|&k| d(&path[k]) >= skip_m).unwrap_or(path.len());
+    &path[first..]
+}
