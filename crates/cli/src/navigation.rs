@@ -4,7 +4,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use slither_nav::{EvalWorlds, NavOutcome, NavRun, Provenance, RunSetup, World, WorldFlags, evaluate};
-use slither_viz::{MapFigure, ReplayFrame, ReplayPage, save_gif, save_map_figure, save_replay, write_atomic};
+use slither_viz::{KnownLayer, MapFigure, ReplayFrame, ReplayPage, save_gif, save_map_figure, save_replay, write_atomic};
 
 use crate::commands::create_dir;
 
@@ -43,7 +43,7 @@ fn write_outputs(
     let s = &o.summary;
     let title =
         format!("{}: {} in {:.0} s, {:.1} m plan, {} replans", world.label, s.reason.name(), s.sim_time_s, s.path_length_m, s.replans);
-    let fig = MapFigure { ground: ground.as_deref(), ..run_map(title, o) };
+    let fig = MapFigure { ground: ground.as_deref(), known: o.record.known_map.as_ref(), ..run_map(title, o) };
     save_map_figure(&out.join("maze.png"), &world.grid, &fig)?;
     save_map_figure(&out.join("maze.svg"), &world.grid, &fig)?;
     let replay = ReplayPage {
@@ -55,6 +55,13 @@ fn write_outputs(
         goal: o.summary.goal,
         frames: o.record.trajectory.iter().map(|s| ReplayFrame { t: s.t, links: s.links.clone(), waypoint: s.waypoint }).collect(),
         ground: ground.as_deref(),
+        known: o.record.known.as_ref().map(|k| KnownLayer {
+            prior: &k.prior,
+            changes: &k.changes,
+            scans: &k.scans,
+            beam_angles_rad: &k.beam_angles_rad,
+            max_range_m: k.max_range_m,
+        }),
     };
     save_replay(&out.join("replay.html"), &replay)?;
     if gif {

@@ -158,7 +158,7 @@ pub fn navigate(
         Err(e) => return planning_failed(outcome, e, wall_clock),
     };
     let mut sensing = Sensing::new(cfg, world, truth.start, truth.goal)?;
-    let first = match &sensing {
+    let first = match &mut sensing {
         None => truth.clone(),
         Some(s) => {
             let planning = Instant::now();
@@ -204,6 +204,7 @@ pub fn navigate(
         outcome.summary.map_cells_observed = Some(accuracy.cells_observed);
         outcome.summary.map_accuracy = Some(accuracy.accuracy);
         outcome.record.known_map = Some(s.map.grid().clone());
+        outcome.record.known = Some(s.record);
     }
     let replans = std::mem::take(&mut outcome.record.replans);
     outcome.summary.tally_replans(&replans);
@@ -535,7 +536,7 @@ impl Drive {
         let c = self.robot.sim.com();
         let from = (c.x, c.y);
         let searching = Instant::now();
-        let found = match &self.sensing {
+        let found = match &mut self.sensing {
             None => plan_on(&run.world.grid, &run.costs, from, run.goal, &run.cfg.plan),
             Some(s) => s.map.plan(from, run.goal).or_else(|e| match e {
                 PlanError::Unreachable(_) => s.map.plan_doubting_prior(from, run.goal),

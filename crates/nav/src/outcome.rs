@@ -186,6 +186,24 @@ pub struct NavRecord {
     pub replans: Vec<Replan>,
     /// The map as the robot knew it at the end (None under `full` knowledge).
     pub known_map: Option<slither_plan::OccupancyGrid>,
+    /// How it came to know it (None under `full` knowledge).
+    pub known: Option<KnownRecord>,
+}
+
+/// How the robot's map grew: the map it was given, every change of a
+/// cell's state, and every scan, for the replay and the GIF to play back.
+#[derive(Clone, Debug)]
+pub struct KnownRecord {
+    /// The map it was given (all unknown under `none`).
+    pub prior: slither_plan::OccupancyGrid,
+    /// (simulated time, s; cell index; new state), in time order.
+    pub changes: Vec<(f64, u32, slither_plan::Cell)>,
+    /// Every scan, in time order.
+    pub scans: Vec<slither_sim::Scan>,
+    /// Each beam's angle from the head's heading, rad.
+    pub beam_angles_rad: Vec<f64>,
+    /// The sensor's range, m.
+    pub max_range_m: f64,
 }
 
 /// The result of one navigation run: its summary and its record.

@@ -3,7 +3,7 @@
 //! knowledge mode hands it.
 
 use slither_plan::{MapUpdate, OnlineMap};
-use slither_sim::{RangeSensor, Scan, Sim};
+use slither_sim::{RangeSensor, Sim};
 
 use crate::navigator::NavConfig;
 use crate::world::World;
@@ -13,8 +13,8 @@ pub(crate) struct Sensing {
     /// The map as known now.
     pub(crate) map: OnlineMap,
     sensor: RangeSensor,
-    /// The last scan taken (the replay draws its beams).
-    pub(crate) last_scan: Option<Scan>,
+    /// What the replay and the GIF draw: the prior, each change, each scan.
+    pub(crate) record: crate::outcome::KnownRecord,
 }
 
 impl Sensing {
@@ -27,7 +27,15 @@ impl Sensing {
         };
         let map = OnlineMap::new(&prior, cfg.map.clone(), cfg.plan.clone())?;
         let sensor = RangeSensor::new(cfg.sensor.clone())?;
-        Ok(Some(Sensing { map, sensor, last_scan: None }))
+        let beam_angles_rad = (0..cfg.sensor.beams).map(|k| cfg.sensor.beam_angle_rad(k)).collect();
+        let record = crate::outcome::KnownRecord {
+            prior,
+            changes: Vec::new(),
+            scans: Vec::new(),
+            beam_angles_rad,
+            max_range_m: cfg.sensor.max_range_m,
+        };
+        Ok(Some(Sensing { map, sensor, record }))
     }
 
     /// Scans when one is due at `sim`'s time and folds it into the map.
@@ -36,7 +44,8 @@ impl Sensing {
         let cfg = self.sensor.config();
         let beams = scan.ranges_m.iter().enumerate().map(|(k, &r)| (scan.heading_rad + cfg.beam_angle_rad(k), r));
         let update = self.map.integrate(scan.origin, beams, cfg.max_range_m);
-        self.last_scan = Some(scan);
+        self.record.changes.extend(update.changes.iter().map(|&(k, state)| (scan.time_s, k as u32, state)));
+        self.record.scans.push(scan);
         Some(update)
     }
 }

@@ -3,7 +3,7 @@
 use slither_nav::{NavConfig, WorldFlags, load_params, load_policy};
 
 fn height(h: f64) -> WorldFlags {
-    WorldFlags { wall_height_m: Some(h), terrain: None }
+    WorldFlags { wall_height_m: Some(h), ..WorldFlags::default() }
 }
 
 fn file(name: &str, text: &str) -> std::path::PathBuf {
@@ -51,7 +51,7 @@ fn terrain_comes_from_the_params_file_or_the_flag_and_a_bad_spec_is_one_line() {
     let p = file("terrain", "[world]\nterrain = \"rough:0.03\"\n");
     let (cfg, _) = load_params(Some(&p), &policy, &WorldFlags::default()).unwrap();
     assert_eq!(cfg.local.sim.terrain.to_string(), "rough:0.03");
-    let flag = WorldFlags { wall_height_m: None, terrain: Some("slope:10".parse().unwrap()) };
+    let flag = WorldFlags { terrain: Some("slope:10".parse().unwrap()), ..WorldFlags::default() };
     assert_eq!(load_params(None, &policy, &flag).unwrap().0.local.sim.terrain.to_string(), "slope:10");
     let e = load_params(Some(&p), &policy, &flag).unwrap_err().to_string();
     assert!(e.contains("contradicts") && e.lines().count() == 1, "{e}");

@@ -21,6 +21,7 @@
 //! ```
 
 pub mod bench;
+pub mod dstar;
 pub mod grid;
 pub mod mapfile;
 pub mod mapping;

@@ -12,9 +12,11 @@
 use serde::{Deserialize, Serialize};
 
 use crate::PlanError;
+use crate::dstar::DStarLite;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::planner::{
-    CellRegion, CostMap, INSCRIBED, Plan, PlanConfig, UnknownSpace, inflate_region, inflation_reach_cells, plan_search, search_factor,
+    CellRegion, CostMap, INSCRIBED, Plan, PlanConfig, SearchEnds, UnknownSpace, astar_cells, inflate_region, inflation_reach_cells,
+    plan_search, search_factor,
 };
 
 /// Mapping settings (SPEC §9 defaults).
@@ -35,9 +37,11 @@ pub struct MapConfig {
     /// takes ⌈(prior + |free_below|) / |miss|⌉ = 7 beams through it to clear.
     pub prior_log_odds: f64,
     /// Cost of planning through an unknown cell, in the inflation's units
-    /// (0 … 252, weighed by the planner's `cost_weight`): 42 with
-    /// `cost_weight` 3 makes a step into unknown space 1.5× its length.
-    pub unknown_cost: u8,
+    /// (0 … 252, weighed by the planner's `cost_weight`): 252 with
+    /// `cost_weight` 3 makes a step into unknown space 4× its length, so a
+    /// known way round is taken before one through unseen space that is up
+    /// to 4× shorter (chosen on tuning mazes: docs/DECISIONS.md).
+    pub unknown_cost: u16,
 }
 
 impl Default for MapConfig {
@@ -49,12 +53,17 @@ impl Default for MapConfig {
             occupied_above: 0.6,
             free_below: -0.6,
             prior_log_odds: 2.0,
-            unknown_cost: 42,
+            unknown_cost: 252,
         }
     }
 }
 
 impl MapConfig {
+    /// How the cost map treats unknown cells: passable at `unknown_cost`.
+    pub fn unknown_space(&self) -> UnknownSpace {
+        UnknownSpace::Passable(self.unknown_cost.min(252) as u8)
+    }
+
     /// Checks every field, naming the first bad one and its range.
     pub fn validate(&self) -> Result<(), PlanError> {
         let bad = |what: String| Err(PlanError::Config(what));
@@ -103,6 +112,8 @@ pub struct MapUpdate {
     pub newly_blocked: usize,
     /// Beams skipped for a range that is NaN (dropout, blind zone).
     pub beams_skipped: usize,
+    /// Each cell whose state changed and its new state, in cell order.
+    pub changes: Vec<(usize, Cell)>,
 }
 
 /// A map built from scans, with the cost map and search blocks the planner
@@ -117,6 +128,12 @@ pub struct OnlineMap {
     grid: OccupancyGrid,
     costs: CostMap,
     coarse: Option<CostMap>,
+    /// The incremental search, once a plan was asked for.
+    search: Option<DStarLite>,
+    /// Search nodes whose cost changed since the search last heard.
+    changed_nodes: Vec<usize>,
+    /// Plans the incremental search could not trace and A* made.
+    astar_fallbacks: u64,
 }
 
 impl OnlineMap {
@@ -138,10 +155,21 @@ impl OnlineMap {
             .collect();
         let (w, h) = (prior.width, prior.height);
         let mut costs = CostMap { width: w, height: h, cost: vec![0; w * h] };
-        inflate_region(prior, &plan, UnknownSpace::Passable(cfg.unknown_cost), &mut costs, CellRegion::all(prior));
+        inflate_region(prior, &plan, cfg.unknown_space(), &mut costs, CellRegion::all(prior));
         let factor = search_factor(prior, &plan);
         let coarse = (factor > 1).then(|| costs.coarsen(factor));
-        Ok(OnlineMap { seen: vec![false; w * h], log_odds, grid: prior.clone(), costs, coarse, cfg, plan })
+        Ok(OnlineMap {
+            seen: vec![false; w * h],
+            log_odds,
+            grid: prior.clone(),
+            costs,
+            coarse,
+            cfg,
+            plan,
+            search: None,
+            changed_nodes: Vec::new(),
+            astar_fallbacks: 0,
+        })
     }
 
     /// The map as known now: free, occupied or unknown per cell.
@@ -200,6 +228,7 @@ impl OnlineMap {
             if state != self.grid.cells[k] {
                 self.grid.cells[k] = state;
                 update.cells_changed += 1;
+                update.changes.push((k, state));
                 let (i, j) = (k % self.grid.width, k / self.grid.width);
                 touched = touched.union(CellRegion::cell(i, j));
             }
@@ -227,16 +256,69 @@ impl OnlineMap {
     fn reinflate(&mut self, changed: CellRegion) -> usize {
         let reach = inflation_reach_cells(&self.plan, self.grid.resolution_m);
         let region = changed.grown(reach, self.grid.width, self.grid.height);
-        let before: Vec<bool> = region_cells(region, self.grid.width).map(|k| self.costs.cost[k] < INSCRIBED).collect();
-        inflate_region(&self.grid, &self.plan, UnknownSpace::Passable(self.cfg.unknown_cost), &mut self.costs, region);
-        if let Some(coarse) = &mut self.coarse {
-            self.costs.coarsen_region(search_factor(&self.grid, &self.plan), coarse, region);
+        let before: Vec<u8> = region_cells(region, self.grid.width).map(|k| self.costs.cost[k]).collect();
+        let factor = search_factor(&self.grid, &self.plan);
+        let blocks = CellRegion {
+            lo: [region.lo[0] / factor, region.lo[1] / factor],
+            hi: [region.hi[0].div_ceil(factor), region.hi[1].div_ceil(factor)],
+        };
+        let coarse_before: Vec<u8> = match &self.coarse {
+            Some(coarse) => region_cells(blocks, coarse.width).map(|b| coarse.cost[b]).collect(),
+            None => Vec::new(),
+        };
+        inflate_region(&self.grid, &self.plan, self.cfg.unknown_space(), &mut self.costs, region);
+        let fine_cells = || region_cells(region, self.grid.width).zip(before.iter().copied());
+        match &mut self.coarse {
+            Some(coarse) => {
+                self.costs.coarsen_region(factor, coarse, region);
+                let changed =
+                    region_cells(blocks, coarse.width).zip(coarse_before).filter(|&(b, was)| coarse.cost[b] != was).map(|(b, _)| b);
+                self.changed_nodes.extend(changed);
+            }
+            None => {
+                let changed: Vec<usize> = fine_cells().filter(|&(k, was)| self.costs.cost[k] != was).map(|(k, _)| k).collect();
+                self.changed_nodes.extend(changed);
+            }
         }
-        region_cells(region, self.grid.width).zip(before).filter(|&(k, was)| was && self.costs.cost[k] >= INSCRIBED).count()
+        fine_cells().filter(|&(k, was)| was < INSCRIBED && self.costs.cost[k] >= INSCRIBED).count()
     }
 
-    /// A plan from `start` to `goal` on the map as known now.
-    pub fn plan(&self, start: (f64, f64), goal: (f64, f64)) -> Result<Plan, PlanError> {
+    /// A plan from `start` to `goal` on the map as known now, by D* Lite:
+    /// the search of the last plan to the same goal, repaired where costs
+    /// changed since, and rebased on the new start.
+    pub fn plan(&mut self, start: (f64, f64), goal: (f64, f64)) -> Result<Plan, PlanError> {
+        let ends = SearchEnds::of(&self.grid, &self.costs, self.coarse.as_ref(), start, goal, &self.plan)?;
+        let graph = self.coarse.as_ref().unwrap_or(&self.costs);
+        let search = match &mut self.search {
+            Some(search) if search.goal() == ends.goal_node => {
+                search.costs_changed(graph, &self.changed_nodes);
+                search.move_start(ends.start_node);
+                search
+            }
+            _ => self.search.insert(DStarLite::new(graph, ends.start_node, ends.goal_node, self.plan.cost_weight)),
+        };
+        self.changed_nodes.clear();
+        let nodes = match search.path(graph) {
+            Some((nodes, _)) => nodes,
+            // No path, or one the search cannot trace down (counted: the
+            // tests expect none): A* decides.
+            None => {
+                let found = astar_cells(graph, ends.start_node, ends.goal_node, self.plan.cost_weight);
+                self.astar_fallbacks += u64::from(found.is_some());
+                found.ok_or_else(|| ends.unreachable(&self.plan))?.0
+            }
+        };
+        Ok(ends.plan(&self.grid, self.coarse.as_ref(), &nodes, &self.plan))
+    }
+
+    /// Plans that the incremental search could not trace and A* made.
+    pub fn astar_fallbacks(&self) -> u64 {
+        self.astar_fallbacks
+    }
+
+    /// [`OnlineMap::plan`] by a fresh A* search, without the incremental
+    /// search (the reference it is tested and timed against).
+    pub fn plan_astar(&self, start: (f64, f64), goal: (f64, f64)) -> Result<Plan, PlanError> {
         plan_search(&self.grid, &self.costs, self.coarse.as_ref(), start, goal, &self.plan)
     }
 
@@ -251,7 +333,7 @@ impl OnlineMap {
             }
         }
         let mut costs = CostMap { width: grid.width, height: grid.height, cost: vec![0; grid.cells.len()] };
-        inflate_region(&grid, &self.plan, UnknownSpace::Passable(self.cfg.unknown_cost), &mut costs, CellRegion::all(&grid));
+        inflate_region(&grid, &self.plan, self.cfg.unknown_space(), &mut costs, CellRegion::all(&grid));
         let factor = search_factor(&grid, &self.plan);
         let coarse = (factor > 1).then(|| costs.coarsen(factor));
         plan_search(&grid, &costs, coarse.as_ref(), start, goal, &self.plan)
@@ -298,7 +380,7 @@ pub struct MapAccuracy {
 }
 
 /// Row-major indices of the cells of `region`.
-fn region_cells(region: CellRegion, width: usize) -> impl Iterator<Item = usize> {
+fn region_cells(region: CellRegion, width: usize) -> impl Iterator<Item = usize> + Clone {
     (region.lo[1]..region.hi[1]).flat_map(move |j| (region.lo[0]..region.hi[0]).map(move |i| j * width + i))
 }
 

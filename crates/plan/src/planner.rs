@@ -389,38 +389,52 @@ fn nearest_passable_block(coarse: &CostMap, bi: usize, bj: usize) -> Option<usiz
     best.map(|(_, k)| k)
 }
 
+/// The 8 moves of the grid search.
+pub const STEPS: [(i64, i64); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
+
+/// The integer weight of the inflation cost in a step's price (`cost_weight` × 1000).
+pub fn weight_milli(cost_weight: f64) -> u64 {
+    (cost_weight * 1000.0).round() as u64
+}
+
+/// The move from cell `k` by (di, dj) on `costs`: the cell it enters and
+/// its price (1000 per cell straight, 1414 diagonal, times 1 + weight ·
+/// cost/252 of the cell entered), or None where the move is not allowed.
+#[inline]
+pub fn step_cost(costs: &CostMap, k: usize, (di, dj): (i64, i64), weight_milli: u64) -> Option<(usize, u64)> {
+    let (w, h) = (costs.width as i64, costs.height as i64);
+    let (i, j) = ((k as i64) % w, (k as i64) / w);
+    let (ni, nj) = (i + di, j + dj);
+    if ni < 0 || nj < 0 || ni >= w || nj >= h {
+        return None;
+    }
+    let n = (nj * w + ni) as usize;
+    let diagonal = di != 0 && dj != 0;
+    // No cutting corners: both orthogonal cells must be open too.
+    if !costs.passable(n) || (diagonal && !(costs.passable((j * w + ni) as usize) && costs.passable((nj * w + i) as usize))) {
+        return None;
+    }
+    let base: u64 = if diagonal { 1414 } else { 1000 };
+    Some((n, base * (252_000 + weight_milli * costs.cost[n] as u64) / 252_000))
+}
+
+/// The octile distance between cells `a` and `b` of a grid `width` wide,
+/// in step prices: never more than a path's price (A*'s heuristic).
+#[inline]
+pub fn octile(width: usize, a: usize, b: usize) -> u64 {
+    let (dx, dy) = ((a % width).abs_diff(b % width) as u64, (a / width).abs_diff(b / width) as u64);
+    let (lo, hi) = (dx.min(dy), dx.max(dy));
+    1414 * lo + 1000 * (hi - lo)
+}
+
 /// Shortest inflated-cost path on the 8-connected grid between two cells.
 pub fn astar_cells(costs: &CostMap, start: usize, goal: usize, cost_weight: f64) -> Option<(Vec<usize>, u64)> {
-    let w = costs.width as i64;
-    let h = costs.height as i64;
-    let (gi, gj) = ((goal as i64) % w, (goal as i64) / w);
-    let weight = (cost_weight * 1000.0).round() as u64;
+    let weight = weight_milli(cost_weight);
     astar(
         &start,
-        |&k| {
-            let (i, j) = ((k as i64) % w, (k as i64) / w);
-            // A fixed array, filtered lazily: no allocation per expanded node.
-            const STEPS: [(i64, i64); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
-            STEPS.into_iter().filter_map(move |(di, dj)| {
-                let (ni, nj) = (i + di, j + dj);
-                if ni < 0 || nj < 0 || ni >= w || nj >= h {
-                    return None;
-                }
-                let n = (nj * w + ni) as usize;
-                let diagonal = di != 0 && dj != 0;
-                // No cutting corners: both orthogonal cells must be open too.
-                if !costs.passable(n) || (diagonal && !(costs.passable((j * w + ni) as usize) && costs.passable((nj * w + i) as usize))) {
-                    return None;
-                }
-                let base: u64 = if diagonal { 1414 } else { 1000 };
-                Some((n, base * (252_000 + weight * costs.cost[n] as u64) / 252_000))
-            })
-        },
-        |&k| {
-            let (dx, dy) = (((k as i64) % w - gi).unsigned_abs(), ((k as i64) / w - gj).unsigned_abs());
-            let (lo, hi) = (dx.min(dy), dx.max(dy));
-            1414 * lo + 1000 * (hi - lo)
-        },
+        // A fixed array, filtered lazily: no allocation per expanded node.
+        |&k| STEPS.into_iter().filter_map(move |d| step_cost(costs, k, d, weight)),
+        |&k| octile(costs.width, k, goal),
         |&k| k == goal,
     )
 }
@@ -453,11 +467,54 @@ pub fn plan_search(
     goal: (f64, f64),
     cfg: &PlanConfig,
 ) -> Result<Plan, PlanError> {
-    cfg.validate()?;
-    let s = snap(grid, costs, "start", start.0, start.1, cfg.snap_tolerance_m)?;
-    let g = snap(grid, costs, "goal", goal.0, goal.1, cfg.snap_tolerance_m)?;
-    let factor = search_factor(grid, cfg);
-    let unreachable = || {
+    let ends = SearchEnds::of(grid, costs, coarse, start, goal, cfg)?;
+    let search = coarse.unwrap_or(costs);
+    let (nodes, _) = astar_cells(search, ends.start_node, ends.goal_node, cfg.cost_weight).ok_or_else(|| ends.unreachable(cfg))?;
+    Ok(ends.plan(grid, coarse, &nodes, cfg))
+}
+
+/// Start and goal snapped to the grid, and the nodes of the search graph
+/// (cells, or blocks of cells) they start and end at.
+#[derive(Clone, Copy, Debug)]
+pub struct SearchEnds {
+    /// Start and goal as given, m.
+    pub given: [(f64, f64); 2],
+    /// The cells they snapped to.
+    pub cells: [usize; 2],
+    /// The search node of the start.
+    pub start_node: usize,
+    /// The search node of the goal.
+    pub goal_node: usize,
+}
+
+impl SearchEnds {
+    /// Snaps `start` and `goal` (within `cfg.snap_tolerance_m`) and finds
+    /// their search nodes: cells of `costs`, or the passable blocks of
+    /// `coarse` nearest to them.
+    pub fn of(
+        grid: &OccupancyGrid,
+        costs: &CostMap,
+        coarse: Option<&CostMap>,
+        start: (f64, f64),
+        goal: (f64, f64),
+        cfg: &PlanConfig,
+    ) -> Result<SearchEnds, PlanError> {
+        cfg.validate()?;
+        let s = snap(grid, costs, "start", start.0, start.1, cfg.snap_tolerance_m)?;
+        let g = snap(grid, costs, "goal", goal.0, goal.1, cfg.snap_tolerance_m)?;
+        let mut ends = SearchEnds { given: [start, goal], cells: [s, g], start_node: s, goal_node: g };
+        if let Some(coarse) = coarse {
+            let factor = search_factor(grid, cfg);
+            let block_of = |k: usize| nearest_passable_block(coarse, (k % grid.width) / factor, (k / grid.width) / factor);
+            ends.start_node = block_of(s).ok_or_else(|| ends.unreachable(cfg))?;
+            ends.goal_node = block_of(g).ok_or_else(|| ends.unreachable(cfg))?;
+        }
+        Ok(ends)
+    }
+
+    /// The error for no path between them.
+    pub fn unreachable(&self, cfg: &PlanConfig) -> PlanError {
+        let [start, goal] = self.given;
         PlanError::Unreachable(format!(
             "no path from ({:.2}, {:.2}) to ({:.2}, {:.2}) with {:.2} m clearance",
             start.0,
@@ -466,36 +523,43 @@ pub fn plan_search(
             goal.1,
             cfg.robot_half_width_m + cfg.margin_m
         ))
-    };
-    let centre = |k: usize| grid.cell_centre(k % grid.width, k / grid.width);
-    let path: Vec<(f64, f64)> = match coarse {
-        None => {
-            let (cells, _) = astar_cells(costs, s, g, cfg.cost_weight).ok_or_else(unreachable)?;
-            cells.into_iter().map(centre).collect()
-        }
-        Some(coarse) => {
-            let block_of = |k: usize| nearest_passable_block(coarse, (k % grid.width) / factor, (k / grid.width) / factor);
-            let (cs, cg) = (block_of(s).ok_or_else(unreachable)?, block_of(g).ok_or_else(unreachable)?);
-            let (blocks, _) = astar_cells(coarse, cs, cg, cfg.cost_weight).ok_or_else(unreachable)?;
-            // A block's centre in world coordinates: the middle of its cells.
-            let block_centre = |b: usize| {
-                let (bi, bj) = (b % coarse.width, b / coarse.width);
-                let last_i = ((bi + 1) * factor).min(grid.width) - 1;
-                let last_j = ((bj + 1) * factor).min(grid.height) - 1;
-                let (x0, y0) = grid.cell_centre(bi * factor, bj * factor);
-                let (x1, y1) = grid.cell_centre(last_i, last_j);
-                (0.5 * (x0 + x1), 0.5 * (y0 + y1))
-            };
-            let mut path = vec![centre(s)];
-            path.extend(blocks.into_iter().map(block_centre));
-            path.push(centre(g));
-            path.dedup_by(|a, b| dist(*a, *b) < 1e-9);
-            path
-        }
-    };
+    }
+
+    /// The plan along search `nodes` (from the start's node to the goal's):
+    /// cell or block centres from the snapped start to the snapped goal,
+    /// its length and its waypoints.
+    pub fn plan(&self, grid: &OccupancyGrid, coarse: Option<&CostMap>, nodes: &[usize], cfg: &PlanConfig) -> Plan {
+        let centre = |k: usize| grid.cell_centre(k % grid.width, k / grid.width);
+        let [s, g] = self.cells;
+        let path: Vec<(f64, f64)> = match coarse {
+            None => nodes.iter().map(|&k| centre(k)).collect(),
+            Some(coarse) => {
+                let factor = search_factor(grid, cfg);
+                // A block's centre in world coordinates: the middle of its cells.
+                let block_centre = |b: usize| {
+                    let (bi, bj) = (b % coarse.width, b / coarse.width);
+                    let last_i = ((bi + 1) * factor).min(grid.width) - 1;
+                    let last_j = ((bj + 1) * factor).min(grid.height) - 1;
+                    let (x0, y0) = grid.cell_centre(bi * factor, bj * factor);
+                    let (x1, y1) = grid.cell_centre(last_i, last_j);
+                    (0.5 * (x0 + x1), 0.5 * (y0 + y1))
+                };
+                let mut path = vec![centre(s)];
+                path.extend(nodes.iter().map(|&b| block_centre(b)));
+                path.push(centre(g));
+                path.dedup_by(|a, b| dist(*a, *b) < 1e-9);
+                path
+            }
+        };
+        finish_plan(path, cfg)
+    }
+}
+
+/// The plan along `path`: its length and waypoints.
+fn finish_plan(path: Vec<(f64, f64)>, cfg: &PlanConfig) -> Plan {
     let length_m = path.windows(2).map(|p| dist(p[0], p[1])).sum();
     let waypoints = waypoints(&path, cfg);
-    Ok(Plan { start: path[0], goal: *path.last().unwrap_or(&path[0]), path, length_m, waypoints })
+    Plan { start: path[0], goal: *path.last().unwrap_or(&path[0]), path, length_m, waypoints }
 }
 
 /// The connected parts of a cost map's passable cells. 4-connected: the

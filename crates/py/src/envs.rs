@@ -112,14 +112,43 @@ type StepOut<'py> = (Bound<'py, PyBytes>, f32, bool, bool, u32, bool);
 #[pyclass(module = "slither._core")]
 pub struct CoreEnv {
     env: AnyEnv,
+    /// The range sensor of SPEC §9, when asked for: one scan at the end of
+    /// each reset and step, reported beside the observation.
+    sensor: Option<slither_sim::RangeSensor>,
 }
+
+/// A scan as Python gets it: time, s; origin (x, y), m; each beam's world
+/// angle, rad; each range, m (inf: no return, NaN: dropout or blind zone).
+type ScanOut = (f64, (f64, f64), Vec<f64>, Vec<f64>);
 
 #[pymethods]
 impl CoreEnv {
     #[new]
     #[pyo3(signature = (kind, overrides=None))]
     fn new(kind: &str, overrides: Option<&str>) -> PyResult<Self> {
-        Ok(CoreEnv { env: make_env(kind, overrides)? })
+        Ok(CoreEnv { env: make_env(kind, overrides)?, sensor: None })
+    }
+
+    /// Adds the range sensor with the settings in `settings` (JSON of
+    /// RangeSensorConfig fields over SPEC §9's defaults); a bad setting is
+    /// refused naming it and its range.
+    fn set_range_sensor(&mut self, settings: &str) -> PyResult<()> {
+        let mut cfg = serde_json::to_value(slither_sim::RangeSensorConfig::default()).map_err(value_error)?;
+        let over: serde_json::Value =
+            serde_json::from_str(settings).map_err(|e| PyValueError::new_err(format!("range_sensor must be a dict of settings: {e}")))?;
+        merge_json(&mut cfg, &over);
+        let cfg: slither_sim::RangeSensorConfig =
+            serde_json::from_value(cfg).map_err(|e| PyValueError::new_err(format!("range_sensor: {e}")))?;
+        self.sensor = Some(slither_sim::RangeSensor::new(cfg).map_err(value_error)?);
+        Ok(())
+    }
+
+    /// A scan now from the head, when the env has a range sensor.
+    fn scan(&mut self) -> Option<ScanOut> {
+        let sensor = self.sensor.as_mut()?;
+        let scan = sensor.scan(&self.env.task().robot.sim);
+        let angles = (0..scan.ranges_m.len()).map(|k| scan.heading_rad + sensor.config().beam_angle_rad(k)).collect();
+        Some((scan.time_s, (scan.origin[0], scan.origin[1]), angles, scan.ranges_m))
     }
 
     #[getter]

@@ -24,14 +24,18 @@ use crate::{check_action, value_error};
 
 /// The world settings given in Python, checked as the CLI checks
 /// `--wall-height` and `--terrain` (the terrain's error names the spec).
-fn world_flags(wall_height_m: Option<f64>, terrain: Option<&str>) -> PyResult<WorldFlags> {
+fn world_flags(wall_height_m: Option<f64>, terrain: Option<&str>, knowledge: Option<&str>) -> PyResult<WorldFlags> {
     if let Some(h) = wall_height_m
         && !(h.is_finite() && h > 0.0)
     {
         return Err(PyValueError::new_err(format!("wall_height_m must be finite and > 0, got {h}")));
     }
     let terrain = terrain.map(str::parse::<TerrainSpec>).transpose().map_err(value_error)?;
-    Ok(WorldFlags { wall_height_m, terrain })
+    let knowledge = knowledge
+        .map(str::parse::<slither_nav::Knowledge>)
+        .transpose()
+        .map_err(|e| PyValueError::new_err(format!("knowledge expects {e}")))?;
+    Ok(WorldFlags { wall_height_m, terrain, knowledge })
 }
 
 /// Where `navigate` runs, as Python gave it.
@@ -124,7 +128,7 @@ fn drive(py: Python<'_>, run: &NavRun, driver: &Driver) -> PyResult<slither_nav:
 #[pyfunction]
 #[pyo3(signature = (
     world, start = None, goal = None, seed = 0, policy = None, wall_height_m = None, trajectory = false, actor = None,
-    params = None, terrain = None,
+    params = None, terrain = None, knowledge = None,
 ))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub fn navigate(
@@ -139,9 +143,10 @@ pub fn navigate(
     actor: Option<Py<PyAny>>,
     params: Option<PathBuf>,
     terrain: Option<&str>,
+    knowledge: Option<&str>,
 ) -> PyResult<(String, Option<Vec<Vec<f64>>>)> {
     let world = PyWorld::extract(world)?;
-    let flags = world_flags(wall_height_m, terrain)?;
+    let flags = world_flags(wall_height_m, terrain, knowledge)?;
     let Setup { driver, source, cfg, wall_height_m: setup_wall_height_m } =
         Setup::load(policy.as_deref(), actor, params.as_deref(), &flags, seed)?;
     let world = world.world(setup_wall_height_m, wall_height_m.is_some() || params.is_some())?;
@@ -156,7 +161,9 @@ pub fn navigate(
 /// `params`, `terrain` and `wall_height_m` as in [`navigate`]. Returns the
 /// JSON `slither eval --json` prints.
 #[pyfunction]
-#[pyo3(signature = (episodes, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None))]
+#[pyo3(signature = (
+    episodes, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
+))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate(
     py: Python<'_>,
@@ -168,8 +175,9 @@ pub fn evaluate(
     wall_height_m: Option<f64>,
     params: Option<PathBuf>,
     terrain: Option<&str>,
+    knowledge: Option<&str>,
 ) -> PyResult<String> {
-    let flags = world_flags(wall_height_m, terrain)?;
+    let flags = world_flags(wall_height_m, terrain, knowledge)?;
     let sides = slither_plan::SideRange::new(sizes.0, sizes.1).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?;
     let RunSetup { policy, source, cfg, wall_height_m } =
         RunSetup::load(policy.as_deref(), params.as_deref(), &flags, seed).map_err(value_error)?;

@@ -321,3 +321,37 @@ def test_observations_cross_as_float32_bytes_not_lists():
     batch, _ = vec.reset(seed=3)
     assert batch.shape == (3, slither.OBS_DIM) and batch.dtype == np.float32
     assert np.array_equal(batch[1], env.reset(seed=slither.episode_seed(3, 1))[0])
+
+
+def test_range_sensor_scans_go_to_info_and_the_observation_stays_21_values():
+    env = slither.LocalNavEnv(wall_height=1.0, walls={"side_m": 3.0}, range_sensor={"beams": 72, "dropout": 0.0})
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (21,)
+    scan = info["scan"]
+    assert scan["ranges_m"].shape == (72,) and scan["angles_rad"].shape == (72,)
+    # In a 3 m arena every beam returns within the arena's diagonal.
+    assert np.all(np.isfinite(scan["ranges_m"])) and scan["ranges_m"].max() < 4.3
+    obs, _, _, _, info = env.step(np.zeros(7, dtype=np.float32))
+    assert obs.shape == (21,) and info["scan"]["time_s"] > scan["time_s"]
+    assert "scan" not in slither.LocalNavEnv().reset(seed=0)[1]
+    with pytest.raises(ValueError, match="beams must be 1 to 4096"):
+        slither.LocalNavEnv(range_sensor={"beams": 0})
+    with pytest.raises(ValueError, match="unknown field"):
+        slither.LocalNavEnv(range_sensor={"beam": 3})
+
+
+def test_navigate_and_evaluate_without_the_map():
+    full = slither.navigate(slither.Maze(3, 3, seed=2), seed=2)
+    none = slither.navigate(slither.Maze(3, 3, seed=2), seed=2, knowledge="none")
+    assert full["knowledge"] == "full" and full["map_accuracy"] is None
+    assert none["knowledge"] == "none" and none["reached"], none["detail"]
+    assert none["map_cells_observed"] > 1000 and none["map_accuracy"] > 0.97
+    assert set(none["replans_by_cause"]) == {"blocked", "stuck", "recovery"}
+    # The same run as `slither navigate --maze 3x3 --seed 2 --knowledge none`: deterministic.
+    assert slither.navigate(slither.Maze(3, 3, seed=2), seed=2, knowledge="none")["sim_time_s"] == none["sim_time_s"]
+    r = slither.evaluate(2, sizes=3, seed=1, knowledge="stale:1")
+    assert r["knowledge"] == "stale:1" and r["full_success_rate"] is not None
+    with pytest.raises(ValueError, match="knowledge expects full, none or stale:K"):
+        slither.navigate(slither.Maze(2, 2), knowledge="partial")
+    with pytest.raises(ValueError, match="K must be in 1"):
+        slither.navigate(slither.Maze(2, 2), knowledge="stale:50")

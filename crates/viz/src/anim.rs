@@ -21,12 +21,13 @@ const BODY_LOW: u8 = 6;
 const BODY_HIGH: u8 = 7;
 const HEAD: u8 = 8;
 const GOAL: u8 = 9;
+const FAINT_WALL: u8 = 10;
 /// Ground code c (crate::ground) is palette entry GROUND + c.
-const GROUND: u8 = 10;
+const GROUND: u8 = 11;
 /// The palette's first entries, in index order (crate::colours).
-const FIXED: [[u8; 3]; 10] = {
+const FIXED: [[u8; 3]; 11] = {
     use crate::colours::*;
-    [[255, 255, 255], WALL, UNKNOWN, PLAN, WAYPOINT, TRACE, BODY_LOW, BODY_HIGH, HEAD, GOAL]
+    [[255, 255, 255], WALL, UNKNOWN, PLAN, WAYPOINT, TRACE, BODY_LOW, BODY_HIGH, HEAD, GOAL, FAINT_WALL]
 };
 
 struct Canvas {
@@ -81,27 +82,63 @@ impl ToPx {
     }
 }
 
-/// The static background of every frame: cells (ground shading, walls,
-/// unknown), plan, waypoints, goal.
+/// The palette index of cell `k` of the true grid, drawn as the robot
+/// knows it when `known` is given (the same rule as the map figures).
+fn cell_index(replay: &ReplayPage, known: Option<&[Cell]>, k: usize) -> u8 {
+    match crate::map::known_cell(replay.grid.cells[k], known.map(|m| m[k])) {
+        crate::map::Shown::Cell(Cell::Free) => replay.ground.map_or(WHITE, |codes| GROUND + codes[k]),
+        crate::map::Shown::Cell(Cell::Occupied) => WALL,
+        crate::map::Shown::Cell(Cell::Unknown) => UNKNOWN,
+        crate::map::Shown::FaintWall => FAINT_WALL,
+    }
+}
+
+/// The cell under the centre of pixel (px, py), if any.
+fn cell_at(g: &slither_plan::OccupancyGrid, to_px: ToPx, px: usize, py: usize) -> Option<usize> {
+    let (x, y) = (g.origin[0] + (px as f64 + 0.5) / to_px.scale, g.origin[1] + (to_px.h as f64 - py as f64 - 0.5) / to_px.scale);
+    g.world_to_cell(x, y).map(|(i, j)| j * g.width + i)
+}
+
+/// Repaints the map pixels of cell `k` (pixels holding a mark — plan,
+/// trace, goal — keep it) after the robot's map changed there.
+fn repaint_cell(c: &mut Canvas, replay: &ReplayPage, known: &[Cell], to_px: ToPx, k: usize) {
+    let g = replay.grid;
+    let (x, y) = g.cell_centre(k % g.width, k / g.width);
+    let (cx, cy) = to_px.at(x, y);
+    let reach = (0.5 * g.resolution_m * to_px.scale).ceil() as i64 + 1;
+    let index = cell_index(replay, Some(known), k);
+    for py in (cy as i64 - reach).max(0)..(cy as i64 + reach + 1).min(c.h as i64) {
+        for px in (cx as i64 - reach).max(0)..(cx as i64 + reach + 1).min(c.w as i64) {
+            let o = py as usize * c.w + px as usize;
+            let is_map = matches!(c.px[o], WHITE | WALL | UNKNOWN | FAINT_WALL) || c.px[o] >= GROUND;
+            if is_map && cell_at(g, to_px, px as usize, py as usize) == Some(k) {
+                c.px[o] = index;
+            }
+        }
+    }
+    if known[k] == Cell::Occupied {
+        c.set(cx as i64, cy as i64, WALL);
+    }
+}
+
+/// The background of the first frame: cells (ground shading, walls,
+/// unknown; the robot's map where it built one), plan, waypoints, goal.
 fn background(replay: &ReplayPage, w: usize, h: usize, to_px: ToPx) -> Canvas {
-    let (g, scale) = (replay.grid, to_px.scale);
+    let g = replay.grid;
+    let known = replay.known.map(|k| k.prior.cells.as_slice());
     let mut base = Canvas { w, h, px: vec![WHITE; w * h] };
     for py in 0..h {
         for px in 0..w {
-            let (x, y) = (g.origin[0] + (px as f64 + 0.5) / scale, g.origin[1] + (h as f64 - py as f64 - 0.5) / scale);
-            if let Some((i, j)) = g.world_to_cell(x, y) {
-                base.px[py * w + px] = match g.get(i, j) {
-                    Cell::Free => replay.ground.map_or(WHITE, |codes| GROUND + codes[j * g.width + i]),
-                    Cell::Occupied => WALL,
-                    Cell::Unknown => UNKNOWN,
-                };
+            if let Some(k) = cell_at(g, to_px, px, py) {
+                base.px[py * w + px] = cell_index(replay, known, k);
             }
         }
     }
     // Thin walls would vanish when scaled down: draw every occupied cell at least a pixel.
+    let shown = known.unwrap_or(&g.cells);
     for j in 0..g.height {
         for i in 0..g.width {
-            if g.get(i, j) == Cell::Occupied {
+            if shown[j * g.width + i] == Cell::Occupied {
                 let (x, y) = g.cell_centre(i, j);
                 let (px, py) = to_px.at(x, y);
                 base.set(px as i64, py as i64, WALL);
@@ -153,7 +190,19 @@ pub fn save_gif(path: &Path, replay: &ReplayPage, size_px: usize, every: usize, 
     let mut trace = base.px;
     let mut last_com: Option<(f64, f64)> = None;
     let frames = &replay.frames;
+    // The robot's map as it grew, changes applied as their time comes.
+    let mut known: Option<(Vec<Cell>, usize)> = replay.known.map(|k| (k.prior.cells.clone(), 0));
     for (k, f) in frames.iter().enumerate() {
+        if let (Some((cells, next)), Some(layer)) = (&mut known, replay.known) {
+            let mut c = Canvas { w, h, px: std::mem::take(&mut trace) };
+            while *next < layer.changes.len() && layer.changes[*next].0 <= f.t + 1e-9 {
+                let (_, cell, state) = layer.changes[*next];
+                cells[cell as usize] = state;
+                repaint_cell(&mut c, replay, cells, to_px, cell as usize);
+                *next += 1;
+            }
+            trace = c.px;
+        }
         let n = f.links.len().max(1) as f64;
         let com = f.links.iter().fold((0.0, 0.0), |a, l| (a.0 + l[0] as f64 / n, a.1 + l[1] as f64 / n));
         let p = to_px.at(com.0, com.1);
@@ -204,6 +253,7 @@ mod tests {
             goal: (7.5, 7.5),
             frames,
             ground: None,
+            known: None,
         };
         let dir = std::env::temp_dir().join(format!("slither-gif-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

@@ -27,6 +27,8 @@ pub mod colours {
     pub const WALL: [u8; 3] = [40, 40, 40];
     /// Unknown cells.
     pub const UNKNOWN: [u8; 3] = [160, 160, 160];
+    /// A true wall the robot's map does not hold (yet): drawn faint.
+    pub const FAINT_WALL: [u8; 3] = [205, 205, 205];
     /// The A* plan.
     pub const PLAN: [u8; 3] = [56, 161, 105];
     /// Waypoints.
@@ -44,9 +46,10 @@ pub mod colours {
     /// The goal marker.
     pub const GOAL: [u8; 3] = [197, 48, 48];
     /// Every colour by name, for the replay page's script.
-    pub const NAMED: [(&str, [u8; 3]); 10] = [
+    pub const NAMED: [(&str, [u8; 3]); 11] = [
         ("wall", WALL),
         ("unknown", UNKNOWN),
+        ("faint_wall", FAINT_WALL),
         ("plan", PLAN),
         ("waypoint", WAYPOINT),
         ("trace", TRACE),
@@ -69,7 +72,7 @@ pub mod scheme;
 pub use anim::save_gif;
 pub use map::{MapFigure, save_map_figure, save_map_panels};
 pub use plot::{LinePlot, Series, save_grid};
-pub use replay::{ReplayFrame, ReplayPage, save_replay};
+pub use replay::{KnownLayer, ReplayFrame, ReplayPage, save_replay};
 pub use scheme::{SchemeLayer, save_scheme};
 
 use std::path::{Path, PathBuf};
@@ -218,6 +221,7 @@ mod tests {
             goal: (7.5, 7.5),
             frames: vec![],
             ground: None,
+            known: None,
         };
         save_replay(&dir.join("r.html"), &page).unwrap();
         let html = std::fs::read_to_string(dir.join("r.html")).unwrap();
@@ -253,6 +257,7 @@ mod tests {
             goal: (7.5, 7.5),
             frames: vec![],
             ground: None,
+            known: None,
         };
         let plot = LinePlot::new("t", "x", "y").with(Series::new("s", vec![(0.0, 0.0), (1.0, 1.0)]));
         for name in ["p.png", "p.svg"] {

@@ -35,6 +35,9 @@ pub struct MapFigure<'a> {
     pub highlight: Option<(String, [(f64, f64); 2])>,
     /// Per-cell ground codes (`crate::ground`) to shade free cells with.
     pub ground: Option<&'a [u8]>,
+    /// The map as the robot knew it (same cells as the grid): drawn in its
+    /// place, unknown grey, with the true walls it does not hold faint.
+    pub known: Option<&'a OccupancyGrid>,
 }
 
 impl<'a> MapFigure<'a> {
@@ -67,6 +70,27 @@ fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
 }
 
 /// Colour of one map cell for the figure.
+/// What a cell is drawn as: its state, or a true wall the robot's map
+/// does not hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shown {
+    /// The cell's (known) state.
+    Cell(Cell),
+    /// A true wall the map has as free or unknown.
+    FaintWall,
+}
+
+/// How a cell of the true map `truth` is drawn when the robot knows it as
+/// `known` (None: the true map is drawn).
+pub fn known_cell(truth: Cell, known: Option<Cell>) -> Shown {
+    match known {
+        None => Shown::Cell(truth),
+        Some(Cell::Occupied) => Shown::Cell(Cell::Occupied),
+        Some(_) if truth != Cell::Free => Shown::FaintWall,
+        Some(state) => Shown::Cell(state),
+    }
+}
+
 fn cell_colour(cell: Cell, cost: Option<u8>) -> RGBColor {
     match (cell, cost) {
         (Cell::Occupied, _) => rgb(crate::colours::WALL),
@@ -132,12 +156,13 @@ fn cell_rects(grid: &OccupancyGrid, fig: &MapFigure, scale: f64) -> Vec<Rectangl
         let mut row: Vec<(f64, f64, RGBColor)> = Vec::new();
         for i in cell_range(x0, x1, gx, grid.width).step_by(block) {
             let k = j * grid.width + i;
-            let colour = match (grid.cells[k], fig.ground) {
-                (Cell::Free, Some(codes)) if fig.costs.is_none() => {
+            let colour = match (known_cell(grid.cells[k], fig.known.map(|m| m.cells[k])), fig.ground) {
+                (Shown::Cell(Cell::Free), Some(codes)) if fig.costs.is_none() => {
                     let [r, g, b] = crate::ground::ground_rgb(codes[k]);
                     RGBColor(r, g, b)
                 }
-                (cell, _) => cell_colour(cell, fig.costs.map(|c| c.cost[k])),
+                (Shown::Cell(cell), _) => cell_colour(cell, fig.costs.map(|c| c.cost[k])),
+                (Shown::FaintWall, _) => rgb(crate::colours::FAINT_WALL),
             };
             let ax = (gx + i as f64 * res).max(x0);
             match row.last_mut() {

@@ -44,6 +44,80 @@ pub struct ReplayPage<'a> {
     pub frames: Vec<ReplayFrame>,
     /// Per-cell ground codes (`crate::ground`) on terrain; `None` on flat ground.
     pub ground: Option<&'a [u8]>,
+    /// The robot's own map as it grew, for a run without the true map
+    /// (SPEC §9): drawn instead of the true map, which shows faint.
+    pub known: Option<KnownLayer<'a>>,
+}
+
+/// The map a robot built as it went, and the scans it built it from.
+#[derive(Clone, Copy, Debug)]
+pub struct KnownLayer<'a> {
+    /// The map it was given (same cells as the page's grid).
+    pub prior: &'a OccupancyGrid,
+    /// (simulated time, s; cell index; new state), in time order.
+    pub changes: &'a [(f64, u32, Cell)],
+    /// Every scan, in time order.
+    pub scans: &'a [slither_sim::Scan],
+    /// Each beam's angle from the head's heading, rad.
+    pub beam_angles_rad: &'a [f64],
+    /// The sensor's range, m (a beam without a return is drawn this long).
+    pub max_range_m: f64,
+}
+
+impl KnownLayer<'_> {
+    /// Per frame (by time): the cell changes since the frame before, as
+    /// cell·3 + state (0 free, 1 occupied, 2 unknown), and the latest scan
+    /// as origin and heading (mm, mrad) then each range in mm (0: no
+    /// return, −1: dropped).
+    fn per_frame(&self, times: &[f64]) -> (Vec<Vec<u32>>, Vec<Vec<i32>>) {
+        let (mut changes, mut scans) = (Vec::with_capacity(times.len()), Vec::with_capacity(times.len()));
+        let (mut c, mut s) = (0, 0);
+        for &t in times {
+            let mut now = Vec::new();
+            while c < self.changes.len() && self.changes[c].0 <= t + 1e-9 {
+                let (_, k, state) = self.changes[c];
+                now.push(k * 3 + cell_code(state));
+                c += 1;
+            }
+            changes.push(now);
+            while s + 1 < self.scans.len() && self.scans[s + 1].time_s <= t + 1e-9 {
+                s += 1;
+            }
+            let scan = self.scans.get(s).filter(|scan| scan.time_s <= t + 1e-9).map(|scan| {
+                let mm = |v: f64| (v * 1000.0).round() as i32;
+                let mut out = vec![mm(scan.origin[0]), mm(scan.origin[1]), mm(scan.heading_rad)];
+                out.extend(scan.ranges_m.iter().map(|&r| {
+                    if r.is_nan() {
+                        -1
+                    } else if r.is_infinite() {
+                        0
+                    } else {
+                        mm(r).max(1)
+                    }
+                }));
+                out
+            });
+            scans.push(scan.unwrap_or_default());
+        }
+        (changes, scans)
+    }
+}
+
+fn cell_code(c: Cell) -> u32 {
+    match c {
+        Cell::Free => 0,
+        Cell::Occupied => 1,
+        Cell::Unknown => 2,
+    }
+}
+
+#[derive(Serialize)]
+struct KnownOut {
+    /// The prior, run-length encoded as `cells` is.
+    prior: Vec<u32>,
+    /// Beam angles from the heading, mrad.
+    beams: Vec<i32>,
+    max_range: f64,
 }
 
 #[derive(Serialize)]
@@ -66,6 +140,8 @@ struct Data<'a> {
     ground_colours: Vec<[u8; 3]>,
     /// crate::colours by name.
     colours: std::collections::BTreeMap<&'static str, [u8; 3]>,
+    /// The robot's own map, when it built one.
+    known: Option<KnownOut>,
 }
 
 #[derive(Serialize)]
@@ -74,6 +150,12 @@ struct ReplayFrameOut {
     wp: usize,
     /// x, y, z of each link, flattened, mm.
     p: Vec<i32>,
+    /// Map changes since the frame before (`KnownLayer::per_frame`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    m: Vec<u32>,
+    /// The latest scan (`KnownLayer::per_frame`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    s: Vec<i32>,
 }
 
 fn run_length(codes: impl Iterator<Item = u32>) -> Vec<u32> {
@@ -102,17 +184,23 @@ const PAGE: &str = include_str!("replay.html");
 /// Writes the page.
 pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
     let g = replay.grid;
+    let times: Vec<f64> = replay.frames.iter().map(|f| f.t).collect();
+    let (changes, scans) = match &replay.known {
+        Some(k) => k.per_frame(&times),
+        None => (vec![Vec::new(); times.len()], vec![Vec::new(); times.len()]),
+    };
     let data = Data {
         title: &replay.title,
         width: g.width,
         height: g.height,
         resolution: g.resolution_m,
         origin: [g.origin[0], g.origin[1]],
-        cells: run_length(g.cells.iter().map(|c| match c {
-            Cell::Free => 0u32,
-            Cell::Occupied => 1,
-            Cell::Unknown => 2,
-        })),
+        cells: run_length(g.cells.iter().map(|&c| cell_code(c))),
+        known: replay.known.map(|k| KnownOut {
+            prior: run_length(k.prior.cells.iter().map(|&c| cell_code(c))),
+            beams: k.beam_angles_rad.iter().map(|a| (a * 1000.0).round() as i32).collect(),
+            max_range: k.max_range_m,
+        }),
         ground: replay.ground.map_or_else(Vec::new, |codes| run_length(codes.iter().map(|&c| c as u32))),
         ground_colours: crate::ground::ground_palette(),
         colours: crate::colours::NAMED.into_iter().collect(),
@@ -123,10 +211,14 @@ pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
         frames: replay
             .frames
             .iter()
-            .map(|f| ReplayFrameOut {
+            .zip(changes)
+            .zip(scans)
+            .map(|((f, m), s)| ReplayFrameOut {
                 t: f.t as f32,
                 wp: f.waypoint,
                 p: f.links.iter().flat_map(|l| l.iter().map(|v| (v * 1000.0).round() as i32)).collect(),
+                m,
+                s,
             })
             .collect(),
     };

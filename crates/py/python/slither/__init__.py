@@ -162,11 +162,15 @@ class _CoreEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, kind, render_mode=None, **kwargs):
+    def __init__(self, kind, render_mode=None, range_sensor=None, **kwargs):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
         self._env = _core.CoreEnv(kind, env_overrides(**kwargs))
+        if range_sensor is not None:
+            if not isinstance(range_sensor, dict):
+                raise ValueError(f"range_sensor must be a dict of settings (SPEC §9; {{}} for the defaults), got {range_sensor!r}")
+            self._env.set_range_sensor(json.dumps(range_sensor))
         self.observation_space = _OBS_SPACE
         self.action_space = spaces.Box(-1.0, 1.0, shape=(_ACT_DIM[kind],), dtype=np.float32)
 
@@ -176,12 +180,26 @@ class _CoreEnv(gym.Env):
         given = None if seed is None else _check_seed(seed)
         super().reset(seed=given)
         core_seed = given if given is not None else _fresh_seed(self.np_random)
-        return _f32(self._env.reset(core_seed)), {}
+        obs = _f32(self._env.reset(core_seed))
+        return obs, self._scan_info({})
 
     def step(self, action):
         obs, reward, terminated, truncated, reached, over_wall = self._env.step(_f32_bytes(action))
-        info = {"goals_reached": reached, "over_wall": bool(over_wall)}
+        info = self._scan_info({"goals_reached": reached, "over_wall": bool(over_wall)})
         return _f32(obs), float(reward), bool(terminated), bool(truncated), info
+
+    def _scan_info(self, info):
+        """`info["scan"]` when the env has a range sensor: time_s, origin (x, y), angles_rad, ranges_m."""
+        scan = self._env.scan()
+        if scan is not None:
+            time_s, origin, angles, ranges = scan
+            info["scan"] = {
+                "time_s": time_s,
+                "origin": origin,
+                "angles_rad": np.asarray(angles, dtype=np.float64),
+                "ranges_m": np.asarray(ranges, dtype=np.float64),
+            }
+        return info
 
     def render(self):
         if self.render_mode != "rgb_array":
@@ -193,8 +211,11 @@ class _CoreEnv(gym.Env):
 class LocalNavEnv(_CoreEnv):
     """SPEC §4: 21 observations, 7 CPG parameters in [-1, 1] held for 2 s,
     80 decisions per episode (the limit is `truncated`). Keywords:
-    `render_mode` ("rgb_array") and those of `env_overrides` (terrain,
-    terrain_seed, reward, frame, randomize, wall_height, walls)."""
+    `render_mode` ("rgb_array"), `range_sensor` (a dict of SPEC §9 sensor
+    settings, {} for the defaults: each reset and step then puts a scan
+    from the head in `info["scan"]`; the observation stays the paper's 21
+    values) and those of `env_overrides` (terrain, terrain_seed, reward,
+    frame, randomize, wall_height, walls)."""
 
     def __init__(self, render_mode=None, **kwargs):
         super().__init__("local-nav", render_mode=render_mode, **kwargs)
@@ -330,7 +351,18 @@ def _as_actor(act):
 
 
 def navigate(
-    world, start=None, goal=None, *, seed=0, policy=None, wall_height_m=None, trajectory=False, params=None, terrain=None, actor=None
+    world,
+    start=None,
+    goal=None,
+    *,
+    seed=0,
+    policy=None,
+    wall_height_m=None,
+    trajectory=False,
+    params=None,
+    terrain=None,
+    actor=None,
+    knowledge=None,
 ):
     """Runs the hierarchical navigator (A* → waypoints → policy → CPG → PID →
     physics) in `world` — a `Maze`, an `OccupancyGrid` or a map file path —
@@ -351,7 +383,11 @@ def navigate(
     `params`: a TOML params file, the CLI's `--params` (planner, navigator
     and `[world]` settings; crates/nav/src/params.rs). `terrain`: a SPEC §8
     spec such as "rough:0.03", the CLI's `--terrain` (seeded by `seed`).
-    `wall_height_m`: the CLI's `--wall-height`. A map file or grid gets
+    `wall_height_m`: the CLI's `--wall-height`. `knowledge`: the CLI's
+    `--knowledge` (SPEC §9): "full" (default), "none" or "stale:K"; unless
+    full, the robot maps the world with its range sensor as it goes and the
+    summary adds map_cells_observed, map_accuracy, replans_by_cause and the
+    replans' search times. A map file or grid gets
     walls `wall_height_m` tall, else the params file's `[world]
     wall_height_m`, else 1 m; a `Maze` keeps its own wall height unless
     `wall_height_m` or `params` is given. A setting that contradicts the
@@ -376,6 +412,7 @@ def navigate(
         None if actor is None else _as_actor(actor),
         params=_optional_path(params),
         terrain=_optional_terrain(terrain),
+        knowledge=None if knowledge is None else str(knowledge),
     )
     summary = json.loads(summary_text)
     if trajectory:
@@ -383,14 +420,16 @@ def navigate(
     return summary
 
 
-def evaluate(episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_height_m=None, params=None, terrain=None):
+def evaluate(episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_height_m=None, params=None, terrain=None, knowledge=None):
     """Zero-shot evaluation, exactly as `slither eval --json`: `episodes`
     random N×N mazes with N in `sizes` (inclusive; one int for one size),
     or random start/goal pairs drawn from one connected part of the map
     file `map`. Episode k uses seed `seed + k`. `policy`: a policy file
     (default: the shipped one). `params`, `terrain` and `wall_height_m` are
     the CLI's `--params`, `--terrain` and `--wall-height` (walls: the
-    argument, else the params file's `[world] wall_height_m`, else 1 m).
+    argument, else the params file's `[world] wall_height_m`, else 1 m);
+    `knowledge` its `--knowledge` (unless "full", each episode also runs
+    with the true map: full_success_rate, median_time_ratio_to_full).
     Returns the same fields as the CLI: episodes, success_rate,
     median_time_s, median_time_per_m, failures, runs_over_walls,
     max_wall_penetration_m, rejected_draws, too_close_draws,
@@ -406,6 +445,7 @@ def evaluate(episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_heig
             None if wall_height_m is None else float(wall_height_m),
             params=_optional_path(params),
             terrain=_optional_terrain(terrain),
+            knowledge=None if knowledge is None else str(knowledge),
         )
     )
 
