@@ -297,6 +297,8 @@ def eval_args(rel: str) -> str:
     elif kind != "local":
         raise ReportError(f"{rel}: unknown world kind {kind!r}")
     args.append(f"--seed {p['seed']}")
+    if d.get("knowledge", "full") != "full":
+        args.append(f"--knowledge {d['knowledge']}")
     return " ".join(args) + terrain_arg(p)
 
 
@@ -1101,6 +1103,38 @@ def block_bench_terrain_mazes() -> list[str]:
                                                       "date · commit · machine"], rows)
 
 
+KNOWLEDGE_ROWS = [
+    ("knowledge-none-4-8", "mazes 4×4–8×8, 50"),
+    ("knowledge-none-12-20", "mazes 12×12–20×20, 20"),
+    ("knowledge-none-50", "mazes 50×50, 5"),
+    ("knowledge-none-warehouse", "warehouse map, 30 pairs"),
+    ("knowledge-stale5-6-12", "mazes 6×6–12×12, 50"),
+    ("knowledge-stale20-warehouse", "warehouse map, 30 pairs"),
+]
+
+
+def block_bench_knowledge() -> list[str]:
+    rows = []
+    for stem, worlds in KNOWLEDGE_ROWS:
+        rel = f"docs/eval/{stem}.json"
+        d = load_json(rel)
+        ratio = d["median_time_ratio_to_full"]
+        rows.append([
+            f"`{d['knowledge']}`",
+            worlds,
+            with_policy(eval_args(rel), rel),
+            f"**{rate(d['success_rate'])}**",
+            rate(d["full_success_rate"]),
+            "—" if ratio is None else f"{fixed(ratio, 2)}×",
+            fixed(d["min_map_accuracy"], 3),
+            f"{sig(d['replan_ms_median'])} / {sig(d['replan_ms_p99'])}",
+            measured(rel),
+        ])
+    return table(["knowledge", "episodes", "command (`slither …`)", "success", "with the true map",
+                  "median time ÷ true map's", "lowest map accuracy", "replan ms, median / p99",
+                  "date · commit · machine"], rows)
+
+
 # ---------------------------------------------------------------- blocks and files
 
 BLOCKS = {
@@ -1118,6 +1152,7 @@ BLOCKS = {
         "bench-terrain-gaits": block_bench_terrain_gaits,
         "bench-terrain-slopes": block_bench_terrain_slopes,
         "bench-terrain-mazes": block_bench_terrain_mazes,
+        "bench-knowledge": block_bench_knowledge,
     },
 }
 

@@ -323,20 +323,28 @@ impl OnlineMap {
     }
 
     /// [`OnlineMap::plan`] with every cell that the prior calls occupied
-    /// and no beam has reached taken as unknown: the way on when a stale
-    /// map closes every route (the robot goes to look).
+    /// and no beam has reached made passable at the highest cost, as is
+    /// the space it blocks: the way on when a stale map closes every route
+    /// (the robot goes to look). Crossing a doubted wall so costs about
+    /// four times the width of its inflated band, so the plan doubts as
+    /// few walls as it can.
     pub fn plan_doubting_prior(&self, start: (f64, f64), goal: (f64, f64)) -> Result<Plan, PlanError> {
-        let mut grid = self.grid.clone();
-        for (k, c) in grid.cells.iter_mut().enumerate() {
+        let mut doubted = self.grid.clone();
+        for (k, c) in doubted.cells.iter_mut().enumerate() {
             if *c == Cell::Occupied && !self.seen[k] {
                 *c = Cell::Unknown;
             }
         }
-        let mut costs = CostMap { width: grid.width, height: grid.height, cost: vec![0; grid.cells.len()] };
-        inflate_region(&grid, &self.plan, self.cfg.unknown_space(), &mut costs, CellRegion::all(&grid));
-        let factor = search_factor(&grid, &self.plan);
+        let mut costs = CostMap { width: doubted.width, height: doubted.height, cost: vec![0; doubted.cells.len()] };
+        inflate_region(&doubted, &self.plan, self.cfg.unknown_space(), &mut costs, CellRegion::all(&doubted));
+        for (cost, &believed) in costs.cost.iter_mut().zip(&self.costs.cost) {
+            if *cost < INSCRIBED && believed >= INSCRIBED {
+                *cost = 252;
+            }
+        }
+        let factor = search_factor(&doubted, &self.plan);
         let coarse = (factor > 1).then(|| costs.coarsen(factor));
-        plan_search(&grid, &costs, coarse.as_ref(), start, goal, &self.plan)
+        plan_search(&doubted, &costs, coarse.as_ref(), start, goal, &self.plan)
     }
 
     /// Whether a plan may still go through every point of `path` (on the

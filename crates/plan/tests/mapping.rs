@@ -258,3 +258,29 @@ fn bad_map_settings_are_refused_with_their_range() {
     assert!(bad(MapConfig { unknown_cost: 253, ..MapConfig::default() }).contains("0 … 252"));
     assert!(bad(MapConfig { prior_log_odds: 9.0, ..MapConfig::default() }).contains("prior_log_odds must be in"));
 }
+
+#[test]
+fn a_stale_map_that_closes_every_route_is_doubted_where_no_beam_has_looked() {
+    // The room, with two walls across it in the prior that the world does not have.
+    let (_, truth) = room();
+    let mut prior = truth.clone();
+    prior.fill_rect(&Rect { min: [3.0, 1.0], max: [3.1, 5.0] }, Cell::Occupied);
+    prior.fill_rect(&Rect { min: [5.0, 1.0], max: [5.1, 5.0] }, Cell::Occupied);
+    let map = OnlineMap::new(&prior, MapConfig::default(), PlanConfig::default()).unwrap();
+    let (start, goal) = ((2.0, 3.0), (6.0, 3.0));
+    assert!(matches!(map.plan_astar(start, goal), Err(slither_plan::PlanError::Unreachable(_))));
+    let doubting = map.plan_doubting_prior(start, goal).unwrap();
+    // Through both walls, as straight as the room allows.
+    assert!(doubting.length_m < 4.6, "{}", doubting.length_m);
+    // A goal between the walls: one wall is doubted, not two.
+    let between = map.plan_doubting_prior(start, (4.0, 3.0)).unwrap();
+    assert!(between.path.iter().all(|p| p.0 < 5.0), "crossed the second wall");
+    // Walls a beam has seen are not doubted.
+    let mut seen = OnlineMap::new(&prior, MapConfig::default(), PlanConfig::default()).unwrap();
+    let mut walls = vec![Rect { min: [3.0, 1.0], max: [3.1, 5.0] }];
+    walls.extend(room().0);
+    for _ in 0..10 {
+        seen.integrate([2.0, 3.0], scan([2.0, 3.0], &walls, 720, 8.0), 8.0);
+    }
+    assert!(seen.plan_doubting_prior(start, goal).is_err());
+}
