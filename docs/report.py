@@ -586,6 +586,11 @@ def block_readme_results() -> list[str]:
     rows.append(tr)
     used += tr_used
 
+    # without the map
+    kn, kn_used = readme_knowledge()
+    rows.append(kn)
+    used += kn_used
+
     # over walls, in every maze and map run above
     worlds = [r for r in used if r.endswith(".json") and "wall_height_m" in load_json(r)]
     heights = {fixed(load_json(r)["wall_height_m"], 1) for r in worlds}
@@ -638,7 +643,7 @@ def success_of(rel: str) -> Decimal:
 def policy_group(rel: str) -> str:
     """Whose run an evaluation JSON is, for people."""
     name = Path(rel).name
-    if name.startswith("rl-") or name.startswith("shipped-"):
+    if name.startswith("rl-") or name.startswith("shipped-") or name.startswith("knowledge-"):
         return "shipped actor"
     if name.startswith("gait12-"):
         return "12-gait baseline"
@@ -1111,6 +1116,33 @@ KNOWLEDGE_ROWS = [
     ("knowledge-stale5-6-12", "mazes 6×6–12×12, 50"),
     ("knowledge-stale20-warehouse", "warehouse map, 30 pairs"),
 ]
+
+
+def readme_knowledge() -> tuple[list[str], list[str]]:
+    """The README row of the knowledge modes: success and time ratio per world, from KNOWLEDGE_ROWS."""
+    parts, used = {}, []
+    for stem, worlds in KNOWLEDGE_ROWS:
+        rel = f"docs/eval/{stem}.json"
+        d = load_json(rel)
+        ratio = d["median_time_ratio_to_full"]
+        times = "" if ratio is None else f" ({fixed(ratio, 2)}× the time with the map)"
+        parts.setdefault(d["knowledge"], []).append(f"{worlds.split(',')[0]} {rate(d['success_rate'])}{times}")
+        used.append(rel)
+    accuracy = min(load_json(r)["min_map_accuracy"] for r in used)
+    p99 = max(load_json(r)["replan_ms_p99"] for r in used)
+    measured_text = "; ".join(f"`{k}`: " + ", ".join(v) for k, v in parts.items())
+    full = {rate(load_json(r)["full_success_rate"]) for r in used}
+    full_text = "all succeed" if full == {"1.00"} else f"succeed {span(sorted(full), str)}"
+    measured_text += (f"; with the true map the same episodes {full_text}; map accuracy ≥ {fixed(accuracy, 3)}, "
+                      f"replans ≤ {sig(p99)} ms (p99) — [details](docs/BENCHMARKS.md)")
+    commits = measured_many([(f"`{Path(r).stem.removeprefix('knowledge-')}`", r) for r in used])
+    return ([
+        "without the map (SPEC §9: `--knowledge none`, only the world's bounds; `stale:K`, a map wrong in K places; "
+        "the robot maps with a 36-beam range sensor and replans with D\\* Lite)",
+        measured_text,
+        "`eval … --knowledge K` (docs/BENCHMARKS.md)",
+        commits,
+    ], used)
 
 
 def block_bench_knowledge() -> list[str]:

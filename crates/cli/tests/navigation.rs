@@ -136,8 +136,16 @@ fn replay_page_loads_in_headless_chromium_with_frames_and_a_drawn_canvas() {
         eprintln!("skipped: no chromium on this machine (apt-get install chromium)");
         return;
     };
-    let dir = temp("replay");
-    let (ok, stdout, stderr) = slither(&["navigate", "--maze", "3x3", "--seed", "1", "--out", dir.to_str().unwrap(), "--json", "--plots"]);
+    for knowledge in ["full", "none"] {
+        check_replay_page(browser, knowledge);
+    }
+}
+
+/// Loads the replay page of a 3×3 run with `knowledge` in `browser`.
+fn check_replay_page(browser: &str, knowledge: &str) {
+    let dir = temp(&format!("replay-{knowledge}"));
+    let args = ["navigate", "--maze", "3x3", "--seed", "1", "--out", dir.to_str().unwrap(), "--json", "--plots", "--knowledge", knowledge];
+    let (ok, stdout, stderr) = slither(&args);
     assert!(ok, "{stdout}\n{stderr}");
     let samples = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap().lines().count() - 1;
     let page = format!("file://{}", dir.join("replay.html").display());
@@ -165,6 +173,12 @@ fn replay_page_loads_in_headless_chromium_with_frames_and_a_drawn_canvas() {
     };
     assert_eq!(attr("data-frames"), samples, "one frame per trajectory sample");
     assert!(attr("data-drawn") > 5000, "canvas nearly blank");
+    if knowledge == "none" {
+        // The page replays the map the robot built: by the last frame it knows walls.
+        assert!(attr("data-known-walls") > 100, "no mapped walls replayed");
+    } else {
+        assert!(!dom.contains("data-known-walls"), "a full-knowledge run has no map of its own");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -15,8 +15,8 @@ use crate::PlanError;
 use crate::dstar::DStarLite;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::planner::{
-    CellRegion, CostMap, INSCRIBED, Plan, PlanConfig, SearchEnds, UnknownSpace, astar_cells, inflate_region, inflation_reach_cells,
-    plan_search, search_factor,
+    CellRegion, CostMap, INSCRIBED, Plan, PlanConfig, SearchEnds, SearchMap, UnknownSpace, astar_cells, inflate_region,
+    inflation_reach_cells, plan_search, search_factor,
 };
 
 /// Mapping settings (SPEC §9 defaults).
@@ -287,8 +287,9 @@ impl OnlineMap {
     /// the search of the last plan to the same goal, repaired where costs
     /// changed since, and rebased on the new start.
     pub fn plan(&mut self, start: (f64, f64), goal: (f64, f64)) -> Result<Plan, PlanError> {
-        let ends = SearchEnds::of(&self.grid, &self.costs, self.coarse.as_ref(), start, goal, &self.plan)?;
-        let graph = self.coarse.as_ref().unwrap_or(&self.costs);
+        let map = SearchMap { grid: &self.grid, costs: &self.costs, coarse: self.coarse.as_ref() };
+        let ends = SearchEnds::of(map, start, goal, &self.plan)?;
+        let graph = map.graph();
         let search = match &mut self.search {
             Some(search) if search.goal() == ends.goal_node => {
                 search.costs_changed(graph, &self.changed_nodes);
@@ -308,7 +309,7 @@ impl OnlineMap {
                 found.ok_or_else(|| ends.unreachable(&self.plan))?.0
             }
         };
-        Ok(ends.plan(&self.grid, self.coarse.as_ref(), &nodes, &self.plan))
+        Ok(ends.plan(map, &nodes, &self.plan))
     }
 
     /// Plans that the incremental search could not trace and A* made.
@@ -319,7 +320,7 @@ impl OnlineMap {
     /// [`OnlineMap::plan`] by a fresh A* search, without the incremental
     /// search (the reference it is tested and timed against).
     pub fn plan_astar(&self, start: (f64, f64), goal: (f64, f64)) -> Result<Plan, PlanError> {
-        plan_search(&self.grid, &self.costs, self.coarse.as_ref(), start, goal, &self.plan)
+        plan_search(SearchMap { grid: &self.grid, costs: &self.costs, coarse: self.coarse.as_ref() }, start, goal, &self.plan)
     }
 
     /// [`OnlineMap::plan`] with every cell that the prior calls occupied
@@ -344,7 +345,7 @@ impl OnlineMap {
         }
         let factor = search_factor(&doubted, &self.plan);
         let coarse = (factor > 1).then(|| costs.coarsen(factor));
-        plan_search(&doubted, &costs, coarse.as_ref(), start, goal, &self.plan)
+        plan_search(SearchMap { grid: &doubted, costs: &costs, coarse: coarse.as_ref() }, start, goal, &self.plan)
     }
 
     /// Whether a plan may still go through every point of `path` (on the

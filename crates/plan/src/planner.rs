@@ -449,7 +449,7 @@ pub fn plan(grid: &OccupancyGrid, start: (f64, f64), goal: (f64, f64), cfg: &Pla
 pub fn plan_on(grid: &OccupancyGrid, costs: &CostMap, start: (f64, f64), goal: (f64, f64), cfg: &PlanConfig) -> Result<Plan, PlanError> {
     let factor = search_factor(grid, cfg);
     let coarse = (factor > 1).then(|| costs.coarsen(factor));
-    plan_search(grid, costs, coarse.as_ref(), start, goal, cfg)
+    plan_search(SearchMap { grid, costs, coarse: coarse.as_ref() }, start, goal, cfg)
 }
 
 /// How many grid cells a side of an A* block spans (`search_resolution_m`).
@@ -457,20 +457,31 @@ pub fn search_factor(grid: &OccupancyGrid, cfg: &PlanConfig) -> usize {
     ((cfg.search_resolution_m / grid.resolution_m) + 1e-9).floor().max(1.0) as usize
 }
 
-/// [`plan_on`] with the blocks A* searches already made (`coarse`, from
-/// [`CostMap::coarsen`] with [`search_factor`]; None when the factor is 1).
-pub fn plan_search(
-    grid: &OccupancyGrid,
-    costs: &CostMap,
-    coarse: Option<&CostMap>,
-    start: (f64, f64),
-    goal: (f64, f64),
-    cfg: &PlanConfig,
-) -> Result<Plan, PlanError> {
-    let ends = SearchEnds::of(grid, costs, coarse, start, goal, cfg)?;
-    let search = coarse.unwrap_or(costs);
-    let (nodes, _) = astar_cells(search, ends.start_node, ends.goal_node, cfg.cost_weight).ok_or_else(|| ends.unreachable(cfg))?;
-    Ok(ends.plan(grid, coarse, &nodes, cfg))
+/// What a search runs on: the grid (its geometry), its inflated costs, and
+/// the blocks A* searches (`coarse`, from [`CostMap::coarsen`] with
+/// [`search_factor`]; None when the factor is 1).
+#[derive(Clone, Copy, Debug)]
+pub struct SearchMap<'a> {
+    /// The grid.
+    pub grid: &'a OccupancyGrid,
+    /// Its inflated costs.
+    pub costs: &'a CostMap,
+    /// The search blocks, if coarser than the grid.
+    pub coarse: Option<&'a CostMap>,
+}
+
+impl SearchMap<'_> {
+    /// The graph the search runs on: the blocks, else the cells.
+    pub fn graph(&self) -> &CostMap {
+        self.coarse.unwrap_or(self.costs)
+    }
+}
+
+/// [`plan_on`] with the search blocks already made.
+pub fn plan_search(map: SearchMap, start: (f64, f64), goal: (f64, f64), cfg: &PlanConfig) -> Result<Plan, PlanError> {
+    let ends = SearchEnds::of(map, start, goal, cfg)?;
+    let (nodes, _) = astar_cells(map.graph(), ends.start_node, ends.goal_node, cfg.cost_weight).ok_or_else(|| ends.unreachable(cfg))?;
+    Ok(ends.plan(map, &nodes, cfg))
 }
 
 /// Start and goal snapped to the grid, and the nodes of the search graph
@@ -489,21 +500,14 @@ pub struct SearchEnds {
 
 impl SearchEnds {
     /// Snaps `start` and `goal` (within `cfg.snap_tolerance_m`) and finds
-    /// their search nodes: cells of `costs`, or the passable blocks of
-    /// `coarse` nearest to them.
-    pub fn of(
-        grid: &OccupancyGrid,
-        costs: &CostMap,
-        coarse: Option<&CostMap>,
-        start: (f64, f64),
-        goal: (f64, f64),
-        cfg: &PlanConfig,
-    ) -> Result<SearchEnds, PlanError> {
+    /// their search nodes: cells, or the passable blocks nearest to them.
+    pub fn of(map: SearchMap, start: (f64, f64), goal: (f64, f64), cfg: &PlanConfig) -> Result<SearchEnds, PlanError> {
         cfg.validate()?;
+        let (grid, costs) = (map.grid, map.costs);
         let s = snap(grid, costs, "start", start.0, start.1, cfg.snap_tolerance_m)?;
         let g = snap(grid, costs, "goal", goal.0, goal.1, cfg.snap_tolerance_m)?;
         let mut ends = SearchEnds { given: [start, goal], cells: [s, g], start_node: s, goal_node: g };
-        if let Some(coarse) = coarse {
+        if let Some(coarse) = map.coarse {
             let factor = search_factor(grid, cfg);
             let block_of = |k: usize| nearest_passable_block(coarse, (k % grid.width) / factor, (k / grid.width) / factor);
             ends.start_node = block_of(s).ok_or_else(|| ends.unreachable(cfg))?;
@@ -528,7 +532,8 @@ impl SearchEnds {
     /// The plan along search `nodes` (from the start's node to the goal's):
     /// cell or block centres from the snapped start to the snapped goal,
     /// its length and its waypoints.
-    pub fn plan(&self, grid: &OccupancyGrid, coarse: Option<&CostMap>, nodes: &[usize], cfg: &PlanConfig) -> Plan {
+    pub fn plan(&self, map: SearchMap, nodes: &[usize], cfg: &PlanConfig) -> Plan {
+        let (grid, coarse) = (map.grid, map.coarse);
         let centre = |k: usize| grid.cell_centre(k % grid.width, k / grid.width);
         let [s, g] = self.cells;
         let path: Vec<(f64, f64)> = match coarse {
