@@ -283,8 +283,9 @@ def eval_args(rel: str) -> str:
         raise ReportError(f"{rel} has no provenance: pass its command explicitly")
     w = p["world"]
     kind = w["kind"]
+    cell = "" if float(w.get("cell_m", 3.0)) == 3.0 else f" --cell {w['cell_m']}"
     if kind == "maze":  # `navigate`
-        return f"navigate --maze {w['width']}x{w['height']} --seed {p['seed']}" + terrain_arg(p)
+        return f"navigate --maze {w['width']}x{w['height']}{cell} --seed {p['seed']}" + terrain_arg(p)
     args = ["eval"]
     if kind == "local":
         args.append("--local")
@@ -292,6 +293,8 @@ def eval_args(rel: str) -> str:
     if kind == "mazes":
         a, b = w["sides"]
         args.append(f"--size {a}x{a}" if a == b else f"--sizes {a}-{b}")
+        if cell:
+            args.append(cell.strip())
     elif kind == "map":
         args.append(f"--map {w['path']}")
     elif kind != "local":

@@ -64,7 +64,7 @@ pub fn figures(out: &Path, policy: Option<&Path>, compare_csv: &Path, seed: u64)
 
 /// Fig. 1 (the four layers), a maze's A* plan, and random layouts.
 fn scheme_and_plans(w: &mut Written, setup: &RunSetup, seed: u64) -> Result<()> {
-    let (cfg, wall_height_m) = (&setup.cfg, setup.wall_height_m);
+    let (cfg, wall_height_m) = (&setup.cfg, setup.world.wall_height_m);
     let layers = SchemeLayer::slither();
     let feedback = "IMU + joint encoders\n→ observation;\nCoM → progress\nmonitor, replan";
     w.both("scheme", |p| save_scheme(p, "slither: the paper's four-layer hierarchy", &layers, feedback, 1))?;
@@ -97,7 +97,7 @@ fn scheme_and_plans(w: &mut Written, setup: &RunSetup, seed: u64) -> Result<()> 
 
 /// Sidewinding along a corridor and a corner turn, under the policy.
 fn policy_runs(w: &mut Written, setup: &RunSetup, seed: u64) -> Result<()> {
-    let (cfg, wall_height_m, policy) = (&setup.cfg, setup.wall_height_m, &setup.policy);
+    let (cfg, wall_height_m, policy) = (&setup.cfg, setup.world.wall_height_m, &setup.policy);
     let straight = corridor(cfg, wall_height_m, policy)?;
     let s = &straight.outcome.summary;
     let title = format!("sidewinding under the policy: {}, {:.1} m in {:.0} s", s.reason.name(), s.path_length_m, s.sim_time_s);

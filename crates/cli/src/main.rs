@@ -65,6 +65,8 @@ enum Command {
         terrain: TerrainArg,
         #[command(flatten)]
         knowledge: KnowledgeArg,
+        #[command(flatten)]
+        cell: CellArg,
     },
     /// Open-loop gaits: CoM trajectory and joint plots.
     Gait {
@@ -94,6 +96,8 @@ enum Command {
     Plan {
         #[command(flatten)]
         target: Target,
+        #[command(flatten)]
+        cell: CellArg,
         /// Output directory.
         #[arg(long, default_value = "slither-out/plan")]
         out: PathBuf,
@@ -251,12 +255,27 @@ pub struct WorldArgs {
     terrain: TerrainArg,
     #[command(flatten)]
     knowledge: KnowledgeArg,
+    #[command(flatten)]
+    cell: CellArg,
 }
 
 impl WorldArgs {
     fn flags(&self) -> WorldFlags {
-        WorldFlags { wall_height_m: self.wall_height, terrain: self.terrain.terrain.clone(), knowledge: self.knowledge.knowledge }
+        WorldFlags {
+            wall_height_m: self.wall_height,
+            cell_m: self.cell.cell,
+            terrain: self.terrain.terrain.clone(),
+            knowledge: self.knowledge.knowledge,
+        }
     }
+}
+
+/// The maze's cell size (SPEC §10).
+#[derive(Args)]
+struct CellArg {
+    /// Side of a maze cell, m (default 3.0; the body is 1.8 m long): a confined maze below that.
+    #[arg(long, value_name = "M", value_parser = parse_cell, allow_hyphen_values = true)]
+    cell: Option<f64>,
 }
 
 /// What the robot knows before it moves (SPEC §9).
@@ -327,6 +346,15 @@ pub enum BenchWhat {
 /// A wall height in metres: finite and > 0.
 fn parse_height(s: &str) -> Result<f64, String> {
     s.trim().parse::<f64>().ok().filter(|h| h.is_finite() && *h > 0.0).ok_or_else(|| format!("expected a height in metres > 0, got '{s}'"))
+}
+
+fn parse_cell(s: &str) -> Result<f64, String> {
+    let wall = slither_plan::MazeConfig::default().wall_thickness_m;
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|c| c.is_finite() && *c > wall)
+        .ok_or_else(|| format!("expected a cell side in metres larger than the {wall} m walls, got '{s}'"))
 }
 
 /// Parses "x,y".
@@ -420,15 +448,18 @@ fn main() {
         FigureFormat::Svg => "svg",
     });
     let result = match cli.command {
-        Command::Demo { seed, out, policy, json, params, terrain, knowledge } => {
-            let flags = WorldFlags { wall_height_m: None, terrain: terrain.terrain, knowledge: knowledge.knowledge };
+        Command::Demo { seed, out, policy, json, params, terrain, knowledge, cell } => {
+            let flags = WorldFlags { cell_m: cell.cell, terrain: terrain.terrain, knowledge: knowledge.knowledge, ..WorldFlags::default() };
             navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref(), &flags)
         }
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
         Command::Gait { preset, params, seconds, out, json, terrain, .. } => {
             commands::gait(&preset, params, seconds, &out, json, terrain.terrain)
         }
-        Command::Plan { target, out, json, params } => commands::plan(&target, &out, json, params.as_deref()),
+        Command::Plan { target, out, json, params, cell } => {
+            let flags = WorldFlags { cell_m: cell.cell, ..WorldFlags::default() };
+            commands::plan(&target, &out, json, params.as_deref(), &flags)
+        }
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }

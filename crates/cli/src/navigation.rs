@@ -108,8 +108,8 @@ pub fn navigate_cmd(
     gif: bool,
     plots: bool,
 ) -> Result<()> {
-    let RunSetup { policy, source, cfg, wall_height_m } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), t.seed)?;
-    let world = World::of(t.maze, t.map.as_deref(), t.seed, wall_height_m)?;
+    let RunSetup { policy, source, cfg, world: settings } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), t.seed)?;
+    let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings)?;
     let run = NavRun::new(world, cfg, source, t.seed, t.start, t.goal)?;
     let o = run.drive(&policy)?;
     let summary = run.summary_json(&o);
@@ -125,8 +125,8 @@ pub fn navigate_cmd(
 /// (or `policy`).
 pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params: Option<&Path>, flags: &WorldFlags) -> Result<()> {
     let name = policy.map(|p| format!("policy {}", p.display())).unwrap_or_else(|| "the shipped policy".into());
-    let RunSetup { policy, source, cfg, wall_height_m } = RunSetup::load(policy, params, flags, seed)?;
-    let run = NavRun::demo(cfg, source, seed, wall_height_m)?;
+    let RunSetup { policy, source, cfg, world } = RunSetup::load(policy, params, flags, seed)?;
+    let run = NavRun::demo(cfg, source, seed, &world)?;
     let (start, goal) = (run.start, run.goal);
     crate::say!(
         json_out,
@@ -157,10 +157,10 @@ pub fn eval_cmd(
     json_out: bool,
     world: &crate::WorldArgs,
 ) -> Result<()> {
-    let RunSetup { policy, source, cfg, wall_height_m } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), seed)?;
+    let RunSetup { policy, source, cfg, world: settings } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), seed)?;
     let worlds = match map {
-        Some(p) => EvalWorlds::Map(Box::new(World::map(p, wall_height_m)?)),
-        None => EvalWorlds::mazes(size, sizes, wall_height_m).map_err(|e| anyhow::anyhow!("--size expects {e}"))?,
+        Some(p) => EvalWorlds::Map(Box::new(World::map(p, settings.wall_height_m)?)),
+        None => EvalWorlds::mazes(size, sizes, settings).map_err(|e| anyhow::anyhow!("--size expects {e}"))?,
     };
     let bar = crate::Progress::new(episodes as u64, "{wide_bar} {pos}/{len}");
     let r = evaluate(&cfg, &worlds, episodes, seed, &policy, &|| bar.show(None, String::new()))?;

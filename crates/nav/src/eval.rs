@@ -12,7 +12,7 @@ use slither_plan::{MazeSize, SideRange};
 use crate::knowledge::Knowledge;
 use crate::navigator::{LocalPolicy, NavConfig, navigate};
 use crate::outcome::{NavOutcome, Reason, quantile};
-use crate::world::{World, WorldSource};
+use crate::world::{World, WorldSettings, WorldSource};
 
 /// Where the episodes run.
 #[derive(Clone, Debug)]
@@ -23,8 +23,8 @@ pub enum EvalWorlds {
         min: usize,
         /// Largest side, cells.
         max: usize,
-        /// Wall height, m.
-        wall_height_m: f64,
+        /// Walls and cells.
+        world: WorldSettings,
     },
     /// Random start/goal pairs on one map.
     Map(Box<World>),
@@ -35,14 +35,14 @@ impl EvalWorlds {
     /// square), or `sides` "A-B" (sides uniform in A..=B), else 4-8; sides
     /// 2..=200. An error says what was expected ("a square maze …",
     /// "A-B with …"), for the caller to name its flag.
-    pub fn mazes(size: Option<MazeSize>, sides: Option<SideRange>, wall_height_m: f64) -> Result<EvalWorlds, String> {
+    pub fn mazes(size: Option<MazeSize>, sides: Option<SideRange>, world: WorldSettings) -> Result<EvalWorlds, String> {
         let SideRange { min, max } = match (size, sides) {
             (Some(s), _) if s.width != s.height => return Err(format!("a square maze (eval draws N×N mazes), got {s}")),
             (Some(s), _) => SideRange::new(s.width, s.width)?,
             (None, Some(range)) => range,
             (None, None) => SideRange { min: 4, max: 8 },
         };
-        Ok(EvalWorlds::Mazes { min, max, wall_height_m })
+        Ok(EvalWorlds::Mazes { min, max, world })
     }
 
     /// What the episodes run on, in words.
@@ -58,7 +58,9 @@ impl EvalWorlds {
     pub fn source(&self) -> WorldSource {
         match self {
             EvalWorlds::Map(w) => w.source.clone(),
-            EvalWorlds::Mazes { min, max, wall_height_m } => WorldSource::Mazes { sides: [*min, *max], wall_height_m: *wall_height_m },
+            EvalWorlds::Mazes { min, max, world } => {
+                WorldSource::Mazes { sides: [*min, *max], wall_height_m: world.wall_height_m, cell_m: world.cell_m }
+            }
         }
     }
 }
@@ -255,9 +257,9 @@ fn per_m(e: &EvalEpisode) -> f64 {
 pub fn episode_world(worlds: &EvalWorlds, seed: u64) -> (World, Option<usize>) {
     match worlds {
         EvalWorlds::Map(w) => ((**w).clone(), None),
-        EvalWorlds::Mazes { min, max, wall_height_m } => {
+        EvalWorlds::Mazes { min, max, world } => {
             let side = StdRng::seed_from_u64(seed ^ 0x51CE).random_range(*min..=*max);
-            (World::maze(side, side, seed, *wall_height_m), Some(side))
+            (World::maze_with(side, side, seed, world.maze()), Some(side))
         }
     }
 }
@@ -291,7 +293,7 @@ pub fn evaluate(
         .collect();
     let runs: Vec<EvalEpisode> = runs.into_iter().collect::<crate::Result<_>>()?;
     let wall_height_m = match worlds {
-        EvalWorlds::Mazes { wall_height_m, .. } => *wall_height_m,
+        EvalWorlds::Mazes { world, .. } => world.wall_height_m,
         EvalWorlds::Map(w) => w.walls.first().map(|b| b.height_m).unwrap_or(0.0),
     };
     Ok(EvalReport::of(runs, wall_height_m, cfg.knowledge))

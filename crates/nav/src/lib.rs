@@ -18,7 +18,7 @@
 //! // A 3×3 maze (9 m × 9 m), seed 1, with 1 m walls, corner to corner,
 //! // with the shipped policy and no params file: `slither navigate --maze 3x3 --seed 1`.
 //! let setup = RunSetup::load(None, None, &WorldFlags::default(), 1).unwrap();
-//! let world = World::maze(3, 3, 1, setup.wall_height_m);
+//! let world = World::maze(3, 3, 1, setup.world.wall_height_m);
 //! let run = NavRun::new(world, setup.cfg.clone(), setup.source.clone(), 1, None, None).unwrap();
 //! let outcome = run.drive(&setup.policy).unwrap();
 //! assert!(outcome.summary.reached, "{}", outcome.summary.detail);
@@ -50,4 +50,4 @@ pub use params::{RunSetup, WorldFlags, callable_settings, load_params};
 pub use provenance::{PolicySource, Provenance, round_floats};
 pub use run::NavRun;
 pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source, nav_config_for};
-pub use world::{Endpoints, Route, World, WorldSource, grid_walls, maze_walls};
+pub use world::{Endpoints, Route, World, WorldSettings, WorldSource, grid_walls, maze_walls};

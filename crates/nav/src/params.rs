@@ -11,6 +11,7 @@
 //! waypoint_max_m = 2.0
 //! [world]
 //! wall_height_m = 1.0
+//! cell_m = 2.0            # SPEC §10: maze cells (default 3.0 m; the body is 1.8 m long)
 //! terrain = "rough:0.03"  # SPEC §8 (the policy copes with it; the planner ignores it)
 //! knowledge = "none"      # SPEC §9: full, none or stale:K (the robot maps as it goes)
 //! [sensor]                # the range sensor (RangeSensorConfig), used unless knowledge is full
@@ -27,6 +28,7 @@ use slither_sim::TerrainSpec;
 use crate::knowledge::Knowledge;
 use crate::navigator::NavConfig;
 use crate::shipped::nav_config_for;
+use crate::world::WorldSettings;
 
 /// The first key (dotted path) at which `over` sets a value other than `base`'s.
 fn first_difference(prefix: &str, base: &toml::Table, over: &toml::Table) -> Option<(String, String, String)> {
@@ -46,11 +48,13 @@ fn first_difference(prefix: &str, base: &toml::Table, over: &toml::Table) -> Opt
     None
 }
 
-/// World settings given on the command line (`--wall-height`, `--terrain`, `--knowledge`).
+/// World settings given on the command line (`--wall-height`, `--cell`, `--terrain`, `--knowledge`).
 #[derive(Clone, Debug, Default)]
 pub struct WorldFlags {
     /// Wall height, m.
     pub wall_height_m: Option<f64>,
+    /// Maze cell side, m (SPEC §10).
+    pub cell_m: Option<f64>,
     /// Terrain (SPEC §8).
     pub terrain: Option<TerrainSpec>,
     /// What the robot knows before it moves (SPEC §9).
@@ -58,8 +62,8 @@ pub struct WorldFlags {
 }
 
 /// What a navigation run starts from (navigate, demo, eval, figures): the
-/// policy and where it came from, the navigator's settings and the wall
-/// height, the terrain seeded by the run's seed.
+/// policy and where it came from, the navigator's settings and the world's
+/// (wall height, cell size), the terrain seeded by the run's seed.
 pub struct RunSetup {
     /// The local policy.
     pub policy: slither_learn::checkpoint::Policy,
@@ -67,8 +71,8 @@ pub struct RunSetup {
     pub source: crate::PolicySource,
     /// Planner, navigator and local-task settings.
     pub cfg: NavConfig,
-    /// Height of the walls, m.
-    pub wall_height_m: f64,
+    /// Walls and maze cells.
+    pub world: WorldSettings,
 }
 
 impl RunSetup {
@@ -76,22 +80,22 @@ impl RunSetup {
     /// [`load_params`] does; the terrain takes `seed`.
     pub fn load(policy: Option<&Path>, params: Option<&Path>, flags: &WorldFlags, seed: u64) -> crate::Result<RunSetup> {
         let (policy, source) = crate::load_policy_with_source(policy)?;
-        let (cfg, wall_height_m) = seeded(load_params(params, &policy, flags)?, seed);
-        Ok(RunSetup { policy, source, cfg, wall_height_m })
+        let (cfg, world) = seeded(load_params(params, &policy, flags)?, seed);
+        Ok(RunSetup { policy, source, cfg, world })
     }
 }
 
 /// The settings for a policy that is not a file (a Python callable): the
 /// default task, then the params file and flags as [`load_params`] applies
 /// them; the terrain takes `seed`.
-pub fn callable_settings(params: Option<&Path>, flags: &WorldFlags, seed: u64) -> crate::Result<(NavConfig, f64)> {
+pub fn callable_settings(params: Option<&Path>, flags: &WorldFlags, seed: u64) -> crate::Result<(NavConfig, WorldSettings)> {
     Ok(seeded(load_settings(params, NavConfig::default(), flags)?, seed))
 }
 
 /// Settings with the run's seed as the terrain's and the sensor's.
-fn seeded((mut cfg, wall_height_m): (NavConfig, f64), seed: u64) -> (NavConfig, f64) {
+fn seeded((mut cfg, world): (NavConfig, WorldSettings), seed: u64) -> (NavConfig, WorldSettings) {
     cfg.seed_run(seed);
-    (cfg, wall_height_m)
+    (cfg, world)
 }
 
 /// The navigator settings and wall height for a run with `policy`: the
@@ -99,85 +103,112 @@ fn seeded((mut cfg, wall_height_m): (NavConfig, f64), seed: u64) -> (NavConfig, 
 /// explicit flags (a flag that contradicts the file is refused). The
 /// terrain ends up in `local.sim.terrain` (its seed is the run's). Errors
 /// are one line naming the file and key.
-pub fn load_params(path: Option<&Path>, policy: &Policy, flags: &WorldFlags) -> crate::Result<(NavConfig, f64)> {
+pub fn load_params(path: Option<&Path>, policy: &Policy, flags: &WorldFlags) -> crate::Result<(NavConfig, WorldSettings)> {
     load_settings(path, nav_config_for(policy)?, flags)
 }
 
 /// [`load_params`] over `base` instead of a policy's task (a policy that is
 /// not a file, such as a Python callable, runs on the default task).
-pub fn load_settings(path: Option<&Path>, base: NavConfig, flags: &WorldFlags) -> crate::Result<(NavConfig, f64)> {
-    let (mut cfg, wall_height_m, world) = load_file(path, base, flags.wall_height_m)?;
-    let terrain = match (&flags.terrain, world.terrain) {
-        (Some(flag), Some(file)) if *flag != file => {
-            return Err(crate::error::input!("terrain {flag} contradicts world.terrain = \"{file}\" in the params file; give one"));
-        }
-        (flag, file) => flag.clone().or(file),
+pub fn load_settings(path: Option<&Path>, base: NavConfig, flags: &WorldFlags) -> crate::Result<(NavConfig, WorldSettings)> {
+    let (mut cfg, file) = load_file(path, base)?;
+    let name = path.map(|p| p.display().to_string()).unwrap_or_default();
+    let defaults = WorldSettings::default();
+    let world = WorldSettings {
+        wall_height_m: one_of(flags.wall_height_m, file.wall_height_m, |flag, file| {
+            format!("wall height {flag} m contradicts world.wall_height_m = {file} in params file {name}; give one")
+        })?
+        .unwrap_or(defaults.wall_height_m),
+        cell_m: one_of(flags.cell_m, file.cell_m, |flag, file| {
+            format!("cell {flag} m contradicts world.cell_m = {file} in params file {name}; give one")
+        })?
+        .unwrap_or(defaults.cell_m),
     };
+    world.validate()?;
+    let terrain = one_of(flags.terrain.clone(), file.terrain, |flag, file| {
+        format!("terrain {flag} contradicts world.terrain = \"{file}\" in the params file; give one")
+    })?;
     if let Some(spec) = terrain {
         cfg.local.sim.terrain = spec;
     }
-    cfg.knowledge = match (flags.knowledge, world.knowledge) {
-        (Some(flag), Some(file)) if flag != file => {
-            return Err(crate::error::input!("knowledge {flag} contradicts world.knowledge = \"{file}\" in the params file; give one"));
-        }
-        (flag, file) => flag.or(file).unwrap_or_default(),
-    };
-    Ok((cfg, wall_height_m))
+    cfg.knowledge = one_of(flags.knowledge, file.knowledge, |flag, file| {
+        format!("knowledge {flag} contradicts world.knowledge = \"{file}\" in the params file; give one")
+    })?
+    .unwrap_or_default();
+    Ok((cfg, world))
 }
 
-/// The `[world]` keys of a params file other than the wall height.
+/// The flag's value or the file's; both and different is refused with `contradiction`'s line.
+fn one_of<T: PartialEq>(flag: Option<T>, file: Option<T>, contradiction: impl Fn(&T, &T) -> String) -> crate::Result<Option<T>> {
+    match (flag, file) {
+        (Some(flag), Some(file)) if flag != file => Err(crate::NavError::Input(contradiction(&flag, &file))),
+        (flag, file) => Ok(flag.or(file)),
+    }
+}
+
+/// The `[world]` keys of a params file.
 #[derive(Default)]
 struct FileWorld {
+    wall_height_m: Option<f64>,
+    cell_m: Option<f64>,
     terrain: Option<TerrainSpec>,
     knowledge: Option<Knowledge>,
 }
 
-fn load_file(path: Option<&Path>, base: NavConfig, wall_height_flag: Option<f64>) -> crate::Result<(NavConfig, f64, FileWorld)> {
+/// A params file's `[world]` table, each key checked.
+fn parse_world(name: &str, world: toml::Table) -> crate::Result<FileWorld> {
+    let mut found = FileWorld::default();
+    for (key, value) in world {
+        let number = value.as_float().or_else(|| value.as_integer().map(|i| i as f64));
+        match (key.as_str(), number) {
+            ("wall_height_m", Some(h)) if h.is_finite() && h > 0.0 => found.wall_height_m = Some(h),
+            ("wall_height_m", _) => {
+                return Err(crate::error::input!("params file {name}: world.wall_height_m must be a number > 0, got {value}"));
+            }
+            ("cell_m", Some(c)) => found.cell_m = Some(c),
+            ("cell_m", _) => return Err(crate::error::input!("params file {name}: world.cell_m must be a number, got {value}")),
+            ("terrain", _) => match value.as_str() {
+                Some(spec) => found.terrain = Some(spec.parse().map_err(|e| crate::error::input!("params file {name}: world.{e}"))?),
+                None => {
+                    return Err(crate::error::input!(
+                        "params file {name}: world.terrain must be a string such as \"rough:0.03\", got {value}"
+                    ));
+                }
+            },
+            ("knowledge", _) => {
+                let parsed = value.as_str().map(str::parse::<Knowledge>);
+                found.knowledge = Some(match parsed {
+                    Some(Ok(k)) => k,
+                    Some(Err(e)) => return Err(crate::error::input!("params file {name}: world.knowledge expects {e}")),
+                    None => {
+                        return Err(crate::error::input!(
+                            "params file {name}: world.knowledge must be a string (full, none or stale:K), got {value}"
+                        ));
+                    }
+                });
+            }
+            (other, _) => {
+                return Err(crate::error::input!(
+                    "params file {name}: unknown key world.{other} (known: wall_height_m, cell_m, terrain, knowledge)"
+                ));
+            }
+        }
+    }
+    Ok(found)
+}
+
+fn load_file(path: Option<&Path>, base: NavConfig) -> crate::Result<(NavConfig, FileWorld)> {
     let Some(path) = path else {
-        return Ok((base, wall_height_flag.unwrap_or(slither_plan::MazeConfig::default().wall_height_m), FileWorld::default()));
+        return Ok((base, FileWorld::default()));
     };
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| crate::NavError::Io { path: format!("params file {name}"), source })?;
     let mut file: toml::Table =
         toml::from_str(&text).map_err(|e| crate::error::input!("params file {name}: {}", slither_io::toml_error(&text, &e)))?;
-    let mut wall_height_m = None;
-    let mut found = FileWorld::default();
-    if let Some(world) = file.remove("world") {
-        let toml::Value::Table(world) = world else { return Err(crate::error::input!("params file {name}: [world] must be a table")) };
-        for (key, value) in world {
-            match (key.as_str(), value.as_float().or_else(|| value.as_integer().map(|i| i as f64))) {
-                ("wall_height_m", Some(h)) if h.is_finite() && h > 0.0 => wall_height_m = Some(h),
-                ("wall_height_m", _) => {
-                    return Err(crate::error::input!("params file {name}: world.wall_height_m must be a number > 0, got {value}"));
-                }
-                ("terrain", _) => match value.as_str() {
-                    Some(spec) => found.terrain = Some(spec.parse().map_err(|e| crate::error::input!("params file {name}: world.{e}"))?),
-                    None => {
-                        return Err(crate::error::input!(
-                            "params file {name}: world.terrain must be a string such as \"rough:0.03\", got {value}"
-                        ));
-                    }
-                },
-                ("knowledge", _) => {
-                    let parsed = value.as_str().map(str::parse::<Knowledge>);
-                    found.knowledge = Some(match parsed {
-                        Some(Ok(k)) => k,
-                        Some(Err(e)) => return Err(crate::error::input!("params file {name}: world.knowledge expects {e}")),
-                        None => {
-                            return Err(crate::error::input!(
-                                "params file {name}: world.knowledge must be a string (full, none or stale:K), got {value}"
-                            ));
-                        }
-                    });
-                }
-                (other, _) => {
-                    return Err(crate::error::input!(
-                        "params file {name}: unknown key world.{other} (known: wall_height_m, terrain, knowledge)"
-                    ));
-                }
-            }
-        }
-    }
+    let found = match file.remove("world") {
+        Some(toml::Value::Table(world)) => parse_world(&name, world)?,
+        Some(_) => return Err(crate::error::input!("params file {name}: [world] must be a table")),
+        None => FileWorld::default(),
+    };
     let mut table = toml::Table::try_from(&base).map_err(|e| crate::error::input!("serialising the navigator config: {e}"))?;
     if let (Some(toml::Value::Table(local)), Some(toml::Value::Table(trained))) = (file.get("local"), table.get("local"))
         && let Some((key, set, had)) = first_difference("local.", trained, local)
@@ -189,13 +220,5 @@ fn load_file(path: Option<&Path>, base: NavConfig, wall_height_flag: Option<f64>
     slither_io::merge_toml(&mut table, &file);
     let cfg: NavConfig = table.try_into().map_err(|e: toml::de::Error| crate::error::input!("params file {name}: {}", e.message()))?;
     cfg.validate().map_err(|e| crate::error::input!("params file {name}: {e}"))?;
-    let wall_height_m = match (wall_height_flag, wall_height_m) {
-        (Some(flag), Some(file)) if flag != file => {
-            return Err(crate::error::input!(
-                "wall height {flag} m contradicts world.wall_height_m = {file} in params file {name}; give one"
-            ));
-        }
-        (flag, file) => flag.or(file).unwrap_or(slither_plan::MazeConfig::default().wall_height_m),
-    };
-    Ok((cfg, wall_height_m, found))
+    Ok((cfg, found))
 }

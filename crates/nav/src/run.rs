@@ -8,7 +8,7 @@ use rand::{RngExt, SeedableRng};
 use crate::navigator::{LocalPolicy, NavConfig, navigate};
 use crate::outcome::NavOutcome;
 use crate::provenance::{PolicySource, Provenance};
-use crate::world::World;
+use crate::world::{World, WorldSettings};
 
 /// A run ready to drive: the settings, the world, start and goal, and
 /// what provenance records.
@@ -45,10 +45,10 @@ impl NavRun {
 
     /// `slither demo`'s run: a random maze of 4–6 cells a side, a random
     /// start and goal in it, all drawn from `seed`.
-    pub fn demo(cfg: NavConfig, source: PolicySource, seed: u64, wall_height_m: f64) -> crate::Result<NavRun> {
+    pub fn demo(cfg: NavConfig, source: PolicySource, seed: u64, settings: &WorldSettings) -> crate::Result<NavRun> {
         let mut rng = StdRng::seed_from_u64(seed);
         let (width, height) = (rng.random_range(4..=6), rng.random_range(4..=6));
-        let world = World::maze(width, height, seed, wall_height_m);
+        let world = World::maze_with(width, height, seed, settings.maze());
         let ends = world.random_endpoints(seed, &cfg.plan)?;
         Ok(NavRun { cfg, source, world, seed, start: ends.start, goal: ends.goal })
     }

@@ -8,6 +8,45 @@ use rand::{RngExt, SeedableRng};
 use slither_plan::{Cell, CostMap, FreeComponents, Maze, MazeConfig, MazeSize, OccupancyGrid, PlanConfig, inflate, plan_on, read_map};
 use slither_sim::WallBox;
 
+/// The world's settings beside the navigator's: wall height and maze cell
+/// size (`--wall-height`, `--cell`, `[world]` in a params file).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldSettings {
+    /// Height of the walls, m (SPEC §5: 1.0).
+    pub wall_height_m: f64,
+    /// Side of a maze cell, m (SPEC §10: 3.0; the body is 1.8 m long).
+    pub cell_m: f64,
+}
+
+impl Default for WorldSettings {
+    fn default() -> Self {
+        let maze = MazeConfig::default();
+        WorldSettings { wall_height_m: maze.wall_height_m, cell_m: maze.cell_m }
+    }
+}
+
+impl WorldSettings {
+    /// A maze's geometry with these settings.
+    pub fn maze(&self) -> MazeConfig {
+        MazeConfig { cell_m: self.cell_m, wall_height_m: self.wall_height_m, ..MazeConfig::default() }
+    }
+
+    /// Checks both, naming the bad one and its range.
+    pub fn validate(&self) -> crate::Result<()> {
+        let wall = MazeConfig::default().wall_thickness_m;
+        if !(self.cell_m.is_finite() && self.cell_m > wall) {
+            return Err(crate::error::input!(
+                "a maze cell must be a finite number of metres larger than the {wall} m walls, got {}",
+                self.cell_m
+            ));
+        }
+        if !(self.wall_height_m.is_finite() && self.wall_height_m > 0.0) {
+            return Err(crate::error::input!("the wall height must be a finite number of metres > 0, got {}", self.wall_height_m));
+        }
+        Ok(())
+    }
+}
+
 /// A map to navigate: its occupancy grid, the simulator's walls, and for a
 /// maze the maze itself.
 #[derive(Clone, Debug)]
@@ -71,6 +110,9 @@ pub enum WorldSource {
         sides: [usize; 2],
         /// Wall height, m.
         wall_height_m: f64,
+        /// Cell side, m.
+        #[serde(default = "default_cell_m")]
+        cell_m: f64,
     },
     /// SPEC §4's local task on open ground (eval --local).
     Local {
@@ -114,12 +156,16 @@ impl Route {
     }
 }
 
+fn default_cell_m() -> f64 {
+    MazeConfig::default().cell_m
+}
+
 impl World {
     /// The world a maze size or a map file names, the maze drawn with `seed`.
-    pub fn of(maze: Option<MazeSize>, map: Option<&Path>, seed: u64, wall_height_m: f64) -> crate::Result<World> {
+    pub fn of(maze: Option<MazeSize>, map: Option<&Path>, seed: u64, settings: &WorldSettings) -> crate::Result<World> {
         match (maze, map) {
-            (Some(size), _) => Ok(World::maze(size.width, size.height, seed, wall_height_m)),
-            (None, Some(path)) => World::map(path, wall_height_m),
+            (Some(size), _) => Ok(World::maze_with(size.width, size.height, seed, settings.maze())),
+            (None, Some(path)) => World::map(path, settings.wall_height_m),
             (None, None) => Err(crate::error::input!("give a maze size (WxH) or a map file (YAML)")),
         }
     }
@@ -134,9 +180,14 @@ impl World {
         Ok(Route { plan: p, costs, plan_ms: started.elapsed().as_secs_f64() * 1e3 })
     }
 
-    /// A `width` × `height` Kruskal maze (SPEC §5) with walls `wall_height_m` tall.
+    /// A `width` × `height` Kruskal maze (SPEC §5) of 3 m cells with walls `wall_height_m` tall.
     pub fn maze(width: usize, height: usize, seed: u64, wall_height_m: f64) -> World {
-        let maze = Maze::kruskal(width, height, seed, MazeConfig { wall_height_m, ..MazeConfig::default() });
+        World::maze_with(width, height, seed, MazeConfig { wall_height_m, ..MazeConfig::default() })
+    }
+
+    /// A `width` × `height` Kruskal maze with the geometry `config`.
+    pub fn maze_with(width: usize, height: usize, seed: u64, config: MazeConfig) -> World {
+        let maze = Maze::kruskal(width, height, seed, config);
         let mut world = World::from_maze(maze, World::maze_label(width, height, seed));
         if let WorldSource::Maze { seed: kept, .. } = &mut world.source {
             *kept = Some(seed);
@@ -231,6 +282,16 @@ impl World {
         let n = m.width * m.height;
         if n < 2 {
             return Err(crate::error::input!("a maze needs at least 2 cells to have a start and a goal"));
+        }
+        let clear_m = plan.robot_half_width_m + plan.margin_m;
+        let corridor_m = m.config.cell_m - m.config.wall_thickness_m;
+        if corridor_m <= 2.0 * clear_m {
+            return Err(crate::error::input!(
+                "a {} m cell leaves {corridor_m:.2} m between walls, no more than the {:.2} m the planner keeps clear ({clear_m:.2} m a side: plan.robot_half_width_m + plan.margin_m); use cells over {:.2} m",
+                m.config.cell_m,
+                2.0 * clear_m,
+                2.0 * clear_m + m.config.wall_thickness_m
+            ));
         }
         let centre = |k: usize| m.cell_centre(k % m.width, k / m.width);
         let mut too_close = 0;

@@ -16,13 +16,13 @@ fn file(name: &str, text: &str) -> std::path::PathBuf {
 fn a_params_file_sets_planner_navigator_and_world() {
     let policy = load_policy(None).unwrap();
     let (cfg, h) = load_params(None, &policy, &WorldFlags::default()).unwrap();
-    assert_eq!((cfg, h), (NavConfig::default(), 1.0), "no file: the defaults and SPEC §5's walls");
-    let p = file("ok", "switch_m = 0.6\nmax_replans = 8\n[plan]\nmargin_m = 0.25\n[world]\nwall_height_m = 0.8\n");
+    assert_eq!((cfg, h.wall_height_m, h.cell_m), (NavConfig::default(), 1.0, 3.0), "no file: the defaults and SPEC §5's walls");
+    let p = file("ok", "switch_m = 0.6\nmax_replans = 8\n[plan]\nmargin_m = 0.25\n[world]\nwall_height_m = 0.8\ncell_m = 2.0\n");
     let (cfg, h) = load_params(Some(&p), &policy, &WorldFlags::default()).unwrap();
-    assert_eq!((cfg.switch_m, cfg.max_replans, cfg.plan.margin_m, h), (0.6, 8, 0.25, 0.8));
+    assert_eq!((cfg.switch_m, cfg.max_replans, cfg.plan.margin_m, h.wall_height_m, h.cell_m), (0.6, 8, 0.25, 0.8, 2.0));
     assert_eq!(cfg.goal_m, NavConfig::default().goal_m, "unset keys keep their defaults");
     // The same height given twice is fine; two different ones are refused.
-    assert_eq!(load_params(Some(&p), &policy, &height(0.8)).unwrap().1, 0.8);
+    assert_eq!(load_params(Some(&p), &policy, &height(0.8)).unwrap().1.wall_height_m, 0.8);
     let e = load_params(Some(&p), &policy, &height(1.0)).unwrap_err().to_string();
     assert!(e.contains("contradicts") && e.lines().count() == 1, "{e}");
 }

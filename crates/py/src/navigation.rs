@@ -24,7 +24,7 @@ use crate::{check_action, value_error};
 
 /// The world settings given in Python, checked as the CLI checks
 /// `--wall-height` and `--terrain` (the terrain's error names the spec).
-fn world_flags(wall_height_m: Option<f64>, terrain: Option<&str>, knowledge: Option<&str>) -> PyResult<WorldFlags> {
+fn world_flags(wall_height_m: Option<f64>, terrain: Option<&str>, knowledge: Option<&str>, cell_m: Option<f64>) -> PyResult<WorldFlags> {
     if let Some(h) = wall_height_m
         && !(h.is_finite() && h > 0.0)
     {
@@ -35,7 +35,7 @@ fn world_flags(wall_height_m: Option<f64>, terrain: Option<&str>, knowledge: Opt
         .map(str::parse::<slither_nav::Knowledge>)
         .transpose()
         .map_err(|e| PyValueError::new_err(format!("knowledge expects {e}")))?;
-    Ok(WorldFlags { wall_height_m, terrain, knowledge })
+    Ok(WorldFlags { wall_height_m, cell_m, terrain, knowledge })
 }
 
 /// Where `navigate` runs, as Python gave it.
@@ -93,13 +93,13 @@ impl Setup {
         match (actor, policy) {
             (Some(_), Some(_)) => Err(PyValueError::new_err("give a policy file or a callable actor, not both")),
             (Some(callable), None) => {
-                let (cfg, wall_height_m) = callable_settings(params, flags, seed).map_err(value_error)?;
+                let (cfg, world) = callable_settings(params, flags, seed).map_err(value_error)?;
                 let driver = Driver::Callable(PyActor { callable, error: Mutex::new(None) });
-                Ok(Setup { driver, source: PolicySource::python_callable(), cfg, wall_height_m })
+                Ok(Setup { driver, source: PolicySource::python_callable(), cfg, wall_height_m: world.wall_height_m })
             }
             (None, policy) => {
-                let RunSetup { policy, source, cfg, wall_height_m } = RunSetup::load(policy, params, flags, seed).map_err(value_error)?;
-                Ok(Setup { driver: Driver::File(Box::new(policy)), source, cfg, wall_height_m })
+                let RunSetup { policy, source, cfg, world } = RunSetup::load(policy, params, flags, seed).map_err(value_error)?;
+                Ok(Setup { driver: Driver::File(Box::new(policy)), source, cfg, wall_height_m: world.wall_height_m })
             }
         }
     }
@@ -146,7 +146,7 @@ pub fn navigate(
     knowledge: Option<&str>,
 ) -> PyResult<(String, Option<Vec<Vec<f64>>>)> {
     let world = PyWorld::extract(world)?;
-    let flags = world_flags(wall_height_m, terrain, knowledge)?;
+    let flags = world_flags(wall_height_m, terrain, knowledge, None)?;
     let Setup { driver, source, cfg, wall_height_m: setup_wall_height_m } =
         Setup::load(policy.as_deref(), actor, params.as_deref(), &flags, seed)?;
     let world = world.world(setup_wall_height_m, wall_height_m.is_some() || params.is_some())?;
@@ -163,6 +163,7 @@ pub fn navigate(
 #[pyfunction]
 #[pyo3(signature = (
     episodes, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
+    cell_m = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate(
@@ -176,14 +177,15 @@ pub fn evaluate(
     params: Option<PathBuf>,
     terrain: Option<&str>,
     knowledge: Option<&str>,
+    cell_m: Option<f64>,
 ) -> PyResult<String> {
-    let flags = world_flags(wall_height_m, terrain, knowledge)?;
+    let flags = world_flags(wall_height_m, terrain, knowledge, cell_m)?;
     let sides = slither_plan::SideRange::new(sizes.0, sizes.1).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?;
-    let RunSetup { policy, source, cfg, wall_height_m } =
+    let RunSetup { policy, source, cfg, world } =
         RunSetup::load(policy.as_deref(), params.as_deref(), &flags, seed).map_err(value_error)?;
     let worlds = match map {
-        Some(path) => EvalWorlds::Map(Box::new(World::map(&path, wall_height_m).map_err(value_error)?)),
-        None => EvalWorlds::mazes(None, Some(sides), wall_height_m).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?,
+        Some(path) => EvalWorlds::Map(Box::new(World::map(&path, world.wall_height_m).map_err(value_error)?)),
+        None => EvalWorlds::mazes(None, Some(sides), world).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?,
     };
     let report = py.allow_threads(|| nav_evaluate(&cfg, &worlds, episodes, seed, &policy, &|| {})).map_err(value_error)?;
     Ok(Provenance::new(seed, worlds.source(), source, &cfg).attach(&report).to_string())

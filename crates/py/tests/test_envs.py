@@ -355,3 +355,12 @@ def test_navigate_and_evaluate_without_the_map():
         slither.navigate(slither.Maze(2, 2), knowledge="partial")
     with pytest.raises(ValueError, match="K must be in 1"):
         slither.navigate(slither.Maze(2, 2), knowledge="stale:50")
+
+
+def test_evaluate_takes_the_cell_size():
+    r = slither.evaluate(2, sizes=3, seed=4, cell_m=2.5)
+    assert r["provenance"]["world"]["cell_m"] == 2.5
+    with pytest.raises(ValueError, match="larger than the 0.1 m walls"):
+        slither.evaluate(1, sizes=3, cell_m=0.05)
+    with pytest.raises(ValueError, match="between walls"):
+        slither.evaluate(1, sizes=3, cell_m=1.0)

@@ -420,7 +420,9 @@ def navigate(
     return summary
 
 
-def evaluate(episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_height_m=None, params=None, terrain=None, knowledge=None):
+def evaluate(
+    episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_height_m=None, params=None, terrain=None, knowledge=None, cell_m=None
+):
     """Zero-shot evaluation, exactly as `slither eval --json`: `episodes`
     random N×N mazes with N in `sizes` (inclusive; one int for one size),
     or random start/goal pairs drawn from one connected part of the map
@@ -429,7 +431,8 @@ def evaluate(episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_heig
     the CLI's `--params`, `--terrain` and `--wall-height` (walls: the
     argument, else the params file's `[world] wall_height_m`, else 1 m);
     `knowledge` its `--knowledge` (unless "full", each episode also runs
-    with the true map: full_success_rate, median_time_ratio_to_full).
+    with the true map: full_success_rate, median_time_ratio_to_full);
+    `cell_m` its `--cell` (the mazes' cell side, default 3.0 m).
     Returns the same fields as the CLI: episodes, success_rate,
     median_time_s, median_time_per_m, failures, runs_over_walls,
     max_wall_penetration_m, rejected_draws, too_close_draws,
@@ -446,6 +449,7 @@ def evaluate(episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_heig
             params=_optional_path(params),
             terrain=_optional_terrain(terrain),
             knowledge=None if knowledge is None else str(knowledge),
+            cell_m=None if cell_m is None else float(cell_m),
         )
     )
 
