@@ -1121,6 +1121,22 @@ KNOWLEDGE_ROWS = [
 ]
 
 
+CELLS = ["2.0", "1.6", "1.4"]
+
+
+def block_bench_cells() -> list[str]:
+    rows = []
+    for c in CELLS:
+        rl, gait = f"docs/eval/cells/rl-m4-8-cell{c}.json", f"docs/eval/cells/gait12-m4-8-cell{c}.json"
+        if float(provenance(rl)["world"].get("cell_m", 3.0)) != float(c):
+            raise ReportError(f"{rl} was not run with {c} m cells")
+        d = load_json(rl)
+        rows.append([f"{c} m cells, mazes {maze_span(rl)}, {d['episodes']}, median plan {fixed(d['median_path_length_m'], 1)} m",
+                     code(same_episodes(rl, gait)), nav_result(rl, bold=True), nav_result(gait),
+                     measured_many([("shipped", rl), ("12-gait", gait)])])
+    return table(["episodes", "command (`slither …`)", "shipped RL actor", "12-gait baseline", "date · commit · machine"], rows)
+
+
 def readme_knowledge() -> tuple[list[str], list[str]]:
     """The README row of the knowledge modes: success and time ratio per world, from KNOWLEDGE_ROWS."""
     parts, used = {}, []
@@ -1188,6 +1204,7 @@ BLOCKS = {
         "bench-terrain-slopes": block_bench_terrain_slopes,
         "bench-terrain-mazes": block_bench_terrain_mazes,
         "bench-knowledge": block_bench_knowledge,
+        "bench-cells": block_bench_cells,
     },
 }
 
