@@ -34,17 +34,24 @@ pub struct LinkFrame {
 impl Sim {
     /// The sensors at the current state (the IMU from the last step).
     pub fn sensors(&self) -> Sensors {
+        Sensors {
+            joint_pos: self.state.joint_pos.clone(),
+            joint_vel: self.state.joint_vel.clone(),
+            imu_specific_force: self.imu_specific_force(),
+            imu_gyro: self.state.head_vel.ang,
+            head_rot: self.state.head_rot,
+        }
+    }
+
+    /// The head IMU's specific force alone, as [`Sim::sensors`] reports it
+    /// (head frame, m/s²), without copying the joint readings: what the
+    /// decision loop samples every CPG tick.
+    pub fn imu_specific_force(&self) -> Vec3 {
         let (acc, vel, rot) = self.last_head_motion();
         let gravity = Vec3::from(self.model().config.gravity_mps2);
         // Classical acceleration of the head origin = spatial linear part + ω × v.
         let classical = acc.lin + vel.ang.cross(&vel.lin);
-        Sensors {
-            joint_pos: self.state.joint_pos.clone(),
-            joint_vel: self.state.joint_vel.clone(),
-            imu_specific_force: classical - rot.tr_mul(&gravity),
-            imu_gyro: self.state.head_vel.ang,
-            head_rot: self.state.head_rot,
-        }
+        classical - rot.tr_mul(&gravity)
     }
 
     /// World frames of all links at the current state (forward kinematics).

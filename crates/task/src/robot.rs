@@ -52,6 +52,8 @@ pub struct Robot {
     /// CPGs + PIDs.
     pub gait: GaitController,
     imu: ImuMean,
+    /// The joint torques of the current physics step, reused (no allocation per decision).
+    torques: Vec<f64>,
 }
 
 /// The running mean of the IMU's specific force over a hold.
@@ -66,7 +68,8 @@ impl Robot {
     pub fn new(sim: &SimConfig, gait: &GaitConfig, walls: Vec<WallBox>) -> Result<Robot, crate::TaskError> {
         let sim = Sim::new(sim.clone(), walls)?;
         let gait = GaitController::new(gait.clone(), sim.model().n_joints(), sim.model().config.robot.torque_limit_nm)?;
-        Ok(Robot { sim, gait, imu: ImuMean::default() })
+        let torques = Vec::with_capacity(sim.model().n_joints());
+        Ok(Robot { sim, gait, imu: ImuMean::default(), torques })
     }
 
     /// Time step, s.
@@ -91,7 +94,7 @@ impl Robot {
     pub fn hold(&mut self, params: CpgParams, seconds: f64, observer: &mut impl TickObserver) -> Result<bool, SimError> {
         self.gait.set_params(params);
         let tick = self.gait.config().cpg.dt_s;
-        drive(&mut self.sim, &mut self.gait, &mut self.imu, seconds, tick, observer)
+        drive(&mut self.sim, &mut self.gait, &mut self.imu, &mut self.torques, seconds, tick, observer)
     }
 
     /// Like [`Robot::hold`] with the joint torques from `controller`
@@ -104,7 +107,7 @@ impl Robot {
         controller: &mut impl Controller,
         observer: &mut impl TickObserver,
     ) -> Result<bool, SimError> {
-        drive(&mut self.sim, controller, &mut self.imu, seconds, sample_s, observer)
+        drive(&mut self.sim, controller, &mut self.imu, &mut self.torques, seconds, sample_s, observer)
     }
 
     /// CPG tick, s.
@@ -185,6 +188,7 @@ fn drive(
     sim: &mut Sim,
     controller: &mut impl Controller,
     imu: &mut ImuMean,
+    torques: &mut Vec<f64>,
     seconds: f64,
     sample_s: f64,
     observer: &mut impl TickObserver,
@@ -193,12 +197,11 @@ fn drive(
     let dt = sim.model().config.dt_s;
     let steps = (seconds / dt).round() as usize;
     let every = (sample_s / dt).round().max(1.0) as usize;
-    let mut torques = Vec::with_capacity(sim.model().n_joints());
     for k in 1..=steps {
-        controller.torques(&sim.state, dt, &mut torques);
-        sim.step(&torques)?;
+        controller.torques(&sim.state, dt, torques);
+        sim.step(torques)?;
         if k % every == 0 {
-            imu.sum += sim.sensors().imu_specific_force;
+            imu.sum += sim.imu_specific_force();
             imu.samples += 1;
             if observer.after_tick(sim, controller.targets()) {
                 return Ok(true);

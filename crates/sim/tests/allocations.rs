@@ -1,0 +1,62 @@
+//! The physics step allocates nothing: every buffer it needs lives in the
+//! simulation, made once (counted by a global allocator that tallies every
+//! allocation of this test binary).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use slither_sim::{Sim, SimConfig, WallBox};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded unchanged to the system allocator.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_in(steps: usize, sim: &mut Sim, torques: &[f64]) -> usize {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for _ in 0..steps {
+        sim.step(torques).unwrap();
+    }
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
+
+#[test]
+fn the_counter_counts() {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let v: Vec<u64> = Vec::with_capacity(8);
+    std::hint::black_box(&v);
+    assert!(ALLOCATIONS.load(Ordering::Relaxed) > before);
+}
+
+#[test]
+fn a_physics_step_allocates_nothing_on_flat_ground_among_walls_and_on_terrain() {
+    let walls =
+        vec![WallBox { min: [-0.5, 0.2], max: [2.5, 0.3], height_m: 1.0 }, WallBox { min: [-0.5, -0.3], max: [2.5, -0.2], height_m: 1.0 }];
+    let terrains = ["flat", "rough:0.03+patches:0.3-1.0"];
+    for terrain in terrains {
+        let cfg = SimConfig { terrain: terrain.parse().unwrap(), ..SimConfig::default() };
+        let mut sim = Sim::new(cfg, walls.clone()).unwrap();
+        let torques: Vec<f64> = (0..sim.model().n_joints()).map(|j| if j % 2 == 0 { 2.0 } else { -2.0 }).collect();
+        // Warm up: the body falls onto the ground and touches the walls.
+        allocations_in(500, &mut sim, &torques);
+        let during = allocations_in(2000, &mut sim, &torques);
+        assert_eq!(during, 0, "{terrain}: {during} allocations in 2,000 steps");
+    }
+}
