@@ -256,7 +256,7 @@ def test_navigate_and_evaluate_carry_the_cli_provenance():
     by_callable = slither.navigate(slither.Maze(2, 2, seed=1), policy=slither.Policy())
     assert by_callable["provenance"]["policy"]["path"] == "python callable"
     r = slither.evaluate(2, sizes=(2, 2), seed=4)
-    assert r["provenance"]["world"] == {"kind": "mazes", "sides": [2, 2], "wall_height_m": 1.0}
+    assert r["provenance"]["world"] == {"kind": "mazes", "sides": [2, 2], "wall_height_m": 1.0, "cell_m": 3.0}
 
 
 def test_rgb_array_render_draws_the_robot_and_record_video_writes_a_file(tmp_path):
