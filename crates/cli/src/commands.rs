@@ -115,18 +115,82 @@ pub fn export(mjcf: bool, out: Option<&Path>, policy: Option<&Path>) -> Result<(
 
 /// `slither bench sim|plan|learn`: runs the crates' benchmarks and prints them.
 pub fn bench(what: crate::BenchWhat, json_out: bool) -> Result<()> {
-    use crate::BenchWhat::*;
-    let (text, json) = match what {
-        Sim => slither_nav::bench::SimBench::run().map(|b| (b.text().to_string(), serde_json::to_value(&b)))?,
-        Plan => {
-            let b = slither_plan::bench::PlanBench::run();
-            (b.text(), serde_json::to_value(&b))
-        }
-        Learn => slither_nav::bench::LearnBench::run().map(|b| (b.text(), serde_json::to_value(&b)))?,
-    };
+    let (text, json) = bench_run(what)?;
     crate::say!(json_out, "{}", text.trim_end());
     if json_out {
-        println!("{}", json?);
+        println!("{json}");
+    }
+    Ok(())
+}
+
+/// One benchmark's text and JSON (`all`: the three, the JSON keyed by name).
+fn bench_run(what: crate::BenchWhat) -> Result<(String, serde_json::Value)> {
+    use crate::BenchWhat::*;
+    Ok(match what {
+        Sim => {
+            let b = slither_nav::bench::SimBench::run()?;
+            (b.text().to_string(), serde_json::to_value(&b)?)
+        }
+        Plan => {
+            let b = slither_plan::bench::PlanBench::run();
+            (b.text(), serde_json::to_value(&b)?)
+        }
+        Learn => {
+            let b = slither_nav::bench::LearnBench::run()?;
+            (b.text(), serde_json::to_value(&b)?)
+        }
+        All => {
+            let mut text = String::new();
+            let mut json = serde_json::Map::new();
+            for (name, part) in [("sim", Sim), ("plan", Plan), ("learn", Learn)] {
+                let (t, j) = bench_run(part)?;
+                text += &format!("{name}:\n{}\n", t.trim_end());
+                json.insert(name.into(), j);
+            }
+            (text, serde_json::Value::Object(json))
+        }
+        Compare => anyhow::bail!("bench compare runs another benchmark: give --baseline OLD_BINARY (and --of sim|plan|learn|all)"),
+    })
+}
+
+/// `slither bench compare`: `of` run by `baseline` and by this binary in
+/// alternating rounds (the baseline first in even rounds, second in odd
+/// ones), each figure's median ratio.
+pub fn bench_compare(baseline: Option<&Path>, of: crate::BenchWhat, rounds: usize, json_out: bool) -> Result<()> {
+    let Some(baseline) = baseline else { anyhow::bail!("bench compare needs --baseline OLD_BINARY, the binary to compare this one with") };
+    if of == crate::BenchWhat::Compare {
+        anyhow::bail!("--of takes sim, plan, learn or all, not compare");
+    }
+    let name = format!("{of:?}").to_lowercase();
+    let current = std::env::current_exe()?;
+    let run = |binary: &Path| -> Result<serde_json::Value> {
+        let out = std::process::Command::new(binary)
+            .args(["bench", &name, "--json"])
+            .output()
+            .map_err(|e| anyhow::anyhow!("cannot run the baseline {}: {e}", binary.display()))?;
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let last = stdout.lines().last().unwrap_or("");
+        if !out.status.success() || !last.starts_with('{') {
+            let why = String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("no output").to_string();
+            anyhow::bail!("{} bench {name} --json failed ({why}); an older binary may lack it: try --of sim", binary.display());
+        }
+        Ok(serde_json::from_str(last)?)
+    };
+    let (mut old, mut new) = (Vec::new(), Vec::new());
+    for round in 0..rounds {
+        crate::say!(json_out, "round {}/{rounds}", round + 1);
+        if round % 2 == 0 {
+            old.push(run(baseline)?);
+            new.push(run(&current)?);
+        } else {
+            new.push(run(&current)?);
+            old.push(run(baseline)?);
+        }
+    }
+    let comparison = slither_nav::bench_compare::BenchComparison::of(&old, &new);
+    crate::say!(json_out, "{}", comparison.text().trim_end());
+    if json_out {
+        println!("{}", serde_json::to_string(&comparison)?);
     }
     Ok(())
 }

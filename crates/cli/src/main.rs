@@ -232,13 +232,22 @@ enum Command {
         #[arg(long)]
         policy: Option<PathBuf>,
     },
-    /// Benchmarks (SPEC §7).
+    /// Benchmarks (SPEC §7); `bench compare --baseline OLD` runs one against another binary.
     Bench {
         /// What to time.
         what: BenchWhat,
         /// Print one JSON object as the last line.
         #[arg(long)]
         json: bool,
+        /// For `compare`: the other binary, run in alternating rounds with this one.
+        #[arg(long)]
+        baseline: Option<PathBuf>,
+        /// For `compare`: the benchmark both run.
+        #[arg(long, value_enum, default_value = "all")]
+        of: BenchWhat,
+        /// For `compare`: rounds per binary.
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
+        rounds: u32,
     },
 }
 
@@ -333,7 +342,7 @@ enum ExportFormat {
     Urdf,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum BenchWhat {
     /// Physics step time.
     Sim,
@@ -341,6 +350,10 @@ pub enum BenchWhat {
     Plan,
     /// Learner updates and env decisions per second.
     Learn,
+    /// All three, as one JSON object (`sim`, `plan`, `learn`).
+    All,
+    /// One of them run by this binary and by `--baseline` in alternating rounds: each figure's ratio.
+    Compare,
 }
 
 /// A wall height in metres: finite and > 0.
@@ -478,7 +491,10 @@ fn main() {
             commands::export(matches!(format, ExportFormat::Mjcf), out.as_deref(), policy.as_deref())
         }
         Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
-        Command::Bench { what, json } => commands::bench(what, json),
+        Command::Bench { what: BenchWhat::Compare, json, baseline, of, rounds } => {
+            commands::bench_compare(baseline.as_deref(), of, rounds as usize, json)
+        }
+        Command::Bench { what, json, .. } => commands::bench(what, json),
     };
     if let Err(e) = result {
         eprintln!("error: {}", format!("{e:#}").replace('\n', " "));

@@ -26,6 +26,7 @@
 //! ```
 
 pub mod bench;
+pub mod bench_compare;
 pub mod digest;
 pub mod error;
 pub mod eval;
