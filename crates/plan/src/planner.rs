@@ -127,20 +127,25 @@ impl CostMap {
     }
 
     /// Recomputes the blocks of `coarse` (made by [`CostMap::coarsen`] with
-    /// `factor`) that hold a cell of `region`.
+    /// `factor`) that hold a cell of `region`, row by row (the cells of a
+    /// row are contiguous: the loop the compiler vectorises).
     pub fn coarsen_region(&self, factor: usize, coarse: &mut CostMap, region: CellRegion) {
         let factor = factor.max(1);
         let (b_lo, b_hi) = ([region.lo[0] / factor, region.lo[1] / factor], [region.hi[0].div_ceil(factor), region.hi[1].div_ceil(factor)]);
-        for bj in b_lo[1]..b_hi[1].min(coarse.height) {
-            for bi in b_lo[0]..b_hi[0].min(coarse.width) {
-                let mut worst = 0u8;
-                for j in bj * factor..((bj + 1) * factor).min(self.height) {
-                    let row = &self.cost[j * self.width..(j + 1) * self.width];
-                    for &c in &row[bi * factor..((bi + 1) * factor).min(self.width)] {
-                        worst = worst.max(c);
-                    }
+        let (b_hi_x, b_hi_y) = (b_hi[0].min(coarse.width), b_hi[1].min(coarse.height));
+        if b_lo[0] >= b_hi_x || b_lo[1] >= b_hi_y {
+            return;
+        }
+        let (i_lo, i_hi) = (b_lo[0] * factor, (b_hi_x * factor).min(self.width));
+        for bj in b_lo[1]..b_hi_y {
+            let out = &mut coarse.cost[bj * coarse.width + b_lo[0]..bj * coarse.width + b_hi_x];
+            out.fill(0);
+            for j in bj * factor..((bj + 1) * factor).min(self.height) {
+                let row = &self.cost[j * self.width + i_lo..j * self.width + i_hi];
+                for (i, &c) in row.iter().enumerate() {
+                    let o = &mut out[i / factor];
+                    *o = (*o).max(c);
                 }
-                coarse.cost[bj * coarse.width + bi] = worst;
             }
         }
     }

@@ -175,7 +175,7 @@ fn plans_go_through_unknown_space_and_around_what_is_seen() {
 }
 
 #[test]
-fn costs_updated_around_changes_equal_a_full_inflation() {
+fn costs_and_blocks_updated_around_changes_equal_a_full_inflation() {
     let cfg = PlanConfig::default();
     let mut rng = StdRng::seed_from_u64(11);
     for unknown in [UnknownSpace::Obstacle, UnknownSpace::Passable(42)] {
@@ -199,6 +199,7 @@ fn costs_updated_around_changes_equal_a_full_inflation() {
             assert_eq!(full(&grid).cost, inflate(&grid, &cfg).cost);
         }
         let mut costs = full(&grid);
+        let mut coarse = costs.coarsen(2);
         for _ in 0..30 {
             let (i, j) = (rng.random_range(0..grid.width - 5), rng.random_range(0..grid.height - 5));
             let mut changed = CellRegion::cell(i, j);
@@ -208,8 +209,12 @@ fn costs_updated_around_changes_equal_a_full_inflation() {
                 changed = changed.union(CellRegion::cell(i + d, j + d));
             }
             let reach = slither_plan::planner::inflation_reach_cells(&cfg, grid.resolution_m);
-            inflate_region(&grid, &cfg, unknown, &mut costs, changed.grown(reach, grid.width, grid.height));
+            let region = changed.grown(reach, grid.width, grid.height);
+            inflate_region(&grid, &cfg, unknown, &mut costs, region);
             assert_eq!(costs.cost, full(&grid).cost, "{unknown:?}");
+            // The A* blocks over them, too.
+            costs.coarsen_region(2, &mut coarse, region);
+            assert_eq!(coarse.cost, costs.coarsen(2).cost, "{unknown:?} blocks");
         }
     }
 }
