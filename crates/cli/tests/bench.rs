@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bin, last_json, slither};
+use common::{assert_refused, last_json, slither};
 
 #[test]
 fn compare_runs_both_binaries_and_reports_every_figure_as_a_ratio() {
@@ -29,10 +29,6 @@ fn compare_without_a_usable_baseline_is_one_line_and_exit_2() {
         (vec!["bench", "compare", "--baseline", "/bin/true", "--of", "plan"], "bench plan --json failed"),
         (vec!["bench", "compare", "--baseline", "/bin/true", "--of", "compare"], "--of takes sim, plan, learn or all"),
     ] {
-        let o = bin().args(&args).output().unwrap();
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains(expect), "{args:?}: {stderr}");
-        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
+        assert_refused(&args, expect);
     }
 }

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bin, last_json, slither, temp};
+use common::{assert_refused, last_json, slither, temp};
 
 #[test]
 fn smaller_cells_make_a_smaller_maze_the_robot_still_crosses() {
@@ -46,11 +46,7 @@ fn cells_that_cannot_hold_the_robot_are_one_line_and_exit_2() {
         if args[0] == "navigate" {
             args.extend(["--out", dir]);
         }
-        let o = bin().args(&args).output().unwrap();
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains(expect), "{args:?}: {stderr}");
-        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
+        assert_refused(&args, expect);
     }
     std::fs::remove_dir_all(out).ok();
 }

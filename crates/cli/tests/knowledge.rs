@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bin, last_json, slither, temp};
+use common::{assert_refused, last_json, slither, temp};
 
 #[test]
 fn navigating_without_the_map_builds_one_that_loads_back() {
@@ -72,11 +72,7 @@ fn bad_knowledge_and_sensor_settings_are_one_line_and_exit_2() {
         if !extra.iter().any(|a| a == "--knowledge") {
             args.extend(["--knowledge", "none"]);
         }
-        let o = bin().args(&args).output().unwrap();
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains(expect), "{args:?}: {stderr}");
-        assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
+        assert_refused(&args, expect);
     }
     std::fs::remove_dir_all(out).ok();
 }

@@ -28,3 +28,13 @@ pub fn temp(name: &str) -> PathBuf {
 pub fn last_json(stdout: &str) -> serde_json::Value {
     serde_json::from_str(stdout.lines().last().expect("output")).expect("last line is JSON")
 }
+
+/// Runs `slither args` and checks it is refused: exit status 2 and one
+/// line on stderr that contains `expect`.
+pub fn assert_refused(args: &[&str], expect: &str) {
+    let o = bin().args(args).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(stderr.contains(expect), "{args:?}: {stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
+}
