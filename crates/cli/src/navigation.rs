@@ -88,7 +88,8 @@ fn write_plots(out: &Path, o: &NavOutcome) -> Result<()> {
 
 fn report(o: &NavOutcome, summary: &serde_json::Value, out: &Path, json_out: bool) -> Result<()> {
     crate::say!(json_out, "{}", o.summary.text());
-    crate::say!(json_out, "  wrote {}/{{summary.json, trajectory.csv, maze.png, maze.svg, replay.html}}", out.display());
+    let built = if o.record.known_map.is_some() { ", map_built.yaml, map_built.pgm" } else { "" };
+    crate::say!(json_out, "  wrote {}/{{summary.json, trajectory.csv, maze.png, maze.svg, replay.html{built}}}", out.display());
     if json_out {
         println!("{summary}");
     }
