@@ -162,7 +162,7 @@ pub fn navigate(
         None => truth.clone(),
         Some(s) => {
             let planning = Instant::now();
-            let known = s.map.plan(truth.start, truth.goal).or_else(|_| s.map.plan_doubting_prior(truth.start, truth.goal));
+            let known = s.plan(truth.start, truth.goal);
             outcome.summary.plan_ms = planning.elapsed().as_secs_f64() * 1e3;
             match known {
                 Ok(p) => p,
@@ -206,9 +206,7 @@ pub fn navigate(
         outcome.record.known_map = Some(s.map.grid().clone());
         outcome.record.known = Some(s.record);
     }
-    let replans = std::mem::take(&mut outcome.record.replans);
-    outcome.summary.tally_replans(&replans);
-    outcome.record.replans = replans;
+    outcome.summary.tally_replans(&outcome.record.replans);
     outcome.summary.wall_time_s = wall_clock.elapsed().as_secs_f64();
     Ok(outcome)
 }
@@ -527,8 +525,8 @@ impl Drive {
         }
     }
 
-    /// Replan from wherever the robot is, on the map as known (a stale
-    /// map's unseen walls doubted when it closes every route); when no plan
+    /// Replan from wherever the robot is, on the map as known
+    /// ([`Sensing::plan`]) or the true one; when no plan
     /// is found (too close to a wall to plan from), it keeps the old plan
     /// and lets the next stall try again. Each replan is recorded with its
     /// cause and the search's wall time.
@@ -538,10 +536,7 @@ impl Drive {
         let searching = Instant::now();
         let found = match &mut self.sensing {
             None => plan_on(&run.world.grid, &run.costs, from, run.goal, &run.cfg.plan),
-            Some(s) => s.map.plan(from, run.goal).or_else(|e| match e {
-                PlanError::Unreachable(_) => s.map.plan_doubting_prior(from, run.goal),
-                other => Err(other),
-            }),
+            Some(s) => s.plan(from, run.goal),
         };
         self.outcome.record.replans.push(Replan {
             t_s: self.robot.sim.state.time_s - run.t0,

@@ -2,7 +2,7 @@
 //! range sensor on its head and the map it builds, from the prior that the
 //! knowledge mode hands it.
 
-use slither_plan::{MapUpdate, OnlineMap};
+use slither_plan::{MapUpdate, OnlineMap, Plan, PlanError};
 use slither_sim::{RangeSensor, Sim};
 
 use crate::navigator::NavConfig;
@@ -36,6 +36,16 @@ impl Sensing {
             max_range_m: cfg.sensor.max_range_m,
         };
         Ok(Some(Sensing { map, sensor, record }))
+    }
+
+    /// A plan on the map as known, by its incremental search; when that
+    /// map closes every route, one that doubts the walls of a given map no
+    /// beam has looked at.
+    pub(crate) fn plan(&mut self, from: (f64, f64), goal: (f64, f64)) -> Result<Plan, PlanError> {
+        self.map.plan(from, goal).or_else(|e| match e {
+            PlanError::Unreachable(_) => self.map.plan_doubting_prior(from, goal),
+            other => Err(other),
+        })
     }
 
     /// Scans when one is due at `sim`'s time and folds it into the map.
