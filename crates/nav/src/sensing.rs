@@ -52,8 +52,7 @@ impl Sensing {
     pub(crate) fn poll(&mut self, sim: &Sim) -> Option<MapUpdate> {
         let scan = self.sensor.poll(sim)?;
         let cfg = self.sensor.config();
-        let beams = scan.ranges_m.iter().enumerate().map(|(k, &r)| (scan.heading_rad + cfg.beam_angle_rad(k), r));
-        let update = self.map.integrate(scan.origin, beams, cfg.max_range_m);
+        let update = self.map.integrate(scan.origin, scan.beams(cfg), cfg.max_range_m);
         self.record.changes.extend(update.changes.iter().map(|&(k, state)| (scan.time_s, k as u32, state)));
         self.record.scans.push(scan);
         Some(update)

@@ -147,7 +147,7 @@ impl CoreEnv {
     fn scan(&mut self) -> Option<ScanOut> {
         let sensor = self.sensor.as_mut()?;
         let scan = sensor.scan(&self.env.task().robot.sim);
-        let angles = (0..scan.ranges_m.len()).map(|k| scan.heading_rad + sensor.config().beam_angle_rad(k)).collect();
+        let angles = scan.beams(sensor.config()).map(|(angle, _)| angle).collect();
         Some((scan.time_s, (scan.origin[0], scan.origin[1]), angles, scan.ranges_m))
     }
 

@@ -102,6 +102,14 @@ pub struct Scan {
     pub ranges_m: Vec<f64>,
 }
 
+impl Scan {
+    /// Each beam as (world angle, rad; range, m), for `cfg`, the settings
+    /// that took the scan.
+    pub fn beams<'a>(&'a self, cfg: &'a RangeSensorConfig) -> impl Iterator<Item = (f64, f64)> + 'a {
+        self.ranges_m.iter().enumerate().map(|(k, &r)| (self.heading_rad + cfg.beam_angle_rad(k), r))
+    }
+}
+
 /// The sensor: its settings, its noise stream, and when it scans next.
 #[derive(Clone, Debug)]
 pub struct RangeSensor {
