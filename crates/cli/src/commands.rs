@@ -37,6 +37,7 @@ pub fn gait(
     out: &Path,
     json_out: bool,
     terrain: Option<slither_sim::TerrainSpec>,
+    record: Option<&Path>,
 ) -> Result<()> {
     if !(seconds.is_finite() && seconds > 0.0 && seconds <= 3600.0) {
         bail!("--seconds must be in (0, 3600], got {seconds}");
@@ -53,9 +54,15 @@ pub fn gait(
     };
     let sim = SimConfig { terrain: terrain.unwrap_or_default(), ..SimConfig::default() };
     sim.validate()?;
-    let run = run_open_loop(&sim, &GaitConfig::default(), p, seconds, 0.02)?;
+    let run = match record {
+        None => run_open_loop(&sim, &GaitConfig::default(), p, seconds, 0.02)?,
+        Some(path) => slither_nav::recording::record_gait(&sim, &GaitConfig::default(), p, seconds, 0.02, path)?,
+    };
     write_gait_outputs(&run, out, &name)?;
     crate::say!(json_out, "{}; wrote {}", run.summary.text(&name), out.display());
+    if let Some(path) = record {
+        crate::say!(json_out, "  recorded {} (ROS 2 topics)", path.display());
+    }
     if json_out {
         println!("{}", serde_json::to_string(&run.summary)?);
     }

@@ -67,6 +67,8 @@ enum Command {
         knowledge: KnowledgeArg,
         #[command(flatten)]
         cell: CellArg,
+        #[command(flatten)]
+        record: RecordArg,
     },
     /// Open-loop gaits: CoM trajectory and joint plots.
     Gait {
@@ -91,6 +93,8 @@ enum Command {
         sweep: bool,
         #[command(flatten)]
         terrain: TerrainArg,
+        #[command(flatten)]
+        record: RecordArg,
     },
     /// The global plan alone: plan.png and plan.json.
     Plan {
@@ -146,6 +150,8 @@ enum Command {
         /// Also plot the CoM path, joint angles and the CPG parameters the policy chose.
         #[arg(long)]
         plots: bool,
+        #[command(flatten)]
+        record: RecordArg,
     },
     /// Zero-shot evaluation over random mazes or map start/goal pairs; `--local` runs SPEC §4's local evaluation.
     Eval {
@@ -170,6 +176,9 @@ enum Command {
         json: bool,
         #[command(flatten)]
         world: WorldArgs,
+        /// Record each episode as ROS 2 topics into DIR/seed_N.mcap, N the episode seed (DIR is created).
+        #[arg(long, value_name = "DIR", value_parser = parse_record)]
+        record: Option<PathBuf>,
     },
     /// RL over CPG parameters vs RL in joint space, same algorithm and budget (paper Fig. 22).
     Compare {
@@ -277,6 +286,25 @@ impl WorldArgs {
             knowledge: self.knowledge.knowledge,
         }
     }
+}
+
+/// `--record FILE.mcap`: the run as ROS 2 topics (SPEC §7.2).
+#[derive(Args)]
+struct RecordArg {
+    /// Record the run as ROS 2 topics in an MCAP file, for Foxglove, RViz and `ros2 bag play`.
+    #[arg(long, value_name = "FILE.mcap", value_parser = parse_record)]
+    record: Option<PathBuf>,
+}
+
+/// A recording's path, whose folder must exist: checked before the run,
+/// so that a long run does not end in a write error.
+fn parse_record(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !folder.is_dir() {
+        return Err(format!("the folder {} does not exist; create it or record elsewhere", folder.display()));
+    }
+    Ok(path)
 }
 
 /// The maze's cell size (SPEC §10).
@@ -461,13 +489,13 @@ fn main() {
         FigureFormat::Svg => "svg",
     });
     let result = match cli.command {
-        Command::Demo { seed, out, policy, json, params, terrain, knowledge, cell } => {
+        Command::Demo { seed, out, policy, json, params, terrain, knowledge, cell, record } => {
             let flags = WorldFlags { cell_m: cell.cell, terrain: terrain.terrain, knowledge: knowledge.knowledge, ..WorldFlags::default() };
-            navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref(), &flags)
+            navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref(), &flags, record.record.as_deref())
         }
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
-        Command::Gait { preset, params, seconds, out, json, terrain, .. } => {
-            commands::gait(&preset, params, seconds, &out, json, terrain.terrain)
+        Command::Gait { preset, params, seconds, out, json, terrain, record, .. } => {
+            commands::gait(&preset, params, seconds, &out, json, terrain.terrain, record.record.as_deref())
         }
         Command::Plan { target, out, json, params, cell } => {
             let flags = WorldFlags { cell_m: cell.cell, ..WorldFlags::default() };
@@ -476,12 +504,12 @@ fn main() {
         Command::Train { config, algo, seed, minutes, out, resume } => {
             learning::train(config.as_deref(), algo, seed, minutes, &out, resume)
         }
-        Command::Navigate { target, policy, out, json, world, gif, plots } => {
-            navigation::navigate_cmd(&target, policy.as_deref(), &out, json, &world, gif, plots)
+        Command::Navigate { target, policy, out, json, world, gif, plots, record } => {
+            navigation::navigate_cmd(&target, policy.as_deref(), &out, json, &world, gif, plots, record.record.as_deref())
         }
         Command::Eval { local: true, episodes, seed, policy, json, .. } => learning::eval_local(policy.as_deref(), episodes, seed, json),
-        Command::Eval { episodes, size, sizes, map, seed, policy, json, world, .. } => {
-            navigation::eval_cmd(episodes, size, sizes, map.as_deref(), seed, policy.as_deref(), json, &world)
+        Command::Eval { episodes, size, sizes, map, seed, policy, json, world, record, .. } => {
+            navigation::eval_cmd(episodes, size, sizes, map.as_deref(), seed, policy.as_deref(), json, &world, record.as_deref())
         }
         Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step, cpg_agent } => {
             learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step, cpg_agent == CpgAgent::Shipped)

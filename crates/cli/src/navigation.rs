@@ -99,7 +99,20 @@ fn report(o: &NavOutcome, summary: &serde_json::Value, out: &Path, json_out: boo
     Ok(())
 }
 
+/// Drives `run`, recorded into `record` if given.
+fn drive(run: &NavRun, policy: &dyn slither_nav::LocalPolicy, record: Option<&Path>, json_out: bool) -> Result<NavOutcome> {
+    Ok(match record {
+        None => run.drive(policy)?,
+        Some(path) => {
+            let o = run.drive_recorded(policy, path)?;
+            crate::say!(json_out, "  recorded {} (ROS 2 topics; open it in Foxglove or play it with `ros2 bag play`)", path.display());
+            o
+        }
+    })
+}
+
 /// `slither navigate`.
+#[allow(clippy::too_many_arguments)]
 pub fn navigate_cmd(
     t: &crate::Target,
     policy: Option<&Path>,
@@ -108,11 +121,12 @@ pub fn navigate_cmd(
     world: &crate::WorldArgs,
     gif: bool,
     plots: bool,
+    record: Option<&Path>,
 ) -> Result<()> {
     let RunSetup { policy, source, cfg, world: settings } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), t.seed)?;
     let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings)?;
     let run = NavRun::new(world, cfg, source, t.seed, t.start, t.goal)?;
-    let o = run.drive(&policy)?;
+    let o = drive(&run, &policy, record, json_out)?;
     let summary = run.summary_json(&o);
     write_outputs(out, &run.world, &run.cfg.local.sim, &o, &summary, gif)?;
     if plots {
@@ -124,7 +138,15 @@ pub fn navigate_cmd(
 
 /// `slither demo`: a random maze, random start and goal, the shipped policy
 /// (or `policy`).
-pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params: Option<&Path>, flags: &WorldFlags) -> Result<()> {
+pub fn demo(
+    seed: u64,
+    out: &Path,
+    policy: Option<&Path>,
+    json_out: bool,
+    params: Option<&Path>,
+    flags: &WorldFlags,
+    record: Option<&Path>,
+) -> Result<()> {
     let name = policy.map(|p| format!("policy {}", p.display())).unwrap_or_else(|| "the shipped policy".into());
     let RunSetup { policy, source, cfg, world } = RunSetup::load(policy, params, flags, seed)?;
     let run = NavRun::demo(cfg, source, seed, &world)?;
@@ -139,7 +161,7 @@ pub fn demo(seed: u64, out: &Path, policy: Option<&Path>, json_out: bool, params
         goal.1,
         policy.header.kind()
     );
-    let o = run.drive(&policy)?;
+    let o = drive(&run, &policy, record, json_out)?;
     let summary = run.summary_json(&o);
     write_outputs(out, &run.world, &run.cfg.local.sim, &o, &summary, true)?;
     crate::say!(json_out, "  and {}/run.gif; open replay.html in a browser to watch the run", out.display());
@@ -157,6 +179,7 @@ pub fn eval_cmd(
     policy: Option<&Path>,
     json_out: bool,
     world: &crate::WorldArgs,
+    record: Option<&Path>,
 ) -> Result<()> {
     let RunSetup { policy, source, cfg, world: settings } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), seed)?;
     let worlds = match map {
@@ -164,7 +187,7 @@ pub fn eval_cmd(
         None => EvalWorlds::mazes(size, sizes, settings).map_err(|e| anyhow::anyhow!("--size expects {e}"))?,
     };
     let bar = crate::Progress::new(episodes as u64, "{wide_bar} {pos}/{len}");
-    let r = evaluate(&cfg, &worlds, episodes, seed, &policy, &|| bar.show(None, String::new()))?;
+    let r = evaluate(&cfg, &worlds, episodes, seed, &policy, &|| bar.show(None, String::new()), record)?;
     drop(bar);
     let text = r.text(&worlds);
     if json_out {

@@ -5,6 +5,7 @@
 //! - [`write_atomic`]: a file written whole or not at all;
 //! - [`csv`]: records through serde, columns by name;
 //! - [`tensorboard`]: TensorBoard event files of scalars;
+//! - [`ros2`] and [`recording`]: ROS 2 messages in MCAP files;
 //! - [`toml_error`]: a TOML parse error as one line with its place;
 //!   [`merge_toml`]: settings over defaults, table by table.
 //!
@@ -20,6 +21,8 @@
 use std::path::{Path, PathBuf};
 
 pub mod csv;
+pub mod recording;
+pub mod ros2;
 pub mod tensorboard;
 
 /// A file that could not be written.

@@ -23,6 +23,9 @@ pub enum NavError {
     /// A learner config was refused (benchmarks).
     #[error(transparent)]
     Agent(#[from] slither_learn::AgentConfigError),
+    /// A recording could not be written (a full disk, a folder gone).
+    #[error(transparent)]
+    Record(#[from] slither_io::recording::RecordingError),
     /// A file could not be read.
     #[error("{path}: {source}")]
     Io {

@@ -4,6 +4,8 @@
 
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
+use std::path::Path;
+
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -12,6 +14,7 @@ use slither_plan::{MazeSize, SideRange};
 use crate::knowledge::Knowledge;
 use crate::navigator::{LocalPolicy, NavConfig, navigate};
 use crate::outcome::{NavOutcome, Reason, quantile};
+use crate::recording::navigate_recorded;
 use crate::world::{World, WorldSettings, WorldSource};
 
 /// Where the episodes run.
@@ -267,7 +270,9 @@ pub fn episode_world(worlds: &EvalWorlds, seed: u64) -> (World, Option<usize>) {
 /// Runs `episodes` navigation episodes (episode k has seed `seed + k` for
 /// its world, endpoints and terrain, so the result does not depend on the
 /// thread count) and summarises them.
-/// `on_episode` is called after each (progress bars).
+/// `on_episode` is called after each (progress bars). With `record`, each
+/// episode is recorded into that folder (which is created) as
+/// `seed_<episode seed>.mcap`.
 pub fn evaluate(
     cfg: &NavConfig,
     worlds: &EvalWorlds,
@@ -275,9 +280,13 @@ pub fn evaluate(
     seed: u64,
     policy: &dyn LocalPolicy,
     on_episode: &(dyn Fn() + Sync),
+    record: Option<&Path>,
 ) -> crate::Result<EvalReport> {
     if episodes == 0 {
         return Err(crate::error::input!("the number of episodes must be ≥ 1"));
+    }
+    if let Some(dir) = record {
+        std::fs::create_dir_all(dir).map_err(|source| crate::NavError::Io { path: dir.display().to_string(), source })?;
     }
     if let EvalWorlds::Map(w) = worlds {
         // Inflated once here; every episode's copy of the map shares it.
@@ -286,7 +295,7 @@ pub fn evaluate(
     let runs: Vec<crate::Result<EvalEpisode>> = (0..episodes as u64)
         .into_par_iter()
         .map(|k| {
-            let episode = run_episode(cfg, worlds, seed.wrapping_add(k), policy);
+            let episode = run_episode(cfg, worlds, seed.wrapping_add(k), policy, record);
             on_episode();
             episode
         })
@@ -300,13 +309,22 @@ pub fn evaluate(
 }
 
 /// Episode `ep_seed`: its world, endpoints and terrain, driven by `policy`.
-fn run_episode(cfg: &NavConfig, worlds: &EvalWorlds, ep_seed: u64, policy: &dyn LocalPolicy) -> crate::Result<EvalEpisode> {
+fn run_episode(
+    cfg: &NavConfig,
+    worlds: &EvalWorlds,
+    ep_seed: u64,
+    policy: &dyn LocalPolicy,
+    record: Option<&Path>,
+) -> crate::Result<EvalEpisode> {
     let (world, size) = episode_world(worlds, ep_seed);
     let ends = world.random_endpoints(ep_seed, &cfg.plan)?;
     // Each episode on its own draw of the terrain.
     let mut cfg = cfg.clone();
     cfg.seed_run(ep_seed);
-    let o: NavOutcome = navigate(&cfg, &world, ends.start, ends.goal, policy)?;
+    let o: NavOutcome = match record {
+        None => navigate(&cfg, &world, ends.start, ends.goal, policy)?,
+        Some(dir) => navigate_recorded(&cfg, &world, ends.start, ends.goal, policy, &dir.join(format!("seed_{ep_seed}.mcap")))?,
+    };
     let full = match cfg.knowledge {
         Knowledge::Full => None,
         _ => {

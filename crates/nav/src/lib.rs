@@ -10,6 +10,7 @@
 //!   [`figures`]: the runs behind `slither figures`; [`mod@bench`]: `slither bench`;
 //! - [`params`]: `--params FILE.toml` and [`RunSetup`], what every run starts from;
 //!   [`NavRun`]: one run, the same from the CLI, `demo` and Python;
+//! - [`recording`]: a run as ROS 2 topics in an MCAP file, written as it goes;
 //! - [`provenance`]: what produced an output; [`shipped`]: the shipped policy.
 //!
 //! ```
@@ -36,6 +37,7 @@ pub mod navigator;
 pub mod outcome;
 pub mod params;
 pub mod provenance;
+pub mod recording;
 pub mod run;
 mod sensing;
 pub mod shipped;
@@ -45,7 +47,7 @@ pub use digest::sha256_hex;
 pub use error::{NavError, Result};
 pub use eval::{EvalReport, EvalWorlds, LocalReport, evaluate};
 pub use knowledge::Knowledge;
-pub use navigator::{LocalPolicy, NavConfig, navigate};
+pub use navigator::{LocalPolicy, NavConfig, navigate, navigate_observed};
 pub use outcome::{NavOutcome, NavRecord, NavSummary, Reason, Replan, ReplanCause, ReplanCounts, Sample};
 pub use params::{RunSetup, WorldFlags, callable_settings, load_params};
 pub use provenance::{PolicySource, Provenance, round_floats};

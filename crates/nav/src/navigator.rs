@@ -14,6 +14,7 @@ use slither_task::{Goal, LocalNavConfig, NoObserver, Robot, TickObserver, observ
 
 use crate::knowledge::Knowledge;
 use crate::outcome::{NavOutcome, Reason, Replan, ReplanCause, Sample, sample};
+use crate::recording::{RunObserver, Unobserved};
 use crate::sensing::{Sensing, path_ahead};
 use crate::world::World;
 
@@ -143,6 +144,19 @@ pub fn navigate(
     goal: (f64, f64),
     policy: &dyn LocalPolicy,
 ) -> crate::Result<NavOutcome> {
+    navigate_observed(cfg, world, start, goal, policy, &mut Unobserved)
+}
+
+/// [`navigate`], telling `observer` about the run as it goes (a
+/// recording: [`crate::recording::Ros2Recorder`]).
+pub fn navigate_observed(
+    cfg: &NavConfig,
+    world: &World,
+    start: (f64, f64),
+    goal: (f64, f64),
+    policy: &dyn LocalPolicy,
+    observer: &mut dyn RunObserver,
+) -> crate::Result<NavOutcome> {
     let wall_clock = Instant::now();
     let costs = world.costs(&cfg.plan);
     let mut outcome = NavOutcome::new(start, goal, world.walls.iter().map(|w| w.height_m).reduce(f64::max));
@@ -193,11 +207,20 @@ pub fn navigate(
         plan_length_m: truth.length_m,
         sample_every: ((cfg.sample_s / robot.gait_tick_s()).round() as usize).max(1),
     };
-    let mut drive = Drive::new(robot, first.waypoints, first.path, sensing.take(), outcome);
-    drive.outcome.record.trajectory.push(sample(&drive.robot.sim, drive.robot.gait.targets(), 0));
+    let settled_s = robot.sim.state.time_s;
+    match &mut sensing {
+        None => observer.map(settled_s, &world.grid),
+        Some(s) => s.show_map(settled_s, observer),
+    }
+    observer.plan(settled_s, &first.path);
+    if let Some(w) = first.waypoints.first() {
+        observer.waypoint(settled_s, w);
+    }
+    let mut drive = Drive::new(robot, first.waypoints, first.path, sensing.take(), outcome, observer);
+    drive.sample();
     while drive.step(&run) {}
+    drive.sample();
     let mut outcome = drive.outcome;
-    outcome.record.trajectory.push(sample(&drive.robot.sim, drive.robot.gait.targets(), drive.wp));
     outcome.summary.sim_time_s = drive.robot.sim.state.time_s - run.t0;
     if let Some(s) = drive.sensing {
         let accuracy = s.map.accuracy(&world.grid);
@@ -267,7 +290,7 @@ struct Run<'a> {
 }
 
 /// What a navigation run changes as it goes.
-struct Drive {
+struct Drive<'o> {
     robot: Robot,
     waypoints: Vec<Waypoint>,
     /// The current plan's path, m.
@@ -284,6 +307,7 @@ struct Drive {
     ticks: usize,
     replans_since_waypoint: u32,
     outcome: NavOutcome,
+    observer: &'o mut dyn RunObserver,
 }
 
 /// What watches one decision's hold, tick by tick: the CoM's path, walls,
@@ -311,6 +335,7 @@ struct Watch<'a> {
     path: &'a [(f64, f64)],
     /// A scan found the plan ahead blocked.
     blocked: bool,
+    observer: &'a mut dyn RunObserver,
 }
 
 impl TickObserver for Watch<'_> {
@@ -323,6 +348,7 @@ impl TickObserver for Watch<'_> {
         self.max_penetration_m = self.max_penetration_m.max(walls.max_penetration_m);
         if self.ticks.is_multiple_of(self.sample_every) || walls.over_wall {
             self.trace.push(sample(sim, targets, self.wp));
+            self.observer.sample(sim, sim.state.time_s);
         }
         if walls.over_wall {
             self.over_wall = true;
@@ -338,7 +364,7 @@ impl TickObserver for Watch<'_> {
             return true;
         }
         if let Some(s) = self.sensing.as_deref_mut()
-            && s.poll(sim).is_some_and(|u| u.newly_blocked > 0)
+            && s.poll(sim, self.observer).is_some_and(|u| u.newly_blocked > 0)
         {
             let c = sim.com();
             self.blocked = !s.map.path_clear(path_ahead(self.path, (c.x, c.y), BLOCKED_AHEAD_FROM_M));
@@ -348,11 +374,11 @@ impl TickObserver for Watch<'_> {
 }
 
 /// Scans on, and nothing else, while a recovery manoeuvre is held.
-struct ScanOnly<'a>(&'a mut Sensing);
+struct ScanOnly<'a>(&'a mut Sensing, &'a mut dyn RunObserver);
 
 impl TickObserver for ScanOnly<'_> {
     fn after_tick(&mut self, sim: &Sim, _targets: &[f64]) -> bool {
-        self.0.poll(sim);
+        self.0.poll(sim, self.1);
         false
     }
 }
@@ -371,8 +397,15 @@ enum Held {
     Diverged(slither_sim::SimError),
 }
 
-impl Drive {
-    fn new(robot: Robot, waypoints: Vec<Waypoint>, path: Vec<(f64, f64)>, sensing: Option<Sensing>, outcome: NavOutcome) -> Drive {
+impl<'o> Drive<'o> {
+    fn new(
+        robot: Robot,
+        waypoints: Vec<Waypoint>,
+        path: Vec<(f64, f64)>,
+        sensing: Option<Sensing>,
+        outcome: NavOutcome,
+        observer: &'o mut dyn RunObserver,
+    ) -> Drive<'o> {
         let c = robot.sim.com();
         Drive {
             robot,
@@ -386,7 +419,15 @@ impl Drive {
             ticks: 0,
             replans_since_waypoint: 0,
             outcome,
+            observer,
         }
+    }
+
+    /// A trajectory sample now, outside a hold (the first and the last).
+    fn sample(&mut self) {
+        let sim = &self.robot.sim;
+        self.outcome.record.trajectory.push(sample(sim, self.robot.gait.targets(), self.wp));
+        self.observer.sample(sim, sim.state.time_s);
     }
 
     /// One decision through every stage; false once the run is over.
@@ -429,7 +470,12 @@ impl Drive {
         let obs = observation(&self.robot, &run.cfg.local, Goal { x: target.x, y: target.y, heading_rad: target.heading_rad });
         let action: Vec<f64> = slither_gait::sanitize_action(&run.policy.act(&obs)).iter().map(|&a| a as f64).collect();
         let params = CpgParams::from_action(&action);
-        self.outcome.record.decisions.push((self.robot.sim.state.time_s - run.t0, params));
+        let now = self.robot.sim.state.time_s;
+        self.outcome.record.decisions.push((now - run.t0, params));
+        if let Some(s) = self.sensing.as_mut() {
+            s.show_map(now, self.observer);
+        }
+        self.observer.decision(now, &params);
         params
     }
 
@@ -452,6 +498,7 @@ impl Drive {
             sensing: self.sensing.as_mut(),
             path: &self.path,
             blocked: false,
+            observer: &mut *self.observer,
         };
         let held = self.robot.hold(params, run.cfg.local.decision_s, &mut watch);
         let Watch { prev, moved_m, max_penetration_m, trace, arrived, over_wall, blocked, .. } = watch;
@@ -477,6 +524,7 @@ impl Drive {
             return false;
         }
         self.wp = reached + 1;
+        self.observer.waypoint(self.robot.sim.state.time_s, &self.waypoints[self.wp]);
         self.replans_since_waypoint = 0;
         self.best_d = f64::INFINITY;
         self.best_t = self.robot.sim.state.time_s;
@@ -520,7 +568,7 @@ impl Drive {
             CpgParams { omega_rad_per_tick: -0.1, lag_yaw: -1.0, lag_pitch: -1.0, ..CpgParams::SIDEWIND }
         };
         match self.sensing.as_mut() {
-            Some(s) => self.robot.hold(escape, run.cfg.local.decision_s, &mut ScanOnly(s)),
+            Some(s) => self.robot.hold(escape, run.cfg.local.decision_s, &mut ScanOnly(s, &mut *self.observer)),
             None => self.robot.hold(escape, run.cfg.local.decision_s, &mut NoObserver),
         }
     }
@@ -550,6 +598,9 @@ impl Drive {
             self.path = p.path;
             self.outcome.record.plans.push(self.waypoints.clone());
             self.wp = 0;
+            let now = self.robot.sim.state.time_s;
+            self.observer.plan(now, &self.path);
+            self.observer.waypoint(now, &self.waypoints[0]);
         }
         self.best_d = f64::INFINITY;
         self.best_t = self.robot.sim.state.time_s;

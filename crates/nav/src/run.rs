@@ -8,6 +8,7 @@ use rand::{RngExt, SeedableRng};
 use crate::navigator::{LocalPolicy, NavConfig, navigate};
 use crate::outcome::NavOutcome;
 use crate::provenance::{PolicySource, Provenance};
+use crate::recording::navigate_recorded;
 use crate::world::{World, WorldSettings};
 
 /// A run ready to drive: the settings, the world, start and goal, and
@@ -56,6 +57,12 @@ impl NavRun {
     /// Drives the run with `policy`.
     pub fn drive(&self, policy: &dyn LocalPolicy) -> crate::Result<NavOutcome> {
         navigate(&self.cfg, &self.world, self.start, self.goal, policy)
+    }
+
+    /// [`NavRun::drive`], recording the run as it goes into the MCAP file
+    /// at `record` (`--record`; [`crate::recording`]).
+    pub fn drive_recorded(&self, policy: &dyn LocalPolicy, record: &std::path::Path) -> crate::Result<NavOutcome> {
+        navigate_recorded(&self.cfg, &self.world, self.start, self.goal, policy, record)
     }
 
     /// `summary.json`: the outcome's summary with this run's provenance.

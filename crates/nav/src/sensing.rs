@@ -6,6 +6,7 @@ use slither_plan::{MapUpdate, OnlineMap, Plan, PlanError};
 use slither_sim::{RangeSensor, Sim};
 
 use crate::navigator::NavConfig;
+use crate::recording::RunObserver;
 use crate::world::World;
 
 /// The sensor and the map it feeds.
@@ -15,6 +16,8 @@ pub(crate) struct Sensing {
     sensor: RangeSensor,
     /// What the replay and the GIF draw: the prior, each change, each scan.
     pub(crate) record: crate::outcome::KnownRecord,
+    /// A scan changed the map since an observer last saw it.
+    map_unshown: bool,
 }
 
 impl Sensing {
@@ -35,7 +38,7 @@ impl Sensing {
             beam_angles_rad,
             max_range_m: cfg.sensor.max_range_m,
         };
-        Ok(Some(Sensing { map, sensor, record }))
+        Ok(Some(Sensing { map, sensor, record, map_unshown: true }))
     }
 
     /// A plan on the map as known, by its incremental search; when that
@@ -48,14 +51,25 @@ impl Sensing {
         })
     }
 
-    /// Scans when one is due at `sim`'s time and folds it into the map.
-    pub(crate) fn poll(&mut self, sim: &Sim) -> Option<MapUpdate> {
+    /// Scans when one is due at `sim`'s time, shows the scan to
+    /// `observer` and folds it into the map.
+    pub(crate) fn poll(&mut self, sim: &Sim, observer: &mut dyn RunObserver) -> Option<MapUpdate> {
         let scan = self.sensor.poll(sim)?;
         let cfg = self.sensor.config();
+        observer.scan(&scan, cfg);
         let update = self.map.integrate(scan.origin, scan.beams(cfg), cfg.max_range_m);
         self.record.changes.extend(update.changes.iter().map(|&(k, state)| (scan.time_s, k as u32, state)));
         self.record.scans.push(scan);
+        self.map_unshown |= update.cells_changed > 0;
         Some(update)
+    }
+
+    /// Shows the map to `observer` at `t_s` if a scan changed it since it
+    /// was last shown.
+    pub(crate) fn show_map(&mut self, t_s: f64, observer: &mut dyn RunObserver) {
+        if std::mem::take(&mut self.map_unshown) {
+            observer.map(t_s, self.map.grid());
+        }
     }
 }
 

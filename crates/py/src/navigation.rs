@@ -187,7 +187,7 @@ pub fn evaluate(
         Some(path) => EvalWorlds::Map(Box::new(World::map(&path, world.wall_height_m).map_err(value_error)?)),
         None => EvalWorlds::mazes(None, Some(sides), world).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?,
     };
-    let report = py.allow_threads(|| nav_evaluate(&cfg, &worlds, episodes, seed, &policy, &|| {})).map_err(value_error)?;
+    let report = py.allow_threads(|| nav_evaluate(&cfg, &worlds, episodes, seed, &policy, &|| {}, None)).map_err(value_error)?;
     Ok(Provenance::new(seed, worlds.source(), source, &cfg).attach(&report).to_string())
 }
 

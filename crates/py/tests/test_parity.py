@@ -3,21 +3,14 @@ through slither_nav's RunSetup and NavRun): the same arguments give the
 same summary, field for field, but for the timings and the commit the two
 builds recorded.
 
-The `slither` binary is target/release/slither; when it is missing it is
-built with `cargo build --release -p slither-cli` (the test skips, saying
-so, only where cargo itself is unavailable)."""
+The `slither` binary comes from conftest.py's `slither_binary`."""
 
 import json
-import shutil
 import subprocess
-from pathlib import Path
 
 import pytest
 
 import slither
-
-ROOT = Path(__file__).resolve().parents[3]
-BINARY = ROOT / "target" / "release" / "slither"
 
 # Wall-clock measurements: they differ from run to run.
 TIMING = {"wall_time_s", "plan_ms"}
@@ -35,15 +28,9 @@ wall_height_m = 1.2
 
 
 @pytest.fixture(scope="module")
-def cli():
-    if not BINARY.exists():
-        cargo = shutil.which("cargo")
-        if cargo is None:
-            pytest.skip(f"{BINARY} is missing and cargo is not installed to build it (cargo build --release -p slither-cli)")
-        subprocess.run([cargo, "build", "--release", "-p", "slither-cli"], cwd=ROOT, check=True)
-
+def cli(slither_binary, repo_root):
     def run(*args):
-        done = subprocess.run([str(BINARY), *map(str, args)], cwd=ROOT, capture_output=True, text=True)
+        done = subprocess.run([str(slither_binary), *map(str, args)], cwd=repo_root, capture_output=True, text=True)
         assert done.stdout.strip(), f"slither {' '.join(map(str, args))} printed no JSON (exit {done.returncode}):\n{done.stderr}"
         return json.loads(done.stdout)
 

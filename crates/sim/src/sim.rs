@@ -46,6 +46,8 @@ struct Scratch {
     acc: Vec<Motion>,
     joint_acc: Vec<f64>,
     torque: Vec<f64>,
+    /// The motor torque of each joint in the last step (the command clamped), N·m.
+    motor_torque_nm: Vec<f64>,
 }
 
 /// What the last step measured, for the sensors.
@@ -94,6 +96,7 @@ impl Sim {
             acc: vec![Motion::zero(); n],
             joint_acc: vec![0.0; n],
             torque: vec![0.0; n],
+            motor_torque_nm: vec![0.0; n - 1],
         };
         let state = State {
             head_pos: Vec3::zeros(),
@@ -215,7 +218,9 @@ impl Sim {
         for (j, &t) in torques.iter().enumerate() {
             let q = self.state.joint_pos[j];
             let qd = self.state.joint_vel[j];
-            let mut tau = t.clamp(-r.torque_limit_nm, r.torque_limit_nm) - r.joint_damping_nms * qd;
+            let motor = t.clamp(-r.torque_limit_nm, r.torque_limit_nm);
+            self.scratch.motor_torque_nm[j] = motor;
+            let mut tau = motor - r.joint_damping_nms * qd;
             let over = q.abs() - r.joint_limit_rad;
             if over > 0.0 {
                 let stop = -q.signum() * (r.limit_stiffness_nm_per_rad * over) - r.limit_damping_nms * qd;
@@ -385,6 +390,13 @@ impl Sim {
     /// velocity/orientation it was computed at.
     pub(crate) fn last_head_motion(&self) -> (Motion, Motion, Mat3) {
         (self.last.head_acc, self.last.head_vel, self.last.head_rot)
+    }
+
+    /// Each joint's motor torque in the last step: the command clamped to
+    /// the motor limit, before damping and the limit stops, N·m (what a
+    /// `sensor_msgs/JointState` calls effort).
+    pub fn motor_torques_nm(&self) -> &[f64] {
+        &self.scratch.motor_torque_nm
     }
 
     /// Number of sphere contacts (ground + walls) in the last step.

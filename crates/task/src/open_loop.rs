@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::TaskError;
+use crate::robot::{NoObserver, TickObserver};
 use slither_gait::{CpgParams, GaitConfig, GaitController};
 use slither_sim::{Sim, SimConfig, Vec3};
 
@@ -116,7 +117,11 @@ impl GaitSummary {
     }
 }
 
-/// Lets the robot settle for 0.5 s, then runs `params` for `seconds`.
+/// How long the robot settles, unactuated, before an open-loop gait
+/// starts; the run's times count from its end, s.
+pub const SETTLE_S: f64 = 0.5;
+
+/// Lets the robot settle for [`SETTLE_S`], then runs `params` for `seconds`.
 pub fn run_open_loop(
     sim_config: &SimConfig,
     gait_config: &GaitConfig,
@@ -124,12 +129,25 @@ pub fn run_open_loop(
     seconds: f64,
     sample_dt_s: f64,
 ) -> Result<GaitRun, TaskError> {
+    run_open_loop_observed(sim_config, gait_config, params, seconds, sample_dt_s, &mut NoObserver)
+}
+
+/// [`run_open_loop`], showing `observer` the simulator at every sample
+/// (its answer is ignored: the run always lasts `seconds`).
+pub fn run_open_loop_observed(
+    sim_config: &SimConfig,
+    gait_config: &GaitConfig,
+    params: CpgParams,
+    seconds: f64,
+    sample_dt_s: f64,
+    observer: &mut impl TickObserver,
+) -> Result<GaitRun, TaskError> {
     let mut sim = Sim::new(sim_config.clone(), vec![])?;
     let nj = sim.model().n_joints();
     let mut gait = GaitController::new(gait_config.clone(), nj, sim_config.robot.torque_limit_nm)?;
     let dt = sim_config.dt_s;
     let zero = vec![0.0; nj];
-    for _ in 0..(0.5 / dt).round() as usize {
+    for _ in 0..(SETTLE_S / dt).round() as usize {
         sim.step(&zero)?;
     }
     gait.set_params(params);
@@ -148,6 +166,7 @@ pub fn run_open_loop(
             run.com.push(sim.com());
             run.joint_target.push(gait.targets().to_vec());
             run.joint_pos.push(sim.state.joint_pos.clone());
+            observer.after_tick(&sim, gait.targets());
         }
         if k == steps {
             break;
