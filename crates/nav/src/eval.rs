@@ -7,7 +7,7 @@ use rand::{RngExt, SeedableRng};
 use std::path::Path;
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use slither_plan::{MazeSize, SideRange};
 
@@ -68,8 +68,9 @@ impl EvalWorlds {
     }
 }
 
-/// One episode's result.
-#[derive(Clone, Debug, Serialize)]
+/// One episode's result: what a shard of an evaluation returns
+/// ([`run_episodes`]) and [`EvalReport::of_episodes`] sums up.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EvalEpisode {
     /// The episode's seed (maze and endpoints).
     pub seed: u64,
@@ -96,12 +97,11 @@ pub struct EvalEpisode {
     /// Replans by cause.
     pub replans_by_cause: crate::outcome::ReplanCounts,
     /// Every replan's search time, ms.
-    #[serde(skip)]
     pub replan_ms: Vec<f64>,
 }
 
 /// An episode run again with the true map, to compare against.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FullKnowledgeRun {
     /// Whether it reached the goal.
     pub reached: bool,
@@ -285,6 +285,23 @@ pub fn evaluate(
     if episodes == 0 {
         return Err(crate::error::input!("the number of episodes must be ≥ 1"));
     }
+    let runs = run_episodes(cfg, worlds, seed, 0..episodes as u64, policy, on_episode, record)?;
+    Ok(EvalReport::of_episodes(runs, worlds, cfg))
+}
+
+/// Episodes `range` of the evaluation [`evaluate`] runs with the same
+/// arguments: a shard, for evaluations split across processes or
+/// machines; [`EvalReport::of_episodes`] over every shard's episodes, in
+/// order, is [`evaluate`]'s report.
+pub fn run_episodes(
+    cfg: &NavConfig,
+    worlds: &EvalWorlds,
+    seed: u64,
+    range: std::ops::Range<u64>,
+    policy: &dyn LocalPolicy,
+    on_episode: &(dyn Fn() + Sync),
+    record: Option<&Path>,
+) -> crate::Result<Vec<EvalEpisode>> {
     if let Some(dir) = record {
         std::fs::create_dir_all(dir).map_err(|source| crate::NavError::Io { path: dir.display().to_string(), source })?;
     }
@@ -292,7 +309,7 @@ pub fn evaluate(
         // Inflated once here; every episode's copy of the map shares it.
         w.costs(&cfg.plan);
     }
-    let runs: Vec<crate::Result<EvalEpisode>> = (0..episodes as u64)
+    let runs: Vec<crate::Result<EvalEpisode>> = range
         .into_par_iter()
         .map(|k| {
             let episode = run_episode(cfg, worlds, seed.wrapping_add(k), policy, record);
@@ -300,12 +317,7 @@ pub fn evaluate(
             episode
         })
         .collect();
-    let runs: Vec<EvalEpisode> = runs.into_iter().collect::<crate::Result<_>>()?;
-    let wall_height_m = match worlds {
-        EvalWorlds::Mazes { world, .. } => world.wall_height_m,
-        EvalWorlds::Map(w) => w.walls.first().map(|b| b.height_m).unwrap_or(0.0),
-    };
-    Ok(EvalReport::of(runs, wall_height_m, cfg.knowledge))
+    runs.into_iter().collect()
 }
 
 /// Episode `ep_seed`: its world, endpoints and terrain, driven by `policy`.
@@ -352,6 +364,15 @@ fn run_episode(
 
 impl EvalReport {
     /// The summary of `runs` (overall, per maze size, failures).
+    /// The report of `runs`, episodes of an evaluation of `worlds` with `cfg`.
+    pub fn of_episodes(runs: Vec<EvalEpisode>, worlds: &EvalWorlds, cfg: &NavConfig) -> EvalReport {
+        let wall_height_m = match worlds {
+            EvalWorlds::Mazes { world, .. } => world.wall_height_m,
+            EvalWorlds::Map(w) => w.walls.first().map(|b| b.height_m).unwrap_or(0.0),
+        };
+        EvalReport::of(runs, wall_height_m, cfg.knowledge)
+    }
+
     fn of(runs: Vec<EvalEpisode>, wall_height_m: f64, knowledge: Knowledge) -> EvalReport {
         let reached: Vec<&EvalEpisode> = runs.iter().filter(|e| e.reached).collect();
         let mut replan_ms: Vec<f64> = runs.iter().flat_map(|e| e.replan_ms.iter().copied()).collect();

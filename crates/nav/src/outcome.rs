@@ -146,7 +146,7 @@ pub enum ReplanCause {
 }
 
 /// Replans counted by cause.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ReplanCounts {
     /// See [`ReplanCause::Blocked`].
     pub blocked: u32,

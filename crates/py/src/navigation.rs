@@ -156,6 +156,45 @@ pub fn navigate(
     Ok((run.summary_json(&outcome).to_string(), rows))
 }
 
+/// What an evaluation runs with: settings, worlds and policy, from the
+/// arguments every evaluation function takes.
+struct EvalSetup {
+    setup: RunSetup,
+    worlds: EvalWorlds,
+    seed: u64,
+}
+
+impl EvalSetup {
+    #[allow(clippy::too_many_arguments)]
+    fn load(
+        sizes: (usize, usize),
+        map: Option<PathBuf>,
+        seed: u64,
+        policy: Option<PathBuf>,
+        wall_height_m: Option<f64>,
+        params: Option<PathBuf>,
+        terrain: Option<&str>,
+        knowledge: Option<&str>,
+        cell_m: Option<f64>,
+    ) -> PyResult<EvalSetup> {
+        let flags = world_flags(wall_height_m, terrain, knowledge, cell_m)?;
+        let sides = slither_plan::SideRange::new(sizes.0, sizes.1).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?;
+        let setup = RunSetup::load(policy.as_deref(), params.as_deref(), &flags, seed).map_err(value_error)?;
+        let worlds = match map {
+            Some(path) => EvalWorlds::Map(Box::new(World::map(&path, setup.world.wall_height_m).map_err(value_error)?)),
+            None => EvalWorlds::mazes(None, Some(sides), setup.world.clone())
+                .map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?,
+        };
+        Ok(EvalSetup { setup, worlds, seed })
+    }
+
+    /// The report as `slither eval --json` prints it.
+    fn report_json(&self, report: &slither_nav::EvalReport) -> String {
+        let s = &self.setup;
+        Provenance::new(self.seed, self.worlds.source(), s.source.clone(), &s.cfg).attach(report).to_string()
+    }
+}
+
 /// The maze/map evaluation of `slither eval` (nav::eval): random N×N mazes
 /// with sides in `sizes`, or random start/goal pairs on the map file `map`;
 /// `params`, `terrain` and `wall_height_m` as in [`navigate`]. Returns the
@@ -179,16 +218,107 @@ pub fn evaluate(
     knowledge: Option<&str>,
     cell_m: Option<f64>,
 ) -> PyResult<String> {
-    let flags = world_flags(wall_height_m, terrain, knowledge, cell_m)?;
-    let sides = slither_plan::SideRange::new(sizes.0, sizes.1).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?;
-    let RunSetup { policy, source, cfg, world } =
-        RunSetup::load(policy.as_deref(), params.as_deref(), &flags, seed).map_err(value_error)?;
-    let worlds = match map {
-        Some(path) => EvalWorlds::Map(Box::new(World::map(&path, world.wall_height_m).map_err(value_error)?)),
-        None => EvalWorlds::mazes(None, Some(sides), world).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?,
-    };
-    let report = py.allow_threads(|| nav_evaluate(&cfg, &worlds, episodes, seed, &policy, &|| {}, None)).map_err(value_error)?;
-    Ok(Provenance::new(seed, worlds.source(), source, &cfg).attach(&report).to_string())
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m)?;
+    let s = &e.setup;
+    let report = py.allow_threads(|| nav_evaluate(&s.cfg, &e.worlds, episodes, seed, &s.policy, &|| {}, None)).map_err(value_error)?;
+    Ok(e.report_json(&report))
+}
+
+/// Episodes `first` to `stop` (excluded) of the evaluation [`evaluate`]
+/// runs with the same arguments, as a JSON array: one shard of a split
+/// evaluation (`slither.ray.evaluate`); [`eval_report`] sums the shards up.
+#[pyfunction]
+#[pyo3(signature = (
+    first, stop, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
+    cell_m = None,
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn eval_shard(
+    py: Python<'_>,
+    first: u64,
+    stop: u64,
+    sizes: (usize, usize),
+    map: Option<PathBuf>,
+    seed: u64,
+    policy: Option<PathBuf>,
+    wall_height_m: Option<f64>,
+    params: Option<PathBuf>,
+    terrain: Option<&str>,
+    knowledge: Option<&str>,
+    cell_m: Option<f64>,
+) -> PyResult<String> {
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m)?;
+    let s = &e.setup;
+    let runs = py
+        .allow_threads(|| slither_nav::eval::run_episodes(&s.cfg, &e.worlds, seed, first..stop, &s.policy, &|| {}, None))
+        .map_err(value_error)?;
+    serde_json::to_string(&runs).map_err(value_error)
+}
+
+/// The report of [`evaluate`] from its episodes (the shards of
+/// [`eval_shard`], concatenated in episode order, as JSON), with the same
+/// arguments: field for field what [`evaluate`] returns.
+#[pyfunction]
+#[pyo3(signature = (
+    episodes_json, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
+    cell_m = None,
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn eval_report(
+    episodes_json: &str,
+    sizes: (usize, usize),
+    map: Option<PathBuf>,
+    seed: u64,
+    policy: Option<PathBuf>,
+    wall_height_m: Option<f64>,
+    params: Option<PathBuf>,
+    terrain: Option<&str>,
+    knowledge: Option<&str>,
+    cell_m: Option<f64>,
+) -> PyResult<String> {
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m)?;
+    let runs: Vec<slither_nav::eval::EvalEpisode> =
+        serde_json::from_str(episodes_json).map_err(|err| PyValueError::new_err(format!("episodes_json: {err}")))?;
+    if runs.is_empty() {
+        return Err(PyValueError::new_err("episodes_json holds no episode"));
+    }
+    Ok(e.report_json(&slither_nav::EvalReport::of_episodes(runs, &e.worlds, &e.setup.cfg)))
+}
+
+/// Writes a slither policy file (continuous, tanh output, no observation
+/// normalisation) from an actor trained elsewhere: `weights[l]` is layer
+/// l's matrix as PyTorch's `nn.Linear` holds it (out × in), `biases[l]` its
+/// bias; hidden layers are ReLU. `extra_json` goes into the header's
+/// `extra` (the method and what trained it). `slither navigate --policy`
+/// runs the file.
+#[pyfunction]
+pub fn save_policy(path: PathBuf, weights: Vec<Vec<Vec<f32>>>, biases: Vec<Vec<f32>>, extra_json: &str) -> PyResult<()> {
+    if weights.is_empty() || weights.len() != biases.len() {
+        return Err(PyValueError::new_err(format!("{} weight matrices but {} biases", weights.len(), biases.len())));
+    }
+    let mut sizes = vec![weights[0].first().map_or(0, Vec::len)];
+    let mut params = Vec::new();
+    for (l, (w, b)) in weights.iter().zip(&biases).enumerate() {
+        let (out, inp) = (w.len(), *sizes.last().unwrap_or(&0));
+        if out == 0 || b.len() != out || w.iter().any(|row| row.len() != inp) {
+            return Err(PyValueError::new_err(format!("layer {l}: weight rows must have {inp} entries and the bias {out}")));
+        }
+        // Ours is in × out, row-major.
+        params.extend((0..inp).flat_map(|i| w.iter().map(move |row| row[i])));
+        params.extend_from_slice(b);
+        sizes.push(out);
+    }
+    let (obs, act) = (slither_task::OBS_DIM, slither_gait::ACTION_DIM);
+    if sizes[0] != obs || sizes.last() != Some(&act) {
+        return Err(PyValueError::new_err(format!("a local policy maps {obs} observations to {act} actions, this one {sizes:?}")));
+    }
+    if params.iter().any(|p| !p.is_finite()) {
+        return Err(PyValueError::new_err("the weights must be finite"));
+    }
+    let extra: serde_json::Value = serde_json::from_str(extra_json).map_err(|e| PyValueError::new_err(format!("extra_json: {e}")))?;
+    let actor = slither_learn::Mlp { sizes, output: slither_learn::Output::Tanh, params, layer_norm: false };
+    let normalizer = slither_learn::normalizer::Normalizer::new(obs, false);
+    Policy::new(&actor, &normalizer, extra).save(&path).map_err(value_error)
 }
 
 /// A policy file (`slither train`'s, or the shipped one) as a Python
