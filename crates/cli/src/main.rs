@@ -68,6 +68,8 @@ enum Command {
         #[command(flatten)]
         cell: CellArg,
         #[command(flatten)]
+        clutter: ClutterArg,
+        #[command(flatten)]
         record: RecordArg,
     },
     /// Open-loop gaits: CoM trajectory and joint plots.
@@ -102,6 +104,8 @@ enum Command {
         target: Target,
         #[command(flatten)]
         cell: CellArg,
+        #[command(flatten)]
+        clutter: ClutterArg,
         /// Output directory.
         #[arg(long, default_value = "slither-out/plan")]
         out: PathBuf,
@@ -275,6 +279,8 @@ pub struct WorldArgs {
     knowledge: KnowledgeArg,
     #[command(flatten)]
     cell: CellArg,
+    #[command(flatten)]
+    clutter: ClutterArg,
 }
 
 impl WorldArgs {
@@ -282,13 +288,14 @@ impl WorldArgs {
         WorldFlags {
             wall_height_m: self.wall_height,
             cell_m: self.cell.cell,
+            clutter_per_100m2: self.clutter.clutter,
             terrain: self.terrain.terrain.clone(),
             knowledge: self.knowledge.knowledge,
         }
     }
 }
 
-/// `--record FILE.mcap`: the run as ROS 2 topics (SPEC §7.2).
+/// `--record FILE.mcap`: the run as ROS 2 topics (SPEC §11.1).
 #[derive(Args)]
 struct RecordArg {
     /// Record the run as ROS 2 topics in an MCAP file, for Foxglove, RViz and `ros2 bag play`.
@@ -305,6 +312,23 @@ fn parse_record(text: &str) -> Result<PathBuf, String> {
         return Err(format!("the folder {} does not exist; create it or record elsewhere", folder.display()));
     }
     Ok(path)
+}
+
+/// Rocks on the free floor (SPEC §10).
+#[derive(Args)]
+struct ClutterArg {
+    /// Rocks per 100 m² of free floor (cylinders of radius 0.1–0.4 m, 1 m tall, seeded; none cut a route).
+    #[arg(long, value_name = "D", value_parser = parse_clutter, allow_hyphen_values = true)]
+    clutter: Option<f64>,
+}
+
+fn parse_clutter(s: &str) -> Result<f64, String> {
+    let max = slither_nav::world::MAX_CLUTTER_PER_100M2;
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|d| d.is_finite() && (0.0..=max).contains(d))
+        .ok_or_else(|| format!("expected 0 to {max} rocks per 100 m² of free floor, got '{s}'"))
 }
 
 /// The maze's cell size (SPEC §10).
@@ -489,16 +513,22 @@ fn main() {
         FigureFormat::Svg => "svg",
     });
     let result = match cli.command {
-        Command::Demo { seed, out, policy, json, params, terrain, knowledge, cell, record } => {
-            let flags = WorldFlags { cell_m: cell.cell, terrain: terrain.terrain, knowledge: knowledge.knowledge, ..WorldFlags::default() };
+        Command::Demo { seed, out, policy, json, params, terrain, knowledge, cell, clutter, record } => {
+            let flags = WorldFlags {
+                cell_m: cell.cell,
+                clutter_per_100m2: clutter.clutter,
+                terrain: terrain.terrain,
+                knowledge: knowledge.knowledge,
+                ..WorldFlags::default()
+            };
             navigation::demo(seed, &out, policy.as_deref(), json, params.as_deref(), &flags, record.record.as_deref())
         }
         Command::Gait { sweep: true, seconds, out, json, .. } => commands::gait_sweep(seconds, &out, json),
         Command::Gait { preset, params, seconds, out, json, terrain, record, .. } => {
             commands::gait(&preset, params, seconds, &out, json, terrain.terrain, record.record.as_deref())
         }
-        Command::Plan { target, out, json, params, cell } => {
-            let flags = WorldFlags { cell_m: cell.cell, ..WorldFlags::default() };
+        Command::Plan { target, out, json, params, cell, clutter } => {
+            let flags = WorldFlags { cell_m: cell.cell, clutter_per_100m2: clutter.clutter, ..WorldFlags::default() };
             commands::plan(&target, &out, json, params.as_deref(), &flags)
         }
         Command::Train { config, algo, seed, minutes, out, resume } => {

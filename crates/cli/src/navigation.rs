@@ -124,7 +124,7 @@ pub fn navigate_cmd(
     record: Option<&Path>,
 ) -> Result<()> {
     let RunSetup { policy, source, cfg, world: settings } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), t.seed)?;
-    let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings)?;
+    let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings, &cfg.plan)?;
     let run = NavRun::new(world, cfg, source, t.seed, t.start, t.goal)?;
     let o = drive(&run, &policy, record, json_out)?;
     let summary = run.summary_json(&o);
@@ -183,7 +183,7 @@ pub fn eval_cmd(
 ) -> Result<()> {
     let RunSetup { policy, source, cfg, world: settings } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), seed)?;
     let worlds = match map {
-        Some(p) => EvalWorlds::Map(Box::new(World::map(p, settings.wall_height_m)?)),
+        Some(p) => EvalWorlds::map(p, &settings)?,
         None => EvalWorlds::mazes(size, sizes, settings).map_err(|e| anyhow::anyhow!("--size expects {e}"))?,
     };
     let bar = crate::Progress::new(episodes as u64, "{wide_bar} {pos}/{len}");

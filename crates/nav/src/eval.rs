@@ -9,7 +9,7 @@ use std::path::Path;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use slither_plan::{MazeSize, SideRange};
+use slither_plan::{MazeSize, PlanConfig, SideRange};
 
 use crate::knowledge::Knowledge;
 use crate::navigator::{LocalPolicy, NavConfig, navigate};
@@ -29,11 +29,23 @@ pub enum EvalWorlds {
         /// Walls and cells.
         world: WorldSettings,
     },
-    /// Random start/goal pairs on one map.
-    Map(Box<World>),
+    /// Random start/goal pairs on one map, with fresh clutter per episode
+    /// when it asks for some.
+    Map {
+        /// The map.
+        world: Box<World>,
+        /// Rocks per 100 m² of its free floor (SPEC §10).
+        clutter_per_100m2: f64,
+    },
 }
 
 impl EvalWorlds {
+    /// Random start/goal pairs on the map file at `path`, with `settings`'
+    /// wall height and clutter.
+    pub fn map(path: &Path, settings: &WorldSettings) -> crate::Result<EvalWorlds> {
+        Ok(EvalWorlds::Map { world: Box::new(World::map(path, settings.wall_height_m)?), clutter_per_100m2: settings.clutter_per_100m2 })
+    }
+
     /// Random square mazes from `slither eval`'s flags: `size` (one side,
     /// square), or `sides` "A-B" (sides uniform in A..=B), else 4-8; sides
     /// 2..=200. An error says what was expected ("a square maze …",
@@ -51,7 +63,10 @@ impl EvalWorlds {
     /// What the episodes run on, in words.
     pub fn describe(&self) -> String {
         match self {
-            EvalWorlds::Map(w) => format!("random start/goal pairs on {}", w.label),
+            EvalWorlds::Map { world, clutter_per_100m2: 0.0 } => format!("random start/goal pairs on {}", world.label),
+            EvalWorlds::Map { world, clutter_per_100m2 } => {
+                format!("random start/goal pairs on {}, {clutter_per_100m2} rocks per 100 m²", world.label)
+            }
             EvalWorlds::Mazes { min, max, .. } => format!("random mazes {min}×{min} to {max}×{max}"),
         }
     }
@@ -60,10 +75,17 @@ impl EvalWorlds {
     /// hashes), or the range of maze sides.
     pub fn source(&self) -> WorldSource {
         match self {
-            EvalWorlds::Map(w) => w.source.clone(),
-            EvalWorlds::Mazes { min, max, world } => {
-                WorldSource::Mazes { sides: [*min, *max], wall_height_m: world.wall_height_m, cell_m: world.cell_m }
+            EvalWorlds::Map { world, clutter_per_100m2 } => {
+                let mut source = world.source.clone();
+                source.set_clutter(*clutter_per_100m2);
+                source
             }
+            EvalWorlds::Mazes { min, max, world } => WorldSource::Mazes {
+                sides: [*min, *max],
+                wall_height_m: world.wall_height_m,
+                cell_m: world.cell_m,
+                clutter_per_100m2: world.clutter_per_100m2,
+            },
         }
     }
 }
@@ -256,13 +278,15 @@ fn per_m(e: &EvalEpisode) -> f64 {
     e.sim_time_s / e.path_length_m.max(1e-6)
 }
 
-/// The world of episode `seed`: a maze drawn from the seed, or the map.
-pub fn episode_world(worlds: &EvalWorlds, seed: u64) -> (World, Option<usize>) {
+/// The world of episode `seed`: a maze drawn from the seed, or the map,
+/// with its clutter drawn from the seed too (rocks clear of `plan`'s
+/// clearance).
+pub fn episode_world(worlds: &EvalWorlds, seed: u64, plan: &PlanConfig) -> crate::Result<(World, Option<usize>)> {
     match worlds {
-        EvalWorlds::Map(w) => ((**w).clone(), None),
+        EvalWorlds::Map { world, clutter_per_100m2 } => Ok(((**world).clone().with_clutter(*clutter_per_100m2, seed, plan)?, None)),
         EvalWorlds::Mazes { min, max, world } => {
             let side = StdRng::seed_from_u64(seed ^ 0x51CE).random_range(*min..=*max);
-            (World::maze_with(side, side, seed, world.maze()), Some(side))
+            Ok((World::maze_with(side, side, seed, world.maze()).with_clutter(world.clutter_per_100m2, seed, plan)?, Some(side)))
         }
     }
 }
@@ -305,7 +329,7 @@ pub fn run_episodes(
     if let Some(dir) = record {
         std::fs::create_dir_all(dir).map_err(|source| crate::NavError::Io { path: dir.display().to_string(), source })?;
     }
-    if let EvalWorlds::Map(w) = worlds {
+    if let EvalWorlds::Map { world: w, .. } = worlds {
         // Inflated once here; every episode's copy of the map shares it.
         w.costs(&cfg.plan);
     }
@@ -328,7 +352,7 @@ fn run_episode(
     policy: &dyn LocalPolicy,
     record: Option<&Path>,
 ) -> crate::Result<EvalEpisode> {
-    let (world, size) = episode_world(worlds, ep_seed);
+    let (world, size) = episode_world(worlds, ep_seed, &cfg.plan)?;
     let ends = world.random_endpoints(ep_seed, &cfg.plan)?;
     // Each episode on its own draw of the terrain.
     let mut cfg = cfg.clone();
@@ -368,7 +392,7 @@ impl EvalReport {
     pub fn of_episodes(runs: Vec<EvalEpisode>, worlds: &EvalWorlds, cfg: &NavConfig) -> EvalReport {
         let wall_height_m = match worlds {
             EvalWorlds::Mazes { world, .. } => world.wall_height_m,
-            EvalWorlds::Map(w) => w.walls.first().map(|b| b.height_m).unwrap_or(0.0),
+            EvalWorlds::Map { world, .. } => world.walls.first().map(|b| b.height_m).unwrap_or(0.0),
         };
         EvalReport::of(runs, wall_height_m, cfg.knowledge)
     }

@@ -12,6 +12,7 @@
 //! [world]
 //! wall_height_m = 1.0
 //! cell_m = 2.0            # SPEC §10: maze cells (default 3.0 m; the body is 1.8 m long)
+//! clutter = 4.0           # SPEC §10: rocks per 100 m² of free floor (default 0)
 //! terrain = "rough:0.03"  # SPEC §8 (the policy copes with it; the planner ignores it)
 //! knowledge = "none"      # SPEC §9: full, none or stale:K (the robot maps as it goes)
 //! [sensor]                # the range sensor (RangeSensorConfig), used unless knowledge is full
@@ -48,13 +49,16 @@ fn first_difference(prefix: &str, base: &toml::Table, over: &toml::Table) -> Opt
     None
 }
 
-/// World settings given on the command line (`--wall-height`, `--cell`, `--terrain`, `--knowledge`).
+/// World settings given on the command line (`--wall-height`, `--cell`,
+/// `--clutter`, `--terrain`, `--knowledge`).
 #[derive(Clone, Debug, Default)]
 pub struct WorldFlags {
     /// Wall height, m.
     pub wall_height_m: Option<f64>,
     /// Maze cell side, m (SPEC §10).
     pub cell_m: Option<f64>,
+    /// Rocks per 100 m² of free floor (SPEC §10).
+    pub clutter_per_100m2: Option<f64>,
     /// Terrain (SPEC §8).
     pub terrain: Option<TerrainSpec>,
     /// What the robot knows before it moves (SPEC §9).
@@ -122,6 +126,10 @@ pub fn load_settings(path: Option<&Path>, base: NavConfig, flags: &WorldFlags) -
             format!("cell {flag} m contradicts world.cell_m = {file} in params file {name}; give one")
         })?
         .unwrap_or(defaults.cell_m),
+        clutter_per_100m2: one_of(flags.clutter_per_100m2, file.clutter_per_100m2, |flag, file| {
+            format!("clutter {flag} contradicts world.clutter = {file} in params file {name}; give one")
+        })?
+        .unwrap_or(defaults.clutter_per_100m2),
     };
     world.validate()?;
     let terrain = one_of(flags.terrain.clone(), file.terrain, |flag, file| {
@@ -150,6 +158,7 @@ fn one_of<T: PartialEq>(flag: Option<T>, file: Option<T>, contradiction: impl Fn
 struct FileWorld {
     wall_height_m: Option<f64>,
     cell_m: Option<f64>,
+    clutter_per_100m2: Option<f64>,
     terrain: Option<TerrainSpec>,
     knowledge: Option<Knowledge>,
 }
@@ -166,6 +175,10 @@ fn parse_world(name: &str, world: toml::Table) -> crate::Result<FileWorld> {
             }
             ("cell_m", Some(c)) => found.cell_m = Some(c),
             ("cell_m", _) => return Err(crate::error::input!("params file {name}: world.cell_m must be a number, got {value}")),
+            ("clutter", Some(d)) => found.clutter_per_100m2 = Some(d),
+            ("clutter", _) => {
+                return Err(crate::error::input!("params file {name}: world.clutter must be a number of rocks per 100 m², got {value}"));
+            }
             ("terrain", _) => match value.as_str() {
                 Some(spec) => found.terrain = Some(spec.parse().map_err(|e| crate::error::input!("params file {name}: world.{e}"))?),
                 None => {
@@ -188,7 +201,7 @@ fn parse_world(name: &str, world: toml::Table) -> crate::Result<FileWorld> {
             }
             (other, _) => {
                 return Err(crate::error::input!(
-                    "params file {name}: unknown key world.{other} (known: wall_height_m, cell_m, terrain, knowledge)"
+                    "params file {name}: unknown key world.{other} (known: wall_height_m, cell_m, clutter, terrain, knowledge)"
                 ));
             }
         }

@@ -5,25 +5,45 @@ use std::path::Path;
 
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use slither_plan::{Cell, CostMap, FreeComponents, Maze, MazeConfig, MazeSize, OccupancyGrid, PlanConfig, inflate, plan_on, read_map};
+use slither_plan::{
+    Cell, CellRegion, CostMap, FreeComponents, Maze, MazeConfig, MazeSize, OccupancyGrid, PlanConfig, inflate, plan_on, read_map,
+};
 use slither_sim::WallBox;
 
-/// The world's settings beside the navigator's: wall height and maze cell
-/// size (`--wall-height`, `--cell`, `[world]` in a params file).
+/// The world's settings beside the navigator's: wall height, maze cell
+/// size and clutter (`--wall-height`, `--cell`, `--clutter`, `[world]` in
+/// a params file).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorldSettings {
     /// Height of the walls, m (SPEC §5: 1.0).
     pub wall_height_m: f64,
     /// Side of a maze cell, m (SPEC §10: 3.0; the body is 1.8 m long).
     pub cell_m: f64,
+    /// Rocks per 100 m² of free floor (SPEC §10: 0, none).
+    pub clutter_per_100m2: f64,
 }
 
 impl Default for WorldSettings {
     fn default() -> Self {
         let maze = MazeConfig::default();
-        WorldSettings { wall_height_m: maze.wall_height_m, cell_m: maze.cell_m }
+        WorldSettings { wall_height_m: maze.wall_height_m, cell_m: maze.cell_m, clutter_per_100m2: 0.0 }
     }
 }
+
+/// The clutter density of SPEC §10's suite when none is named: rocks per
+/// 100 m² of free floor (about one per 3 m maze cell every three cells).
+pub const DEFAULT_CLUTTER_PER_100M2: f64 = 4.0;
+/// The most rocks per 100 m² a world may ask for.
+pub const MAX_CLUTTER_PER_100M2: f64 = 50.0;
+/// Rock radii, m (SPEC §10).
+pub const ROCK_RADIUS_M: (f64, f64) = (0.1, 0.4);
+/// Rock height, m (SPEC §10).
+pub const ROCK_HEIGHT_M: f64 = 1.0;
+/// Rocks keep this far from every maze cell centre, m: start and goal are
+/// cell centres, and the body is laid out there.
+pub const ROCK_CLEAR_OF_CELL_CENTRES_M: f64 = 0.6;
+/// Tries per rock before the density is judged not to fit.
+pub const ROCK_TRIES: usize = 40;
 
 impl WorldSettings {
     /// A maze's geometry with these settings.
@@ -42,6 +62,10 @@ impl WorldSettings {
         }
         if !(self.wall_height_m.is_finite() && self.wall_height_m > 0.0) {
             return Err(crate::error::input!("the wall height must be a finite number of metres > 0, got {}", self.wall_height_m));
+        }
+        let d = self.clutter_per_100m2;
+        if !(d.is_finite() && (0.0..=MAX_CLUTTER_PER_100M2).contains(&d)) {
+            return Err(crate::error::input!("the clutter must be 0 to {MAX_CLUTTER_PER_100M2} rocks per 100 m² of free floor, got {d}"));
         }
         Ok(())
     }
@@ -85,6 +109,9 @@ pub enum WorldSource {
         /// The seed it was drawn with (None: a maze given whole).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         seed: Option<u64>,
+        /// Rocks per 100 m² of free floor (SPEC §10), when any.
+        #[serde(default, skip_serializing_if = "no_clutter")]
+        clutter_per_100m2: f64,
     },
     /// A ROS map file.
     Map {
@@ -96,6 +123,9 @@ pub enum WorldSource {
         image_sha256: String,
         /// Wall height, m.
         wall_height_m: f64,
+        /// Rocks per 100 m² of free floor (SPEC §10), when any.
+        #[serde(default, skip_serializing_if = "no_clutter")]
+        clutter_per_100m2: f64,
     },
     /// An occupancy grid given whole.
     Grid {
@@ -103,6 +133,9 @@ pub enum WorldSource {
         label: String,
         /// Wall height, m.
         wall_height_m: f64,
+        /// Rocks per 100 m² of free floor (SPEC §10), when any.
+        #[serde(default, skip_serializing_if = "no_clutter")]
+        clutter_per_100m2: f64,
     },
     /// A fresh maze per episode, sides from `sides[0]` to `sides[1]` (eval).
     Mazes {
@@ -113,12 +146,33 @@ pub enum WorldSource {
         /// Cell side, m.
         #[serde(default = "default_cell_m")]
         cell_m: f64,
+        /// Rocks per 100 m² of free floor (SPEC §10), when any.
+        #[serde(default, skip_serializing_if = "no_clutter")]
+        clutter_per_100m2: f64,
     },
     /// SPEC §4's local task on open ground (eval --local).
     Local {
         /// The task in words.
         task: String,
     },
+}
+
+fn no_clutter(per_100m2: &f64) -> bool {
+    *per_100m2 == 0.0
+}
+
+impl WorldSource {
+    /// Records `per_100m2` rocks per 100 m² (a world made of a maze, a map
+    /// or a grid; the others have none).
+    pub(crate) fn set_clutter(&mut self, per_100m2: f64) {
+        match self {
+            WorldSource::Maze { clutter_per_100m2, .. }
+            | WorldSource::Map { clutter_per_100m2, .. }
+            | WorldSource::Grid { clutter_per_100m2, .. }
+            | WorldSource::Mazes { clutter_per_100m2, .. } => *clutter_per_100m2 = per_100m2,
+            WorldSource::Local { .. } => {}
+        }
+    }
 }
 
 /// A global plan made in a [`World`], with the cost map it was made on.
@@ -161,13 +215,76 @@ fn default_cell_m() -> f64 {
 }
 
 impl World {
-    /// The world a maze size or a map file names, the maze drawn with `seed`.
-    pub fn of(maze: Option<MazeSize>, map: Option<&Path>, seed: u64, settings: &WorldSettings) -> crate::Result<World> {
-        match (maze, map) {
-            (Some(size), _) => Ok(World::maze_with(size.width, size.height, seed, settings.maze())),
-            (None, Some(path)) => World::map(path, settings.wall_height_m),
-            (None, None) => Err(crate::error::input!("give a maze size (WxH) or a map file (YAML)")),
+    /// The world a maze size or a map file names, the maze and its clutter
+    /// drawn with `seed` (rocks keep clear of the planner's clearance `plan`).
+    pub fn of(maze: Option<MazeSize>, map: Option<&Path>, seed: u64, settings: &WorldSettings, plan: &PlanConfig) -> crate::Result<World> {
+        let world = match (maze, map) {
+            (Some(size), _) => World::maze_with(size.width, size.height, seed, settings.maze()),
+            (None, Some(path)) => World::map(path, settings.wall_height_m)?,
+            (None, None) => return Err(crate::error::input!("give a maze size (WxH) or a map file (YAML)")),
+        };
+        world.with_clutter(settings.clutter_per_100m2, seed, plan)
+    }
+
+    /// This world with `per_100m2` rocks per 100 m² of its free floor (SPEC
+    /// §10): vertical cylinders of radius 0.1–0.4 m and 1 m tall, at random
+    /// places drawn from `seed`, each on free floor. They keep
+    /// [`ROCK_CLEAR_OF_CELL_CENTRES_M`] from a maze's cell centres, where
+    /// start and goal go. A rock is kept only if the free space around it
+    /// stays connected under the planner's clearance (`plan`), so no rock cuts
+    /// a route; a density that does not fit in [`ROCK_TRIES`] tries a rock is
+    /// refused in one line.
+    pub fn with_clutter(mut self, per_100m2: f64, seed: u64, plan: &PlanConfig) -> crate::Result<World> {
+        if per_100m2 <= 0.0 {
+            return Ok(self);
         }
+        let res = self.grid.resolution_m;
+        let free: Vec<usize> = (0..self.grid.cells.len()).filter(|&k| self.grid.cells[k] == Cell::Free).collect();
+        let wanted = (per_100m2 * free.len() as f64 * res * res / 100.0).round() as usize;
+        let mut search = SearchBlocks::new(&self.grid, plan);
+        let centres: Vec<(f64, f64)> = match &self.maze {
+            Some(m) => (0..m.width * m.height).map(|k| m.cell_centre(k % m.width, k / m.width)).collect(),
+            None => Vec::new(),
+        };
+        let mut rng = StdRng::seed_from_u64(seed ^ 0xC1077E4);
+        let (mut placed, mut tries) = (0, 0);
+        while placed < wanted && tries < ROCK_TRIES * wanted {
+            tries += 1;
+            let k = free[rng.random_range(0..free.len())];
+            let (x, y) = self.grid.cell_centre(k % self.grid.width, k / self.grid.width);
+            let centre = [x + rng.random_range(-0.5..0.5) * res, y + rng.random_range(-0.5..0.5) * res];
+            let radius = rng.random_range(ROCK_RADIUS_M.0..=ROCK_RADIUS_M.1);
+            let clear = |&(cx, cy): &(f64, f64)| (cx - centre[0]).hypot(cy - centre[1]) >= ROCK_CLEAR_OF_CELL_CENTRES_M + radius;
+            if !centres.iter().all(clear) || !self.disc_is_free(centre, radius) {
+                continue;
+            }
+            if search.place_keeping_connected(&mut self.grid, plan, centre, radius) {
+                self.walls.push(WallBox::rock(centre, radius, ROCK_HEIGHT_M));
+                placed += 1;
+            }
+        }
+        if placed < wanted {
+            return Err(crate::error::input!(
+                "clutter {per_100m2} per 100 m²: only {placed} of {wanted} rocks fit in {} without cutting its free floor apart; ask for fewer",
+                self.label
+            ));
+        }
+        self.costs = Default::default();
+        self.label = format!("{}, {per_100m2} rocks per 100 m²", self.label);
+        self.source.set_clutter(per_100m2);
+        Ok(self)
+    }
+
+    /// Whether every cell whose centre lies in the disc is free.
+    fn disc_is_free(&self, centre: [f64; 2], radius: f64) -> bool {
+        let g = &self.grid;
+        let r = disc_cells(g, centre, radius);
+        (r.lo[1]..r.hi[1]).all(|j| {
+            (r.lo[0]..r.hi[0]).all(|i| {
+                let (x, y) = g.cell_centre(i, j);
+                (x - centre[0]).hypot(y - centre[1]) > radius || g.get(i, j) == Cell::Free
+            })
+        })
     }
 
     /// The global plan from [`World::endpoints`]' start and goal (a maze's
@@ -209,6 +326,7 @@ impl World {
             cell_m: maze.config.cell_m,
             wall_height_m: maze.config.wall_height_m,
             seed: None,
+            clutter_per_100m2: 0.0,
         };
         World {
             grid: OccupancyGrid::from_maze(&maze, 0.1),
@@ -229,13 +347,14 @@ impl World {
             yaml_sha256: crate::digest::sha256_hex(&yaml),
             image_sha256: crate::digest::sha256_hex(&image),
             wall_height_m,
+            clutter_per_100m2: 0.0,
         };
         Ok(world)
     }
 
     /// A world made of an occupancy grid.
     pub fn from_grid(grid: OccupancyGrid, wall_height_m: f64, label: String) -> World {
-        let source = WorldSource::Grid { label: label.clone(), wall_height_m };
+        let source = WorldSource::Grid { label: label.clone(), wall_height_m, clutter_per_100m2: 0.0 };
         World { walls: grid_walls(&grid, wall_height_m), grid, maze: None, label, source, costs: Default::default() }
     }
 
@@ -435,9 +554,102 @@ pub struct Endpoints {
     pub too_close: u32,
 }
 
+/// The planner's view of a world as rocks are added: its inflated costs
+/// and the blocks A* searches (a block is passable when all its cells are),
+/// both kept up to date around each rock.
+struct SearchBlocks {
+    costs: CostMap,
+    blocks: CostMap,
+    factor: usize,
+}
+
+impl SearchBlocks {
+    fn new(grid: &OccupancyGrid, plan: &PlanConfig) -> SearchBlocks {
+        let factor = slither_plan::search_factor(grid, plan);
+        let costs = inflate(grid, plan);
+        SearchBlocks { blocks: costs.coarsen(factor), costs, factor }
+    }
+
+    /// Writes the rock into `grid` and the costs, and keeps it if every
+    /// block it makes impassable has a way round within a few blocks: the
+    /// passable blocks beside them stay joined (side steps only, as A*
+    /// cuts no corner), so no route through the world is cut. A local test,
+    /// sufficient, and cheap for any world size. Otherwise takes it out
+    /// again and returns false.
+    fn place_keeping_connected(&mut self, grid: &mut OccupancyGrid, plan: &PlanConfig, centre: [f64; 2], radius: f64) -> bool {
+        let region = reach_of(grid, plan, centre, radius);
+        let f = self.factor;
+        let (w, h) = (self.blocks.width, self.blocks.height);
+        // The blocks the rock's inflation touches, and a margin to go round.
+        let window = CellRegion { lo: [region.lo[0] / f, region.lo[1] / f], hi: [region.hi[0].div_ceil(f), region.hi[1].div_ceil(f)] }
+            .grown(3, w, h);
+        let inside = |k: usize| (window.lo[0]..window.hi[0]).contains(&(k % w)) && (window.lo[1]..window.hi[1]).contains(&(k / w));
+        let was_passable: std::collections::HashSet<usize> = (window.lo[1]..window.hi[1])
+            .flat_map(|j| (window.lo[0]..window.hi[0]).map(move |i| j * w + i))
+            .filter(|&k| self.blocks.passable(k))
+            .collect();
+        self.write(grid, plan, centre, radius, Cell::Occupied);
+        let sides = |k: usize| {
+            let (i, j) = (k % w, k / w);
+            [(i > 0).then(|| k - 1), (i + 1 < w).then(|| k + 1), (j > 0).then(|| k - w), (j + 1 < h).then(|| k + w)]
+                .into_iter()
+                .flatten()
+                .filter(move |&n| inside(n))
+        };
+        let passable = |k: usize| self.blocks.passable(k);
+        let cells = (window.lo[1]..window.hi[1]).flat_map(|j| (window.lo[0]..window.hi[0]).map(move |i| j * w + i));
+        let rim: Vec<usize> = cells.filter(|&k| passable(k) && sides(k).any(|n| was_passable.contains(&n) && !passable(n))).collect();
+        let joined = match rim.first() {
+            None => true,
+            Some(&first) => {
+                let mut seen = std::collections::HashSet::from([first]);
+                let mut stack = vec![first];
+                while let Some(k) = stack.pop() {
+                    for n in sides(k) {
+                        if passable(n) && seen.insert(n) {
+                            stack.push(n);
+                        }
+                    }
+                }
+                rim.iter().all(|k| seen.contains(k))
+            }
+        };
+        if !joined {
+            self.write(grid, plan, centre, radius, Cell::Free);
+        }
+        joined
+    }
+
+    /// Sets the rock's cells to `cell` and recomputes the costs and blocks
+    /// its inflation reaches.
+    fn write(&mut self, grid: &mut OccupancyGrid, plan: &PlanConfig, centre: [f64; 2], radius: f64, cell: Cell) {
+        grid.fill_disc(centre, radius, cell);
+        let region = reach_of(grid, plan, centre, radius);
+        slither_plan::inflate_region(grid, plan, slither_plan::UnknownSpace::Obstacle, &mut self.costs, region);
+        self.costs.coarsen_region(self.factor, &mut self.blocks, region);
+    }
+}
+
+/// The cells around the disc of `radius` about `centre` (its bounding box,
+/// clipped to the grid).
+fn disc_cells(grid: &OccupancyGrid, centre: [f64; 2], radius: f64) -> CellRegion {
+    let at = |v: f64, k: usize, n: usize| (((v - grid.origin[k]) / grid.resolution_m).floor().max(0.0) as usize).min(n);
+    CellRegion {
+        lo: [at(centre[0] - radius, 0, grid.width), at(centre[1] - radius, 1, grid.height)],
+        hi: [(at(centre[0] + radius, 0, grid.width) + 1).min(grid.width), (at(centre[1] + radius, 1, grid.height) + 1).min(grid.height)],
+    }
+}
+
+/// The cells whose cost a rock there may change: the disc's cells grown by
+/// the inflation's reach.
+fn reach_of(grid: &OccupancyGrid, plan: &PlanConfig, centre: [f64; 2], radius: f64) -> CellRegion {
+    let reach = slither_plan::planner::inflation_reach_cells(plan, grid.resolution_m);
+    disc_cells(grid, centre, radius).grown(reach, grid.width, grid.height)
+}
+
 /// The maze's walls as the simulator's boxes.
 pub fn maze_walls(maze: &Maze) -> Vec<WallBox> {
-    maze.wall_rects().into_iter().map(|r| WallBox { min: r.min, max: r.max, height_m: maze.config.wall_height_m }).collect()
+    maze.wall_rects().into_iter().map(|r| WallBox::block(r.min, r.max, maze.config.wall_height_m)).collect()
 }
 
 /// The obstacles (occupied and unknown cells) of a map as boxes: runs of
@@ -449,11 +661,11 @@ pub fn grid_walls(grid: &OccupancyGrid, height_m: f64) -> Vec<WallBox> {
     let mut open: std::collections::HashMap<(usize, usize), (usize, usize)> = Default::default(); // span → (first row, last row)
     let mut done = Vec::new();
     let close = |span: (usize, usize), rows: (usize, usize), done: &mut Vec<WallBox>| {
-        done.push(WallBox {
-            min: [grid.origin[0] + span.0 as f64 * res, grid.origin[1] + rows.0 as f64 * res],
-            max: [grid.origin[0] + span.1 as f64 * res, grid.origin[1] + (rows.1 + 1) as f64 * res],
+        done.push(WallBox::block(
+            [grid.origin[0] + span.0 as f64 * res, grid.origin[1] + rows.0 as f64 * res],
+            [grid.origin[0] + span.1 as f64 * res, grid.origin[1] + (rows.1 + 1) as f64 * res],
             height_m,
-        });
+        ));
     };
     for j in 0..grid.height {
         let mut spans = Vec::new();

@@ -89,7 +89,7 @@ fn a_body_that_gets_over_a_low_wall_fails_over_wall() {
     // the route: the gait lifts the body over it, which SPEC §5 counts as a
     // failure, however low the wall.
     let grid = OccupancyGrid::new(120, 60, 0.1, [0.0, 0.0]);
-    let kerb = WallBox { min: [5.0, 0.0], max: [5.1, 6.0], height_m: 0.04 };
+    let kerb = WallBox::block([5.0, 0.0], [5.1, 6.0], 0.04);
     let policy = load_policy(None).unwrap();
     let o = navigate(&NavConfig::default(), &open_floor(grid.clone()).with_walls(vec![kerb]), (2.0, 3.0), (9.0, 3.0), &policy).unwrap();
     assert_eq!(o.summary.reason, Reason::OverWall, "{}", o.summary.detail);

@@ -72,6 +72,22 @@ impl OccupancyGrid {
         }
     }
 
+    /// Sets every cell whose centre lies in the disc of `radius_m` about `centre`.
+    pub fn fill_disc(&mut self, centre: [f64; 2], radius_m: f64, value: Cell) {
+        let res = self.resolution_m;
+        let lo = |k: usize| ((centre[k] - radius_m - self.origin[k]) / res - 0.5).ceil().max(0.0) as usize;
+        let hi =
+            |k: usize, n: usize| (((centre[k] + radius_m - self.origin[k]) / res - 0.5).floor().max(-1.0) + 1.0).min(n as f64) as usize;
+        for j in lo(1)..hi(1, self.height) {
+            for i in lo(0)..hi(0, self.width) {
+                let (x, y) = self.cell_centre(i, j);
+                if (x - centre[0]).powi(2) + (y - centre[1]).powi(2) <= radius_m * radius_m {
+                    self.cells[j * self.width + i] = value;
+                }
+            }
+        }
+    }
+
     /// The cell at (i, j).
     #[inline]
     pub fn get(&self, i: usize, j: usize) -> Cell {

@@ -33,7 +33,9 @@ pub use grid::{Cell, OccupancyGrid};
 pub use mapfile::{load_map, map_from_bytes, read_map, save_map};
 pub use mapping::{MapAccuracy, MapConfig, MapUpdate, OnlineMap};
 pub use maze::{Maze, MazeConfig, Rect};
-pub use planner::{CellRegion, CostMap, FreeComponents, Plan, PlanConfig, UnknownSpace, Waypoint, inflate, inflate_region, plan, plan_on};
+pub use planner::{
+    CellRegion, CostMap, FreeComponents, Plan, PlanConfig, UnknownSpace, Waypoint, inflate, inflate_region, plan, plan_on, search_factor,
+};
 pub use size::{MAZE_SIDES, MazeSize, SideRange};
 
 /// Everything that can go wrong while planning.

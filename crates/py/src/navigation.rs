@@ -24,7 +24,13 @@ use crate::{check_action, value_error};
 
 /// The world settings given in Python, checked as the CLI checks
 /// `--wall-height` and `--terrain` (the terrain's error names the spec).
-fn world_flags(wall_height_m: Option<f64>, terrain: Option<&str>, knowledge: Option<&str>, cell_m: Option<f64>) -> PyResult<WorldFlags> {
+fn world_flags(
+    wall_height_m: Option<f64>,
+    terrain: Option<&str>,
+    knowledge: Option<&str>,
+    cell_m: Option<f64>,
+    clutter: Option<f64>,
+) -> PyResult<WorldFlags> {
     if let Some(h) = wall_height_m
         && !(h.is_finite() && h > 0.0)
     {
@@ -35,7 +41,7 @@ fn world_flags(wall_height_m: Option<f64>, terrain: Option<&str>, knowledge: Opt
         .map(str::parse::<slither_nav::Knowledge>)
         .transpose()
         .map_err(|e| PyValueError::new_err(format!("knowledge expects {e}")))?;
-    Ok(WorldFlags { wall_height_m, cell_m, terrain, knowledge })
+    Ok(WorldFlags { wall_height_m, cell_m, clutter_per_100m2: clutter, terrain, knowledge })
 }
 
 /// Where `navigate` runs, as Python gave it.
@@ -82,7 +88,7 @@ struct Setup {
     driver: Driver,
     source: PolicySource,
     cfg: NavConfig,
-    wall_height_m: f64,
+    world: slither_nav::WorldSettings,
 }
 
 impl Setup {
@@ -95,11 +101,11 @@ impl Setup {
             (Some(callable), None) => {
                 let (cfg, world) = callable_settings(params, flags, seed).map_err(value_error)?;
                 let driver = Driver::Callable(PyActor { callable, error: Mutex::new(None) });
-                Ok(Setup { driver, source: PolicySource::python_callable(), cfg, wall_height_m: world.wall_height_m })
+                Ok(Setup { driver, source: PolicySource::python_callable(), cfg, world })
             }
             (None, policy) => {
                 let RunSetup { policy, source, cfg, world } = RunSetup::load(policy, params, flags, seed).map_err(value_error)?;
-                Ok(Setup { driver: Driver::File(Box::new(policy)), source, cfg, wall_height_m: world.wall_height_m })
+                Ok(Setup { driver: Driver::File(Box::new(policy)), source, cfg, world })
             }
         }
     }
@@ -128,7 +134,7 @@ fn drive(py: Python<'_>, run: &NavRun, driver: &Driver) -> PyResult<slither_nav:
 #[pyfunction]
 #[pyo3(signature = (
     world, start = None, goal = None, seed = 0, policy = None, wall_height_m = None, trajectory = false, actor = None,
-    params = None, terrain = None, knowledge = None,
+    params = None, terrain = None, knowledge = None, clutter = None,
 ))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub fn navigate(
@@ -144,12 +150,15 @@ pub fn navigate(
     params: Option<PathBuf>,
     terrain: Option<&str>,
     knowledge: Option<&str>,
+    clutter: Option<f64>,
 ) -> PyResult<(String, Option<Vec<Vec<f64>>>)> {
     let world = PyWorld::extract(world)?;
-    let flags = world_flags(wall_height_m, terrain, knowledge, None)?;
-    let Setup { driver, source, cfg, wall_height_m: setup_wall_height_m } =
-        Setup::load(policy.as_deref(), actor, params.as_deref(), &flags, seed)?;
-    let world = world.world(setup_wall_height_m, wall_height_m.is_some() || params.is_some())?;
+    let flags = world_flags(wall_height_m, terrain, knowledge, None, clutter)?;
+    let Setup { driver, source, cfg, world: settings } = Setup::load(policy.as_deref(), actor, params.as_deref(), &flags, seed)?;
+    let world = world
+        .world(settings.wall_height_m, wall_height_m.is_some() || params.is_some())?
+        .with_clutter(settings.clutter_per_100m2, seed, &cfg.plan)
+        .map_err(value_error)?;
     let run = NavRun::new(world, cfg, source, seed, start, goal).map_err(value_error)?;
     let outcome = drive(py, &run, &driver)?;
     let rows = trajectory.then(|| outcome.record.trajectory.iter().map(Sample::row).collect());
@@ -176,12 +185,13 @@ impl EvalSetup {
         terrain: Option<&str>,
         knowledge: Option<&str>,
         cell_m: Option<f64>,
+        clutter: Option<f64>,
     ) -> PyResult<EvalSetup> {
-        let flags = world_flags(wall_height_m, terrain, knowledge, cell_m)?;
+        let flags = world_flags(wall_height_m, terrain, knowledge, cell_m, clutter)?;
         let sides = slither_plan::SideRange::new(sizes.0, sizes.1).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?;
         let setup = RunSetup::load(policy.as_deref(), params.as_deref(), &flags, seed).map_err(value_error)?;
         let worlds = match map {
-            Some(path) => EvalWorlds::Map(Box::new(World::map(&path, setup.world.wall_height_m).map_err(value_error)?)),
+            Some(path) => EvalWorlds::map(&path, &setup.world).map_err(value_error)?,
             None => EvalWorlds::mazes(None, Some(sides), setup.world.clone())
                 .map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?,
         };
@@ -202,7 +212,7 @@ impl EvalSetup {
 #[pyfunction]
 #[pyo3(signature = (
     episodes, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None,
+    cell_m = None, clutter = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate(
@@ -217,8 +227,9 @@ pub fn evaluate(
     terrain: Option<&str>,
     knowledge: Option<&str>,
     cell_m: Option<f64>,
+    clutter: Option<f64>,
 ) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m)?;
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter)?;
     let s = &e.setup;
     let report = py.allow_threads(|| nav_evaluate(&s.cfg, &e.worlds, episodes, seed, &s.policy, &|| {}, None)).map_err(value_error)?;
     Ok(e.report_json(&report))
@@ -230,7 +241,7 @@ pub fn evaluate(
 #[pyfunction]
 #[pyo3(signature = (
     first, stop, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None,
+    cell_m = None, clutter = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn eval_shard(
@@ -246,8 +257,9 @@ pub fn eval_shard(
     terrain: Option<&str>,
     knowledge: Option<&str>,
     cell_m: Option<f64>,
+    clutter: Option<f64>,
 ) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m)?;
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter)?;
     let s = &e.setup;
     let runs = py
         .allow_threads(|| slither_nav::eval::run_episodes(&s.cfg, &e.worlds, seed, first..stop, &s.policy, &|| {}, None))
@@ -261,7 +273,7 @@ pub fn eval_shard(
 #[pyfunction]
 #[pyo3(signature = (
     episodes_json, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None,
+    cell_m = None, clutter = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn eval_report(
@@ -275,8 +287,9 @@ pub fn eval_report(
     terrain: Option<&str>,
     knowledge: Option<&str>,
     cell_m: Option<f64>,
+    clutter: Option<f64>,
 ) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m)?;
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter)?;
     let runs: Vec<slither_nav::eval::EvalEpisode> =
         serde_json::from_str(episodes_json).map_err(|err| PyValueError::new_err(format!("episodes_json: {err}")))?;
     if runs.is_empty() {

@@ -105,6 +105,15 @@ def test_navigate_with_a_wall_height_matches_the_cli(cli, tmp_path):
     assert_same(by_python, by_cli)
 
 
+def test_clutter_matches_the_cli(cli, tmp_path):
+    by_cli = cli("navigate", "--maze", "3x3", "--seed", 1, "--json", "--out", tmp_path / "out", "--clutter", 8)
+    by_python = slither.navigate(slither.Maze(3, 3, seed=1), seed=1, clutter=8)
+    assert_same(by_python, by_cli)
+    assert by_python["provenance"]["world"]["clutter_per_100m2"] == 8.0
+    by_cli = cli("eval", "--episodes", 2, "--sizes", "3-3", "--seed", 5, "--json", "--clutter", 4)
+    assert_same(slither.evaluate(2, sizes=(3, 3), seed=5, clutter=4), by_cli)
+
+
 def test_evaluate_matches_slither_eval(cli):
     by_cli = cli("eval", "--episodes", 3, "--sizes", "3-3", "--seed", 5, "--json")
     by_python = slither.evaluate(3, sizes=(3, 3), seed=5)

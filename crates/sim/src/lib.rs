@@ -49,7 +49,7 @@ pub use sim::{Sim, State};
 pub use spatial::{Mat3, Motion, Vec3};
 pub use terrain::Terrain;
 pub use terrain_spec::TerrainSpec;
-pub use walls::{WallBox, WallGrid};
+pub use walls::{WallBox, WallGrid, WallShape};
 
 /// Everything that can go wrong in the simulator.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]

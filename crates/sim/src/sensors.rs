@@ -84,10 +84,9 @@ impl Sim {
                 let c = Vec3::new(c.x, c.y, c.z - self.ground_height(c.x, c.y));
                 for &b in self.wall_grid().near(c.x, c.y) {
                     let wall = &self.walls()[b as usize];
-                    let above_footprint = (wall.min[0]..=wall.max[0]).contains(&c.x) && (wall.min[1]..=wall.max[1]).contains(&c.y);
-                    if above_footprint && c.z - radius >= wall.height_m {
+                    if wall.covers(c.x, c.y) && c.z - radius >= wall.height_m {
                         report.over_wall = true;
-                    } else if let Some((_, depth)) = crate::sim::sphere_box(&c, radius, wall) {
+                    } else if let Some((_, depth)) = wall.sphere_contact(&c, radius) {
                         report.max_penetration_m = report.max_penetration_m.max(depth);
                     }
                 }

@@ -285,7 +285,7 @@ impl Sim {
                 // terrain they are tested at the height above it.
                 let above_ground = Vec3::new(centre.x, centre.y, centre.z - ground_h);
                 for &b in self.walls.near(centre.x, centre.y) {
-                    let Some((normal, depth)) = sphere_box(&above_ground, radius, &self.walls.boxes[b as usize]) else { continue };
+                    let Some((normal, depth)) = self.walls.boxes[b as usize].sphere_contact(&above_ground, radius) else { continue };
                     contacts += 1;
                     let (offset, f) = sphere.on_wall(&cfg.wall, normal, depth);
                     ext += sphere.force_at(offset, f);

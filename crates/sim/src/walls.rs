@@ -1,9 +1,13 @@
-//! Vertical wall boxes and the uniform grid that finds the few near a point,
-//! so the cost of a contact query does not grow with the size of a maze.
+//! Vertical wall boxes and rocks, and the uniform grid that finds the few
+//! near a point, so the cost of a contact query does not grow with the size
+//! of a maze.
 
 use serde::{Deserialize, Serialize};
 
-/// An axis-aligned vertical box standing on the ground (z from 0 to `height_m`).
+/// An obstacle standing on the ground (z from 0 to `height_m`): an
+/// axis-aligned vertical box, or a rock, the vertical cylinder whose
+/// footprint is the disc inscribed in the square `min`–`max` (SPEC §10's
+/// clutter). The box is also the rock's bounds, which is all the grid needs.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WallBox {
     /// Minimum corner (x, y), m.
@@ -12,6 +16,90 @@ pub struct WallBox {
     pub max: [f64; 2],
     /// Height, m.
     pub height_m: f64,
+    /// A box or a rock.
+    #[serde(default)]
+    pub shape: WallShape,
+}
+
+/// The shape of a [`WallBox`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WallShape {
+    /// The box itself: walls.
+    #[default]
+    Box,
+    /// The vertical cylinder inscribed in it: rocks.
+    Cylinder,
+}
+
+impl WallBox {
+    /// A box from `min` to `max`, `height_m` tall.
+    pub fn block(min: [f64; 2], max: [f64; 2], height_m: f64) -> WallBox {
+        WallBox { min, max, height_m, shape: WallShape::Box }
+    }
+
+    /// A rock: a vertical cylinder of `radius_m` about `centre`, `height_m` tall.
+    pub fn rock(centre: [f64; 2], radius_m: f64, height_m: f64) -> WallBox {
+        WallBox {
+            min: [centre[0] - radius_m, centre[1] - radius_m],
+            max: [centre[0] + radius_m, centre[1] + radius_m],
+            height_m,
+            shape: WallShape::Cylinder,
+        }
+    }
+
+    /// A rock's centre and radius, m (the box's centre and half width).
+    fn disc(&self) -> ([f64; 2], f64) {
+        ([0.5 * (self.min[0] + self.max[0]), 0.5 * (self.min[1] + self.max[1])], 0.5 * (self.max[0] - self.min[0]))
+    }
+
+    /// Whether (x, y) lies within the footprint.
+    pub fn covers(&self, x: f64, y: f64) -> bool {
+        match self.shape {
+            WallShape::Box => (self.min[0]..=self.max[0]).contains(&x) && (self.min[1]..=self.max[1]).contains(&y),
+            WallShape::Cylinder => {
+                let (c, r) = self.disc();
+                (x - c[0]).powi(2) + (y - c[1]).powi(2) <= r * r
+            }
+        }
+    }
+
+    /// Contact of a sphere at `centre` (z above the ground) with this
+    /// obstacle: the outward normal and the depth, m, or `None` when apart.
+    pub(crate) fn sphere_contact(&self, centre: &crate::Vec3, radius: f64) -> Option<(crate::Vec3, f64)> {
+        match self.shape {
+            WallShape::Box => crate::sim::sphere_box(centre, radius, self),
+            WallShape::Cylinder => {
+                let (c, r) = self.disc();
+                sphere_cylinder(centre, radius, c, r, self.height_m)
+            }
+        }
+    }
+}
+
+/// Contact of a sphere with a vertical cylinder of radius `r` about `c`,
+/// from the ground to `height_m`: the closest point of the solid cylinder,
+/// or from inside, the nearest of its side and its top.
+fn sphere_cylinder(centre: &crate::Vec3, radius: f64, c: [f64; 2], r: f64, height_m: f64) -> Option<(crate::Vec3, f64)> {
+    use crate::Vec3;
+    let (dx, dy) = (centre.x - c[0], centre.y - c[1]);
+    let d_xy = (dx * dx + dy * dy).sqrt();
+    let (ux, uy) = if d_xy > 1e-12 { (dx / d_xy, dy / d_xy) } else { (1.0, 0.0) };
+    let inside_disc = d_xy <= r;
+    let z = centre.z.clamp(0.0, height_m);
+    if inside_disc && centre.z >= 0.0 && centre.z <= height_m {
+        // Centre inside: out through the side or the top, whichever is nearer.
+        let (side, top) = (r - d_xy, height_m - centre.z);
+        return Some(if side < top { (Vec3::new(ux, uy, 0.0), radius + side) } else { (Vec3::z(), radius + top) });
+    }
+    let closest = if inside_disc { Vec3::new(centre.x, centre.y, z) } else { Vec3::new(c[0] + ux * r, c[1] + uy * r, z) };
+    let gap = centre - closest;
+    let dist2 = gap.norm_squared();
+    if dist2 >= radius * radius || dist2 <= 1e-24 {
+        return None;
+    }
+    let dist = dist2.sqrt();
+    Some((gap / dist, radius - dist))
 }
 
 /// Boxes bucketed by a uniform grid (compressed rows: `cell_start[c]..cell_start[c+1]`
@@ -107,7 +195,7 @@ impl WallGrid {
                 for &b in &self.items[self.cell_start[c] as usize..self.cell_start[c + 1] as usize] {
                     let b = &self.boxes[b as usize];
                     if b.height_m > z_m
-                        && let Some(t) = ray_box(origin, dir, b)
+                        && let Some(t) = ray_wall(origin, dir, b)
                     {
                         best = best.min(t);
                     }
@@ -145,8 +233,28 @@ impl WallGrid {
     }
 }
 
-/// Distance along the ray from `o` in direction `d` to the footprint of
-/// `b` (slab method), 0 when `o` is inside it.
+/// Distance along the ray from `o` in the unit direction `d` to the
+/// footprint of `b`, 0 when `o` is inside it.
+fn ray_wall(o: [f64; 2], d: [f64; 2], b: &WallBox) -> Option<f64> {
+    match b.shape {
+        WallShape::Box => ray_box(o, d, b),
+        WallShape::Cylinder => {
+            let (c, r) = b.disc();
+            let (px, py) = (o[0] - c[0], o[1] - c[1]);
+            let c0 = px * px + py * py - r * r;
+            if c0 <= 0.0 {
+                return Some(0.0);
+            }
+            // |p + t·d|² = r²: t² + 2(p·d)t + c0 = 0, d a unit vector.
+            let half_b = px * d[0] + py * d[1];
+            let disc = half_b * half_b - c0;
+            (disc >= 0.0 && half_b < 0.0).then(|| -half_b - disc.sqrt())
+        }
+    }
+}
+
+/// Distance along the ray from `o` in direction `d` to the box `b` (slab
+/// method), 0 when `o` is inside it.
 fn ray_box(o: [f64; 2], d: [f64; 2], b: &WallBox) -> Option<f64> {
     let (mut near, mut far) = (0.0f64, f64::INFINITY);
     for k in 0..2 {
@@ -161,4 +269,40 @@ fn ray_box(o: [f64; 2], d: [f64; 2], b: &WallBox) -> Option<f64> {
         far = far.min(t1.max(t2));
     }
     (near <= far).then_some(near)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec3;
+
+    #[test]
+    fn a_sphere_touches_a_rock_on_its_side_and_on_its_top() {
+        let rock = WallBox::rock([1.0, 2.0], 0.3, 0.5);
+        // Beside it, 0.05 m into the side, along −x.
+        let (n, depth) = rock.sphere_contact(&Vec3::new(0.6, 2.0, 0.2), 0.15).unwrap();
+        assert!((n - Vec3::new(-1.0, 0.0, 0.0)).norm() < 1e-12 && (depth - 0.05).abs() < 1e-12, "{n} {depth}");
+        // Above its centre, 0.02 m into the top.
+        let (n, depth) = rock.sphere_contact(&Vec3::new(1.0, 2.0, 0.63), 0.15).unwrap();
+        assert!((n - Vec3::z()).norm() < 1e-12 && (depth - 0.02).abs() < 1e-12, "{n} {depth}");
+        // Off the rim diagonally: the normal points from the rim's edge.
+        let (n, _) = rock.sphere_contact(&Vec3::new(1.35, 2.0, 0.55), 0.1).unwrap();
+        assert!(n.x > 0.0 && n.z > 0.0 && (n.norm() - 1.0).abs() < 1e-12);
+        // Its bounding box's corner is outside the rock.
+        assert!(rock.sphere_contact(&Vec3::new(0.75, 1.75, 0.2), 0.05).is_none());
+        assert!(!rock.covers(0.72, 1.72) && rock.covers(1.2, 2.1));
+        // A centre inside is pushed out through the nearer of side and top.
+        let (n, depth) = rock.sphere_contact(&Vec3::new(1.25, 2.0, 0.1), 0.1).unwrap();
+        assert!((n - Vec3::x()).norm() < 1e-12 && (depth - 0.15).abs() < 1e-12, "{n} {depth}");
+    }
+
+    #[test]
+    fn a_ray_meets_a_rock_where_the_circle_says() {
+        let rock = WallBox::rock([3.0, 0.0], 0.5, 1.0);
+        assert!((ray_wall([0.0, 0.0], [1.0, 0.0], &rock).unwrap() - 2.5).abs() < 1e-12);
+        assert!((ray_wall([0.0, 0.3], [1.0, 0.0], &rock).unwrap() - (3.0 - 0.4)).abs() < 1e-12);
+        assert_eq!(ray_wall([0.0, 0.6], [1.0, 0.0], &rock), None);
+        assert_eq!(ray_wall([5.0, 0.0], [1.0, 0.0], &rock), None, "behind the ray");
+        assert_eq!(ray_wall([3.1, 0.1], [0.0, 1.0], &rock), Some(0.0), "from inside");
+    }
 }

@@ -27,8 +27,7 @@ fn the_counter_counts() {
 
 #[test]
 fn a_physics_step_allocates_nothing_on_flat_ground_among_walls_and_on_terrain() {
-    let walls =
-        vec![WallBox { min: [-0.5, 0.2], max: [2.5, 0.3], height_m: 1.0 }, WallBox { min: [-0.5, -0.3], max: [2.5, -0.2], height_m: 1.0 }];
+    let walls = vec![WallBox::block([-0.5, 0.2], [2.5, 0.3], 1.0), WallBox::block([-0.5, -0.3], [2.5, -0.2], 1.0)];
     let terrains = ["flat", "rough:0.03+patches:0.3-1.0"];
     for terrain in terrains {
         let cfg = SimConfig { terrain: terrain.parse().unwrap(), ..SimConfig::default() };

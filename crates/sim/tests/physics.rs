@@ -215,9 +215,17 @@ fn push_into_wall(walls: Vec<WallBox>, wall_x: f64, head: (f64, f64)) -> f64 {
 
 #[test]
 fn link_pushed_into_a_wall_is_stopped() {
-    let wall = WallBox { min: [0.4, -1.0], max: [0.5, 1.0], height_m: 0.3 };
+    let wall = WallBox::block([0.4, -1.0], [0.5, 1.0], 0.3);
     let overshoot = push_into_wall(vec![wall], 0.4, (0.25, 0.0));
     assert!(overshoot < 0.01, "head went {overshoot} m into the wall");
+}
+
+#[test]
+fn link_pushed_into_a_rock_is_stopped() {
+    // A rock of radius 0.2 m whose near side, on the head's line, is x = 0.4.
+    let rock = WallBox::rock([0.6, 0.0], 0.2, 0.3);
+    let overshoot = push_into_wall(vec![rock], 0.4, (0.25, 0.0));
+    assert!(overshoot < 0.01, "head went {overshoot} m into the rock");
 }
 
 #[test]
@@ -228,8 +236,8 @@ fn wall_stops_the_robot_in_a_20x20_layout_too() {
         for k in 0..20 {
             let (a, b) = (i as f64 * 3.0, k as f64 * 3.0);
             if (i + k) % 3 != 0 || i == 0 || i == 20 {
-                walls.push(WallBox { min: [a - 0.05, b], max: [a + 0.05, b + 3.0], height_m: 0.3 });
-                walls.push(WallBox { min: [b, a - 0.05], max: [b + 3.0, a + 0.05], height_m: 0.3 });
+                walls.push(WallBox::block([a - 0.05, b], [a + 0.05, b + 3.0], 0.3));
+                walls.push(WallBox::block([b, a - 0.05], [b + 3.0, a + 0.05], 0.3));
             }
         }
     }
@@ -299,7 +307,7 @@ fn bad_config_values_are_rejected_naming_the_field() {
 #[test]
 fn wall_report_tells_a_body_beside_a_wall_from_one_on_top() {
     // A 0.1 m wall across x ∈ [0.95, 1.05] (like a maze wall at x = 1).
-    let wall = WallBox { min: [0.95, -2.0], max: [1.05, 2.0], height_m: 0.2 };
+    let wall = WallBox::block([0.95, -2.0], [1.05, 2.0], 0.2);
     let mut sim = Sim::new(SimConfig::default(), vec![wall]).unwrap();
     let r = SimConfig::default().robot.link_radius_m;
     // Lying along y with the sphere surfaces just touching the wall face:
@@ -326,7 +334,7 @@ fn wall_report_tells_a_body_beside_a_wall_from_one_on_top() {
 fn wall_contact_is_stiff_enough_that_a_pushed_body_stays_within_a_centimetre() {
     // The body driven into a 1 m wall at 1.5 m/s (faster than any gait) sinks
     // less than 1 cm into it: a sphere 4 cm inside a wall is not contact.
-    let wall = WallBox { min: [0.4, -1.0], max: [0.5, 1.0], height_m: 1.0 };
+    let wall = WallBox::block([0.4, -1.0], [0.5, 1.0], 1.0);
     let mut sim = Sim::new(SimConfig::default(), vec![wall]).unwrap();
     sim.place_lying(0.25, 0.0, 0.0);
     sim.state.head_vel.lin.x = 1.5;

@@ -4,7 +4,7 @@
 use slither_sim::{RangeSensor, RangeSensorConfig, Sim, SimConfig, WallBox};
 
 fn wall(min: [f64; 2], max: [f64; 2], height_m: f64) -> WallBox {
-    WallBox { min, max, height_m }
+    WallBox::block(min, max, height_m)
 }
 
 /// The default robot lying with its head near (x, y), facing `heading`.
@@ -45,6 +45,34 @@ fn ranges_to_a_box_are_exact_at_known_poses() {
             }
         }
         assert!(hits >= 10, "{hits} beams hit the wall");
+    }
+}
+
+#[test]
+fn ranges_to_a_rock_are_exact_at_known_poses() {
+    // A rock of radius 0.4 m about (3, 0.5): the ray–circle intersection.
+    let (c, radius) = ([3.0, 0.5], 0.4);
+    for (x, y, heading) in [(0.0, 0.0, 0.0), (-1.0, 1.5, -0.3), (0.8, -0.6, 1.1)] {
+        let sim = robot(vec![WallBox::rock(c, radius, 1.0)], x, y, heading);
+        let cfg = exact(360);
+        let scan = RangeSensor::new(cfg.clone()).unwrap().scan(&sim);
+        let [ox, oy] = scan.origin;
+        let mut hits = 0;
+        for (k, &r) in scan.ranges_m.iter().enumerate() {
+            let a = scan.heading_rad + cfg.beam_angle_rad(k);
+            let (px, py) = (ox - c[0], oy - c[1]);
+            let half_b = px * a.cos() + py * a.sin();
+            let disc = half_b * half_b - (px * px + py * py - radius * radius);
+            let expected = (disc >= 0.0 && half_b < 0.0).then(|| -half_b - disc.sqrt());
+            match expected {
+                Some(t) => {
+                    assert!((r - t).abs() < 1e-9, "pose ({x}, {y}, {heading}) beam {k}: {r} against {t}");
+                    hits += 1;
+                }
+                None => assert!(r.is_infinite(), "pose ({x}, {y}, {heading}) beam {k}: {r}, no rock there"),
+            }
+        }
+        assert!(hits >= 3, "{hits} beams hit the rock");
     }
 }
 

@@ -147,7 +147,7 @@ fn a_terrain_with_the_same_seed_is_bit_identical() {
 fn walls_stand_on_the_terrain() {
     // A wall 1 m tall on a 10° slope: its top follows the ground, so a body
     // lying beside it is neither inside it nor over it.
-    let wall = slither_sim::WallBox { min: [2.0, -1.0], max: [2.1, 1.0], height_m: 1.0 };
+    let wall = slither_sim::WallBox::block([2.0, -1.0], [2.1, 1.0], 1.0);
     let cfg = SimConfig { terrain: "slope:10".parse().unwrap(), ..SimConfig::default() };
     let mut sim = Sim::new(cfg, vec![wall]).unwrap();
     sim.place_lying(1.8, 0.0, std::f64::consts::FRAC_PI_2);

@@ -83,7 +83,7 @@ impl ArenaWalls {
     pub fn boxes(&self, centre: [f64; 2]) -> Vec<WallBox> {
         let (h, t) = (0.5 * self.side_m, self.thickness_m);
         let [cx, cy] = centre;
-        let wall = |min: [f64; 2], max: [f64; 2]| WallBox { min, max, height_m: self.height_m };
+        let wall = |min: [f64; 2], max: [f64; 2]| WallBox::block(min, max, self.height_m);
         vec![
             wall([cx - h - t, cy - h - t], [cx + h + t, cy - h]),
             wall([cx - h - t, cy + h], [cx + h + t, cy + h + t]),

@@ -363,6 +363,7 @@ def navigate(
     terrain=None,
     actor=None,
     knowledge=None,
+    clutter=None,
 ):
     """Runs the hierarchical navigator (A* → waypoints → policy → CPG → PID →
     physics) in `world` — a `Maze`, an `OccupancyGrid` or a map file path —
@@ -387,7 +388,8 @@ def navigate(
     `--knowledge` (SPEC §9): "full" (default), "none" or "stale:K"; unless
     full, the robot maps the world with its range sensor as it goes and the
     summary adds map_cells_observed, map_accuracy, replans_by_cause and the
-    replans' search times. A map file or grid gets
+    replans' search times. `clutter`: the CLI's `--clutter` (SPEC §10),
+    rocks per 100 m² of free floor, drawn from `seed`. A map file or grid gets
     walls `wall_height_m` tall, else the params file's `[world]
     wall_height_m`, else 1 m; a `Maze` keeps its own wall height unless
     `wall_height_m` or `params` is given. A setting that contradicts the
@@ -413,6 +415,7 @@ def navigate(
         params=_optional_path(params),
         terrain=_optional_terrain(terrain),
         knowledge=None if knowledge is None else str(knowledge),
+        clutter=None if clutter is None else float(clutter),
     )
     summary = json.loads(summary_text)
     if trajectory:
@@ -421,7 +424,18 @@ def navigate(
 
 
 def evaluate(
-    episodes, *, sizes=(4, 8), map=None, seed=0, policy=None, wall_height_m=None, params=None, terrain=None, knowledge=None, cell_m=None
+    episodes,
+    *,
+    sizes=(4, 8),
+    map=None,
+    seed=0,
+    policy=None,
+    wall_height_m=None,
+    params=None,
+    terrain=None,
+    knowledge=None,
+    cell_m=None,
+    clutter=None,
 ):
     """Zero-shot evaluation, exactly as `slither eval --json`: `episodes`
     random N×N mazes with N in `sizes` (inclusive; one int for one size),
@@ -432,7 +446,8 @@ def evaluate(
     argument, else the params file's `[world] wall_height_m`, else 1 m);
     `knowledge` its `--knowledge` (unless "full", each episode also runs
     with the true map: full_success_rate, median_time_ratio_to_full);
-    `cell_m` its `--cell` (the mazes' cell side, default 3.0 m).
+    `cell_m` its `--cell` (the mazes' cell side, default 3.0 m); `clutter`
+    its `--clutter` (rocks per 100 m² of free floor, fresh each episode).
     Returns the same fields as the CLI: episodes, success_rate,
     median_time_s, median_time_per_m, failures, runs_over_walls,
     max_wall_penetration_m, rejected_draws, too_close_draws,
@@ -450,6 +465,7 @@ def evaluate(
             terrain=_optional_terrain(terrain),
             knowledge=None if knowledge is None else str(knowledge),
             cell_m=None if cell_m is None else float(cell_m),
+            clutter=None if clutter is None else float(clutter),
         )
     )
 
