@@ -1,19 +1,12 @@
 """slither on Ray (`slither.ray`, the `[ray]` extra): an evaluation split
 into Ray tasks equals the single-process one; a Tune sweep of `slither
 train` runs reports each evaluation and hands back a policy that
-`slither navigate` runs; a two-node cluster on loopback addresses runs
-tasks on both nodes; an address nobody answers is one line and exit 2.
-
-Every address is in 127.0.0.0/8: Ray turns 127.0.0.1 into the machine's
-own address, so the nodes take 127.0.0.2 and 127.0.0.3."""
+`slither navigate` runs; an address nobody answers is one line and exit 2.
+A cluster of two nodes: test_ray_cluster.py."""
 
 import json
-import os
-import secrets
-import shutil
 import subprocess
 import sys
-import tempfile
 import time
 
 import pytest
@@ -27,17 +20,17 @@ import slither.ray as slither_ray  # noqa: E402
 # Wall-clock measurements: they differ from run to run.
 TIMING = {"replan_ms_median", "replan_ms_p99"}
 
-# The shipped recipe, small: a few hundred decisions and 3 evaluations.
+# The shipped recipe, small: 120 decisions and 3 evaluations, about 5 s a run.
 TINY_RECIPE = """\
 [prior]
-decisions = 100
-teacher_acts = 50
-critic_warmup_updates = 100
+decisions = 20
+teacher_acts = 10
+critic_warmup_updates = 50
 
 [schedule]
-max_decisions = 300
-eval_every = 100
-eval_episodes = 4
+max_decisions = 120
+eval_every = 40
+eval_episodes = 2
 """
 
 
@@ -45,7 +38,7 @@ def comparable(report):
     return {k: v for k, v in report.items() if k not in TIMING | {"shards"}}
 
 
-@pytest.fixture
+@pytest.fixture(scope="module")
 def local_ray():
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     yield
@@ -98,41 +91,6 @@ def test_a_tune_sweep_of_slither_train_returns_a_policy_navigate_runs(local_ray,
     assert done.returncode in (0, 1), done.stderr
     summary = json.loads(done.stdout)
     assert summary["provenance"]["policy"]["path"] == str(policy)
-
-
-def ray_cli(*args, env, timeout=60):
-    ray_bin = os.path.join(os.path.dirname(sys.executable), "ray")
-    return subprocess.run([ray_bin, *args], env=env, capture_output=True, text=True, timeout=timeout)
-
-
-def test_a_two_node_cluster_on_loopback_runs_tasks_on_both_nodes():
-    env = dict(os.environ, RAY_AUTH_TOKEN=secrets.token_hex(32), RAY_USAGE_STATS_ENABLED="0")
-    # Short: Ray's socket paths under it must fit AF_UNIX's 107 bytes.
-    temp_dir = tempfile.mkdtemp(prefix="ray-", dir="/tmp")
-    port = "6391"
-    try:
-        head = ray_cli(
-            "start", "--head", "--node-ip-address=127.0.0.2", f"--port={port}", "--num-cpus=1", "--include-dashboard=false",
-            f"--temp-dir={temp_dir}", env=env,
-        )
-        assert head.returncode == 0, head.stderr
-        node = ray_cli("start", f"--address=127.0.0.2:{port}", "--node-ip-address=127.0.0.3", "--num-cpus=1", f"--temp-dir={temp_dir}", env=env)
-        assert node.returncode == 0, node.stderr
-        code = f"""
-import json, ray, slither.ray as sr
-sr.connect("127.0.0.2:{port}")
-addresses = sorted(n["NodeManagerAddress"] for n in ray.nodes() if n["Alive"])
-report = sr.evaluate(8, episodes_per_task=1, sizes=(3, 3), seed=3)
-nodes = {{s["node"] for s in report["shards"]}}
-print(json.dumps({{"addresses": addresses, "nodes": len(nodes), "episodes": report["episodes"]}}))
-"""
-        done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=180)
-        assert done.returncode == 0, done.stderr[-3000:]
-        seen = json.loads(done.stdout.strip().splitlines()[-1])
-        assert seen == {"addresses": ["127.0.0.2", "127.0.0.3"], "nodes": 2, "episodes": 8}
-    finally:
-        ray_cli("stop", "--force", env=env)
-        shutil.rmtree(temp_dir, ignore_errors=True)
 
 
 def test_an_address_nobody_answers_is_one_line_and_exit_2():

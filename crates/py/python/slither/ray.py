@@ -225,7 +225,8 @@ def sweep(search_space, *, config=None, minutes=None, out="slither-out/sweep", n
     tuner = tune.Tuner(
         tune.with_resources(trainable, {"cpu": 1}),
         param_space=search_space,
-        tune_config=tune.TuneConfig(num_samples=num_samples),
+        # One actor per CPU for every trial: starting a worker costs seconds.
+        tune_config=tune.TuneConfig(num_samples=num_samples, reuse_actors=True),
         run_config=tune.RunConfig(storage_path=str(out / "tune"), name="sweep", verbose=0),
     )
     results = tuner.fit()
