@@ -70,6 +70,8 @@ enum Command {
         #[command(flatten)]
         clutter: ClutterArg,
         #[command(flatten)]
+        realism: RealismArg,
+        #[command(flatten)]
         record: RecordArg,
     },
     /// Open-loop gaits: CoM trajectory and joint plots.
@@ -281,6 +283,8 @@ pub struct WorldArgs {
     cell: CellArg,
     #[command(flatten)]
     clutter: ClutterArg,
+    #[command(flatten)]
+    realism: RealismArg,
 }
 
 impl WorldArgs {
@@ -289,6 +293,7 @@ impl WorldArgs {
             wall_height_m: self.wall_height,
             cell_m: self.cell.cell,
             clutter_per_100m2: self.clutter.clutter,
+            realism: self.realism.realism.clone(),
             terrain: self.terrain.terrain.clone(),
             knowledge: self.knowledge.knowledge,
         }
@@ -312,6 +317,21 @@ fn parse_record(text: &str) -> Result<PathBuf, String> {
         return Err(format!("the folder {} does not exist; create it or record elsewhere", folder.display()));
     }
     Ok(path)
+}
+
+/// Sensing errors and latency (SPEC §10).
+#[derive(Args)]
+struct RealismArg {
+    /// `ideal` (default), `realistic` (IMU σ 0.05 m/s², bias 0.05, attitude σ 0.02 rad, position σ 0.05 m,
+    /// 50 ms latency) or KEY=V,… (imu_noise, imu_bias, attitude_noise, position_noise, latency_ms).
+    #[arg(long, value_name = "SPEC", value_parser = parse_realism)]
+    realism: Option<slither_task::Realism>,
+}
+
+fn parse_realism(s: &str) -> Result<slither_task::Realism, String> {
+    let realism: slither_task::Realism = s.parse()?;
+    realism.validate(slither_task::LocalNavConfig::default().decision_s)?;
+    Ok(realism)
 }
 
 /// Rocks on the free floor (SPEC §10).
@@ -513,10 +533,11 @@ fn main() {
         FigureFormat::Svg => "svg",
     });
     let result = match cli.command {
-        Command::Demo { seed, out, policy, json, params, terrain, knowledge, cell, clutter, record } => {
+        Command::Demo { seed, out, policy, json, params, terrain, knowledge, cell, clutter, realism, record } => {
             let flags = WorldFlags {
                 cell_m: cell.cell,
                 clutter_per_100m2: clutter.clutter,
+                realism: realism.realism,
                 terrain: terrain.terrain,
                 knowledge: knowledge.knowledge,
                 ..WorldFlags::default()

@@ -5,7 +5,7 @@
 //! with `cdr` message encoding and a `ros2msg` schema ([`crate::ros2`]),
 //! and a latched topic carries rosbag2's `transient_local` QoS, so a late
 //! subscriber (RViz's map display) still gets its last message. Messages
-//! are written in zstd-compressed chunks of [`CHUNK_BYTES`] as the run goes,
+//! are written in uncompressed chunks of [`CHUNK_BYTES`] as the run goes,
 //! so a process killed mid-run leaves every finished chunk readable by an
 //! MCAP recovery reader; [`Recording::finish`] writes the summary and its
 //! index.
@@ -29,8 +29,8 @@ use std::path::{Path, PathBuf};
 
 use crate::ros2::{RosMessage, cdr_bytes};
 
-/// Uncompressed bytes per chunk: large enough that zstd pays, small enough
-/// that a killed run loses little (a 4×4 maze run writes a few chunks).
+/// Bytes per chunk: large enough that its index is small beside it, small
+/// enough that a killed run loses little (a 4×4 maze run writes a dozen).
 pub const CHUNK_BYTES: u64 = 256 * 1024;
 
 /// rosbag2's QoS for a latched topic (`transient_local`, depth 1), as the
@@ -69,9 +69,9 @@ impl<W: Write + Seek> Recording<W> {
         let options = mcap::WriteOptions::new()
             .profile("ros2")
             .library(concat!("slither ", env!("CARGO_PKG_VERSION")))
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_level(1)
-            .compression_threads(0)
+            // Uncompressed, as `ros2 bag record` writes by default; it keeps
+            // a C compression library out of the build.
+            .compression(None)
             .chunk_size(Some(CHUNK_BYTES));
         let writer = options.create(writer).map_err(|e| mcap_error(path, &e))?;
         Ok(Recording { writer, path: path.to_path_buf(), channels: HashMap::new() })

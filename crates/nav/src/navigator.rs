@@ -191,6 +191,8 @@ pub fn navigate_observed(
     outcome.record.path = first.path.clone();
     outcome.record.plans.push(first.waypoints.clone());
     let mut robot = Robot::new(&cfg.local.sim, &cfg.local.gait, world.walls.clone())?;
+    // The run's seed, through the terrain's (SPEC §10's errors, if any).
+    robot.set_realism(&cfg.local.realism, cfg.local.sim.terrain_seed, cfg.local.frame);
     if let Err(e) = spawn(&mut robot, cfg, first.start, first.waypoints.first().map_or(0.0, |w| w.heading_rad)) {
         outcome.summary.reason = Reason::Diverged;
         outcome.summary.detail = e.to_string();

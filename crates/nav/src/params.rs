@@ -13,6 +13,7 @@
 //! wall_height_m = 1.0
 //! cell_m = 2.0            # SPEC §10: maze cells (default 3.0 m; the body is 1.8 m long)
 //! clutter = 4.0           # SPEC §10: rocks per 100 m² of free floor (default 0)
+//! realism = "realistic"   # SPEC §10: sensing errors and latency (default "ideal")
 //! terrain = "rough:0.03"  # SPEC §8 (the policy copes with it; the planner ignores it)
 //! knowledge = "none"      # SPEC §9: full, none or stale:K (the robot maps as it goes)
 //! [sensor]                # the range sensor (RangeSensorConfig), used unless knowledge is full
@@ -59,6 +60,8 @@ pub struct WorldFlags {
     pub cell_m: Option<f64>,
     /// Rocks per 100 m² of free floor (SPEC §10).
     pub clutter_per_100m2: Option<f64>,
+    /// Sensing errors and latency (SPEC §10).
+    pub realism: Option<slither_task::Realism>,
     /// Terrain (SPEC §8).
     pub terrain: Option<TerrainSpec>,
     /// What the robot knows before it moves (SPEC §9).
@@ -138,6 +141,12 @@ pub fn load_settings(path: Option<&Path>, base: NavConfig, flags: &WorldFlags) -
     if let Some(spec) = terrain {
         cfg.local.sim.terrain = spec;
     }
+    if let Some(realism) = one_of(flags.realism.clone(), file.realism, |flag, file| {
+        format!("realism {flag} contradicts world.realism = \"{file}\" in the params file; give one")
+    })? {
+        realism.validate(cfg.local.decision_s).map_err(crate::NavError::Input)?;
+        cfg.local.realism = realism;
+    }
     cfg.knowledge = one_of(flags.knowledge, file.knowledge, |flag, file| {
         format!("knowledge {flag} contradicts world.knowledge = \"{file}\" in the params file; give one")
     })?
@@ -159,6 +168,7 @@ struct FileWorld {
     wall_height_m: Option<f64>,
     cell_m: Option<f64>,
     clutter_per_100m2: Option<f64>,
+    realism: Option<slither_task::Realism>,
     terrain: Option<TerrainSpec>,
     knowledge: Option<Knowledge>,
 }
@@ -179,6 +189,15 @@ fn parse_world(name: &str, world: toml::Table) -> crate::Result<FileWorld> {
             ("clutter", _) => {
                 return Err(crate::error::input!("params file {name}: world.clutter must be a number of rocks per 100 m², got {value}"));
             }
+            ("realism", _) => match value.as_str().map(str::parse::<slither_task::Realism>) {
+                Some(Ok(r)) => found.realism = Some(r),
+                Some(Err(e)) => return Err(crate::error::input!("params file {name}: world.realism expects {e}")),
+                None => {
+                    return Err(crate::error::input!(
+                        "params file {name}: world.realism must be a string such as \"realistic\" or \"latency_ms=50\", got {value}"
+                    ));
+                }
+            },
             ("terrain", _) => match value.as_str() {
                 Some(spec) => found.terrain = Some(spec.parse().map_err(|e| crate::error::input!("params file {name}: world.{e}"))?),
                 None => {
@@ -201,7 +220,7 @@ fn parse_world(name: &str, world: toml::Table) -> crate::Result<FileWorld> {
             }
             (other, _) => {
                 return Err(crate::error::input!(
-                    "params file {name}: unknown key world.{other} (known: wall_height_m, cell_m, clutter, terrain, knowledge)"
+                    "params file {name}: unknown key world.{other} (known: wall_height_m, cell_m, clutter, realism, terrain, knowledge)"
                 ));
             }
         }

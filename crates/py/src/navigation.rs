@@ -30,6 +30,7 @@ fn world_flags(
     knowledge: Option<&str>,
     cell_m: Option<f64>,
     clutter: Option<f64>,
+    realism: Option<&str>,
 ) -> PyResult<WorldFlags> {
     if let Some(h) = wall_height_m
         && !(h.is_finite() && h > 0.0)
@@ -41,7 +42,9 @@ fn world_flags(
         .map(str::parse::<slither_nav::Knowledge>)
         .transpose()
         .map_err(|e| PyValueError::new_err(format!("knowledge expects {e}")))?;
-    Ok(WorldFlags { wall_height_m, cell_m, clutter_per_100m2: clutter, terrain, knowledge })
+    let realism =
+        realism.map(str::parse::<slither_task::Realism>).transpose().map_err(|e| PyValueError::new_err(format!("realism expects {e}")))?;
+    Ok(WorldFlags { wall_height_m, cell_m, clutter_per_100m2: clutter, realism, terrain, knowledge })
 }
 
 /// Where `navigate` runs, as Python gave it.
@@ -134,7 +137,7 @@ fn drive(py: Python<'_>, run: &NavRun, driver: &Driver) -> PyResult<slither_nav:
 #[pyfunction]
 #[pyo3(signature = (
     world, start = None, goal = None, seed = 0, policy = None, wall_height_m = None, trajectory = false, actor = None,
-    params = None, terrain = None, knowledge = None, clutter = None,
+    params = None, terrain = None, knowledge = None, clutter = None, realism = None,
 ))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub fn navigate(
@@ -151,9 +154,10 @@ pub fn navigate(
     terrain: Option<&str>,
     knowledge: Option<&str>,
     clutter: Option<f64>,
+    realism: Option<&str>,
 ) -> PyResult<(String, Option<Vec<Vec<f64>>>)> {
     let world = PyWorld::extract(world)?;
-    let flags = world_flags(wall_height_m, terrain, knowledge, None, clutter)?;
+    let flags = world_flags(wall_height_m, terrain, knowledge, None, clutter, realism)?;
     let Setup { driver, source, cfg, world: settings } = Setup::load(policy.as_deref(), actor, params.as_deref(), &flags, seed)?;
     let world = world
         .world(settings.wall_height_m, wall_height_m.is_some() || params.is_some())?
@@ -186,8 +190,9 @@ impl EvalSetup {
         knowledge: Option<&str>,
         cell_m: Option<f64>,
         clutter: Option<f64>,
+        realism: Option<&str>,
     ) -> PyResult<EvalSetup> {
-        let flags = world_flags(wall_height_m, terrain, knowledge, cell_m, clutter)?;
+        let flags = world_flags(wall_height_m, terrain, knowledge, cell_m, clutter, realism)?;
         let sides = slither_plan::SideRange::new(sizes.0, sizes.1).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?;
         let setup = RunSetup::load(policy.as_deref(), params.as_deref(), &flags, seed).map_err(value_error)?;
         let worlds = match map {
@@ -212,7 +217,7 @@ impl EvalSetup {
 #[pyfunction]
 #[pyo3(signature = (
     episodes, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None, clutter = None,
+    cell_m = None, clutter = None, realism = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate(
@@ -228,8 +233,9 @@ pub fn evaluate(
     knowledge: Option<&str>,
     cell_m: Option<f64>,
     clutter: Option<f64>,
+    realism: Option<&str>,
 ) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter)?;
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter, realism)?;
     let s = &e.setup;
     let report = py.allow_threads(|| nav_evaluate(&s.cfg, &e.worlds, episodes, seed, &s.policy, &|| {}, None)).map_err(value_error)?;
     Ok(e.report_json(&report))
@@ -241,7 +247,7 @@ pub fn evaluate(
 #[pyfunction]
 #[pyo3(signature = (
     first, stop, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None, clutter = None,
+    cell_m = None, clutter = None, realism = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn eval_shard(
@@ -258,8 +264,9 @@ pub fn eval_shard(
     knowledge: Option<&str>,
     cell_m: Option<f64>,
     clutter: Option<f64>,
+    realism: Option<&str>,
 ) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter)?;
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter, realism)?;
     let s = &e.setup;
     let runs = py
         .allow_threads(|| slither_nav::eval::run_episodes(&s.cfg, &e.worlds, seed, first..stop, &s.policy, &|| {}, None))
@@ -273,7 +280,7 @@ pub fn eval_shard(
 #[pyfunction]
 #[pyo3(signature = (
     episodes_json, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None, clutter = None,
+    cell_m = None, clutter = None, realism = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn eval_report(
@@ -288,8 +295,9 @@ pub fn eval_report(
     knowledge: Option<&str>,
     cell_m: Option<f64>,
     clutter: Option<f64>,
+    realism: Option<&str>,
 ) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter)?;
+    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter, realism)?;
     let runs: Vec<slither_nav::eval::EvalEpisode> =
         serde_json::from_str(episodes_json).map_err(|err| PyValueError::new_err(format!("episodes_json: {err}")))?;
     if runs.is_empty() {

@@ -114,6 +114,15 @@ def test_clutter_matches_the_cli(cli, tmp_path):
     assert_same(slither.evaluate(2, sizes=(3, 3), seed=5, clutter=4), by_cli)
 
 
+def test_realism_matches_the_cli(cli, tmp_path):
+    by_cli = cli("navigate", "--maze", "3x3", "--seed", 1, "--json", "--out", tmp_path / "out", "--realism", "realistic")
+    by_python = slither.navigate(slither.Maze(3, 3, seed=1), seed=1, realism="realistic")
+    assert_same(by_python, by_cli)
+    assert by_python["provenance"]["params"]["local"]["realism"]["latency_ms"] == 50.0
+    with pytest.raises(ValueError, match="realism expects"):
+        slither.navigate(slither.Maze(2, 2, seed=1), realism="noisy")
+
+
 def test_evaluate_matches_slither_eval(cli):
     by_cli = cli("eval", "--episodes", 3, "--sizes", "3-3", "--seed", 5, "--json")
     by_python = slither.evaluate(3, sizes=(3, 3), seed=5)

@@ -166,8 +166,8 @@ def test_a_killed_run_leaves_its_finished_chunks_readable(slither_binary, tmp_pa
     )
     try:
         deadline = time.monotonic() + 120
-        # Wait for a few chunks (zstd makes each about 60 kB).
-        while time.monotonic() < deadline and run.poll() is None and (not path.exists() or path.stat().st_size < 200_000):
+        # Wait for two chunks of 256 KiB and part of a third.
+        while time.monotonic() < deadline and run.poll() is None and (not path.exists() or path.stat().st_size < 600_000):
             time.sleep(0.05)
         assert run.poll() is None, "the run ended before it could be killed mid-recording"
         run.send_signal(signal.SIGKILL)

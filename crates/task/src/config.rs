@@ -6,6 +6,7 @@ use slither_gait::GaitConfig;
 use slither_sim::{SimConfig, WallBox};
 
 use crate::randomize::DomainRandomization;
+use crate::realism::Realism;
 use crate::reward::RewardWeights;
 use crate::robot::FrameKind;
 
@@ -40,6 +41,10 @@ pub struct LocalNavConfig {
     /// policy headers of open-ground runs are as they were.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub walls: Option<ArenaWalls>,
+    /// Sensing and actuation errors (SPEC §10; ideal by default, and then
+    /// left out of written configs, so headers read as they did).
+    #[serde(skip_serializing_if = "Realism::is_ideal")]
+    pub realism: Realism,
 }
 
 /// Walls around the local task: a square arena of `side_m` inside, centred
@@ -114,6 +119,7 @@ impl Default for LocalNavConfig {
             displacement_scale: 0.25,
             randomize: DomainRandomization::default(),
             walls: None,
+            realism: Realism::default(),
         }
     }
 }
@@ -168,6 +174,7 @@ impl LocalNavConfig {
         if let Some(w) = &self.walls {
             w.validate()?;
         }
+        self.realism.validate(self.decision_s)?;
         self.randomize.validate()
     }
 }

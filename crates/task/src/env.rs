@@ -32,7 +32,7 @@ pub struct Goal {
 /// goal in the ego frame (× `displacement_scale`), rotation ego frame →
 /// waypoint frame as unit axis and angle/π.
 pub fn observation(robot: &Robot, cfg: &LocalNavConfig, goal: Goal) -> Vec<f32> {
-    let frame = robot.frame(cfg.frame);
+    let frame = robot.observed_frame(cfg.frame);
     let mut obs = Vec::with_capacity(OBS_DIM);
     obs.extend(robot.sim.state.joint_pos.iter().map(|&q| q as f32));
     obs.extend(robot.imu_mean().iter().map(|&f| (f / slither_sim::STANDARD_GRAVITY_MPS2) as f32));
@@ -307,7 +307,7 @@ impl LocalNavEnv {
     /// The episode's robot (settled, randomised when training randomises)
     /// and fresh bookkeeping; the goal is the caller's.
     fn start_episode(&mut self, seed: u64) {
-        if !self.cfg.randomize.is_off() {
+        if self.cfg.randomize.changes_the_robot() {
             // This episode's robot and ground, settled like the nominal one.
             let sim = self.cfg.randomize.draw(&self.cfg.sim, seed);
             let walls = self.arena().map(|(walls, centre)| walls.boxes(centre)).unwrap_or_default();
@@ -318,6 +318,8 @@ impl LocalNavEnv {
             }
         }
         self.robot = self.start.clone();
+        let realism = self.cfg.randomize.draw_realism(&self.cfg.realism, seed);
+        self.robot.set_realism(&realism, seed, self.cfg.frame);
         self.prev_action.fill(0.0);
         self.decisions = 0;
         self.respawn = true;

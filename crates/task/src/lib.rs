@@ -6,6 +6,7 @@
 //!   ego-centric frames observations are expressed in;
 //! - [`config`], [`reward`], [`randomize`]: the task's settings, its
 //!   reward, and the domain randomisation of training episodes (SPEC §8);
+//!   [`realism`]: sensing and actuation errors (SPEC §10);
 //! - [`mod@env`]: the environment (every 2 s the agent sets the 7 CPG
 //!   parameters from 21 observations); [`teacher`]: the look-ahead teacher;
 //!   [`eval`]: the local evaluation;
@@ -35,6 +36,7 @@ pub mod eval;
 pub mod joint_space;
 pub mod open_loop;
 pub mod randomize;
+pub mod realism;
 pub mod record;
 pub mod reward;
 pub mod robot;
@@ -46,6 +48,7 @@ pub use eval::{LocalEval, local_eval, local_eval_in};
 pub use joint_space::JointSpaceEnv;
 pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, sweep_csv, sweep_text, time_gait_layer};
 pub use randomize::DomainRandomization;
+pub use realism::{Realism, SensingErrors};
 pub use record::{RecordedConfig, RecordedTask, TrainingRecord};
 pub use reward::RewardWeights;
 pub use robot::{Controller, Frame, FrameKind, NoObserver, Robot, TickObserver};

@@ -5,6 +5,8 @@ use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 use slither_sim::{SimConfig, TerrainSpec};
 
+use crate::realism::Realism;
+
 /// Domain randomisation (SPEC §8): each training episode draws its robot
 /// and its ground from these ranges, with the episode's seed. Everything
 /// off (no range, no terrains) by default; evaluations always run the
@@ -26,6 +28,22 @@ pub struct DomainRandomization {
     /// Terrains (SPEC §8); each episode takes one, uniformly, with its
     /// own seed. Empty: the task's own `sim.terrain`.
     pub terrains: Vec<TerrainSpec>,
+    /// SPEC §10's realism, each drawn per episode over the task's own
+    /// (`env.realism`): IMU noise σ, m/s²: [min, max].
+    #[serde(with = "range", skip_serializing_if = "Option::is_none")]
+    pub imu_noise_mps2: Option<[f64; 2]>,
+    /// IMU bias bound, m/s²: [min, max].
+    #[serde(with = "range", skip_serializing_if = "Option::is_none")]
+    pub imu_bias_mps2: Option<[f64; 2]>,
+    /// Attitude error σ, rad: [min, max].
+    #[serde(with = "range", skip_serializing_if = "Option::is_none")]
+    pub attitude_noise_rad: Option<[f64; 2]>,
+    /// Position error σ, m: [min, max].
+    #[serde(with = "range", skip_serializing_if = "Option::is_none")]
+    pub position_noise_m: Option<[f64; 2]>,
+    /// Action latency, ms: [min, max].
+    #[serde(with = "range", skip_serializing_if = "Option::is_none")]
+    pub latency_ms: Option<[f64; 2]>,
 }
 
 impl DomainRandomization {
@@ -40,12 +58,51 @@ impl DomainRandomization {
             terrains: ["flat", "flat", "rough:0.03", "rough:0.05", "patches:0.3-1.0", "slope:5", "slope:10"]
                 .map(|spec| spec.parse().expect("the shipped terrains parse"))
                 .to_vec(),
+            ..DomainRandomization::default()
         }
+    }
+
+    /// The realism ranges, by key.
+    fn realism_ranges(&self) -> [(&'static str, Option<[f64; 2]>); 5] {
+        [
+            ("imu_noise_mps2", self.imu_noise_mps2),
+            ("imu_bias_mps2", self.imu_bias_mps2),
+            ("attitude_noise_rad", self.attitude_noise_rad),
+            ("position_noise_m", self.position_noise_m),
+            ("latency_ms", self.latency_ms),
+        ]
+    }
+
+    /// Whether the robot or the ground is randomised (the episode's robot is
+    /// then built anew).
+    pub fn changes_the_robot(&self) -> bool {
+        self.friction_scale.is_some() || self.mass_scale.is_some() || self.torque_limit_nm.is_some() || !self.terrains.is_empty()
+    }
+
+    /// The realism of the episode with `seed`: `base`, with each value that
+    /// has a range drawn from it.
+    pub fn draw_realism(&self, base: &Realism, seed: u64) -> Realism {
+        let mut realism = base.clone();
+        if self.realism_ranges().iter().all(|(_, r)| r.is_none()) {
+            return realism;
+        }
+        let mut rng = StdRng::seed_from_u64(seed ^ 0x4EA1_1574);
+        let mut pick = |r: Option<[f64; 2]>, v: &mut f64| {
+            if let Some([a, b]) = r {
+                *v = if b > a { rng.random_range(a..=b) } else { a };
+            }
+        };
+        pick(self.imu_noise_mps2, &mut realism.imu_noise_mps2);
+        pick(self.imu_bias_mps2, &mut realism.imu_bias_mps2);
+        pick(self.attitude_noise_rad, &mut realism.attitude_noise_rad);
+        pick(self.position_noise_m, &mut realism.position_noise_m);
+        pick(self.latency_ms, &mut realism.latency_ms);
+        realism
     }
 
     /// Whether anything is randomised.
     pub fn is_off(&self) -> bool {
-        self.friction_scale.is_none() && self.mass_scale.is_none() && self.torque_limit_nm.is_none() && self.terrains.is_empty()
+        !self.changes_the_robot() && self.realism_ranges().iter().all(|(_, r)| r.is_none())
     }
 
     /// Checks the ranges and specs, naming the first bad one.
@@ -59,6 +116,13 @@ impl DomainRandomization {
                 && !(a.is_finite() && b.is_finite() && a > low && a <= b)
             {
                 return Err(format!("env.randomize.{name} must be [min, max] with 0 < min ≤ max, got [{a}, {b}]"));
+            }
+        }
+        for (name, range) in self.realism_ranges() {
+            if let Some([a, b]) = range
+                && !(a.is_finite() && b.is_finite() && a >= 0.0 && a <= b)
+            {
+                return Err(format!("env.randomize.{name} must be [min, max] with 0 ≤ min ≤ max, got [{a}, {b}]"));
             }
         }
         Ok(())

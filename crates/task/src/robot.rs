@@ -6,6 +6,8 @@ use serde::{Deserialize, Serialize};
 use slither_gait::{CpgParams, GaitConfig, GaitController};
 use slither_sim::{Mat3, Sim, SimConfig, SimError, Vec3, WallBox};
 
+use crate::realism::{Realism, SensingErrors};
+
 /// Which frame observations are expressed in (SPEC §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -54,6 +56,9 @@ pub struct Robot {
     imu: ImuMean,
     /// The joint torques of the current physics step, reused (no allocation per decision).
     torques: Vec<f64>,
+    /// How its senses and actions differ from the truth (SPEC §10); None:
+    /// ideal, the paper's setting.
+    pub errors: Option<SensingErrors>,
 }
 
 /// The running mean of the IMU's specific force over a hold.
@@ -69,7 +74,13 @@ impl Robot {
         let sim = Sim::new(sim.clone(), walls)?;
         let gait = GaitController::new(gait.clone(), sim.model().n_joints(), sim.model().config.robot.torque_limit_nm)?;
         let torques = Vec::with_capacity(sim.model().n_joints());
-        Ok(Robot { sim, gait, imu: ImuMean::default(), torques })
+        Ok(Robot { sim, gait, imu: ImuMean::default(), torques, errors: None })
+    }
+
+    /// Gives the robot `realism`'s errors for an episode seeded `seed`, its
+    /// observations expressed in `frame` (none when ideal).
+    pub fn set_realism(&mut self, realism: &Realism, seed: u64, frame: FrameKind) {
+        self.errors = (!realism.is_ideal()).then(|| SensingErrors::new(realism, seed, frame == FrameKind::Head));
     }
 
     /// Time step, s.
@@ -91,10 +102,25 @@ impl Robot {
     /// and the gait's current joint targets (rad) after each CPG tick (every
     /// 20 ms); returns early with `true` when it says stop. The IMU mean
     /// restarts with each call.
+    /// With a latency (SPEC §10), the parameters held before act until
+    /// `params` arrive.
     pub fn hold(&mut self, params: CpgParams, seconds: f64, observer: &mut impl TickObserver) -> Result<bool, SimError> {
-        self.gait.set_params(params);
+        self.imu = ImuMean::default();
         let tick = self.gait.config().cpg.dt_s;
-        drive(&mut self.sim, &mut self.gait, &mut self.imu, &mut self.torques, seconds, tick, observer)
+        let late_s = self.errors.as_ref().map_or(0.0, |e| e.realism().latency_ms * 1e-3).min(seconds);
+        let mut stopped = false;
+        if late_s > 0.0 {
+            stopped = drive(&mut self.sim, &mut self.gait, &mut self.imu, &mut self.errors, &mut self.torques, late_s, tick, observer)?;
+        }
+        if !stopped {
+            self.gait.set_params(params);
+            stopped =
+                drive(&mut self.sim, &mut self.gait, &mut self.imu, &mut self.errors, &mut self.torques, seconds - late_s, tick, observer)?;
+        }
+        if let Some(errors) = &mut self.errors {
+            errors.next_decision();
+        }
+        Ok(stopped)
     }
 
     /// Like [`Robot::hold`] with the joint torques from `controller`
@@ -107,7 +133,8 @@ impl Robot {
         controller: &mut impl Controller,
         observer: &mut impl TickObserver,
     ) -> Result<bool, SimError> {
-        drive(&mut self.sim, controller, &mut self.imu, &mut self.torques, seconds, sample_s, observer)
+        self.imu = ImuMean::default();
+        drive(&mut self.sim, controller, &mut self.imu, &mut self.errors, &mut self.torques, seconds, sample_s, observer)
     }
 
     /// CPG tick, s.
@@ -123,6 +150,20 @@ impl Robot {
             Vec3::new(0.0, 0.0, (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt())
         } else {
             self.imu.sum / self.imu.samples as f64
+        }
+    }
+
+    /// The frame of `kind` as the robot believes it: [`Robot::frame`] with
+    /// this decision's pose error (SPEC §10), the frame its observation is
+    /// expressed in.
+    pub fn observed_frame(&self, kind: FrameKind) -> Frame {
+        let frame = self.frame(kind);
+        match &self.errors {
+            Some(e) => {
+                let (origin, rot) = e.observed(frame.origin, frame.rot);
+                Frame { origin, rot }
+            }
+            None => frame,
         }
     }
 
@@ -183,17 +224,19 @@ impl TickObserver for NoObserver {
     }
 }
 
-/// The stepping loop shared by the gait layer and direct joint control.
+/// The stepping loop shared by the gait layer and direct joint control;
+/// the IMU's samples add to `imu`, through `errors` when it has some.
+#[allow(clippy::too_many_arguments)]
 fn drive(
     sim: &mut Sim,
     controller: &mut impl Controller,
     imu: &mut ImuMean,
+    errors: &mut Option<SensingErrors>,
     torques: &mut Vec<f64>,
     seconds: f64,
     sample_s: f64,
     observer: &mut impl TickObserver,
 ) -> Result<bool, SimError> {
-    *imu = ImuMean::default();
     let dt = sim.model().config.dt_s;
     let steps = (seconds / dt).round() as usize;
     let every = (sample_s / dt).round().max(1.0) as usize;
@@ -201,7 +244,11 @@ fn drive(
         controller.torques(&sim.state, dt, torques);
         sim.step(torques)?;
         if k % every == 0 {
-            imu.sum += sim.imu_specific_force();
+            let reading = sim.imu_specific_force();
+            imu.sum += match errors {
+                Some(e) => e.imu_sample(reading),
+                None => reading,
+            };
             imu.samples += 1;
             if observer.after_tick(sim, controller.targets()) {
                 return Ok(true);

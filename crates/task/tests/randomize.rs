@@ -10,6 +10,7 @@ fn ranges() -> DomainRandomization {
         mass_scale: Some([0.85, 1.15]),
         torque_limit_nm: Some([8.0, 12.0]),
         terrains: ["flat", "rough:0.05", "slope:5"].map(|t| t.parse().unwrap()).to_vec(),
+        ..DomainRandomization::default()
     }
 }
 

@@ -364,6 +364,7 @@ def navigate(
     actor=None,
     knowledge=None,
     clutter=None,
+    realism=None,
 ):
     """Runs the hierarchical navigator (A* → waypoints → policy → CPG → PID →
     physics) in `world` — a `Maze`, an `OccupancyGrid` or a map file path —
@@ -389,7 +390,9 @@ def navigate(
     full, the robot maps the world with its range sensor as it goes and the
     summary adds map_cells_observed, map_accuracy, replans_by_cause and the
     replans' search times. `clutter`: the CLI's `--clutter` (SPEC §10),
-    rocks per 100 m² of free floor, drawn from `seed`. A map file or grid gets
+    rocks per 100 m² of free floor, drawn from `seed`. `realism`: the CLI's
+    `--realism` (SPEC §10), "ideal" (default), "realistic" or
+    "KEY=V,…". A map file or grid gets
     walls `wall_height_m` tall, else the params file's `[world]
     wall_height_m`, else 1 m; a `Maze` keeps its own wall height unless
     `wall_height_m` or `params` is given. A setting that contradicts the
@@ -416,6 +419,7 @@ def navigate(
         terrain=_optional_terrain(terrain),
         knowledge=None if knowledge is None else str(knowledge),
         clutter=None if clutter is None else float(clutter),
+        realism=None if realism is None else str(realism),
     )
     summary = json.loads(summary_text)
     if trajectory:
@@ -436,6 +440,7 @@ def evaluate(
     knowledge=None,
     cell_m=None,
     clutter=None,
+    realism=None,
 ):
     """Zero-shot evaluation, exactly as `slither eval --json`: `episodes`
     random N×N mazes with N in `sizes` (inclusive; one int for one size),
@@ -447,7 +452,8 @@ def evaluate(
     `knowledge` its `--knowledge` (unless "full", each episode also runs
     with the true map: full_success_rate, median_time_ratio_to_full);
     `cell_m` its `--cell` (the mazes' cell side, default 3.0 m); `clutter`
-    its `--clutter` (rocks per 100 m² of free floor, fresh each episode).
+    its `--clutter` (rocks per 100 m² of free floor, fresh each episode);
+    `realism` its `--realism` (sensing errors and latency, SPEC §10).
     Returns the same fields as the CLI: episodes, success_rate,
     median_time_s, median_time_per_m, failures, runs_over_walls,
     max_wall_penetration_m, rejected_draws, too_close_draws,
@@ -466,6 +472,7 @@ def evaluate(
             knowledge=None if knowledge is None else str(knowledge),
             cell_m=None if cell_m is None else float(cell_m),
             clutter=None if clutter is None else float(clutter),
+            realism=None if realism is None else str(realism),
         )
     )
 

@@ -40,7 +40,7 @@ import slither
 from slither import _core
 
 # The keyword arguments `slither.evaluate` takes besides `episodes`.
-_EVAL_KEYS = ("sizes", "map", "seed", "policy", "wall_height_m", "params", "terrain", "knowledge", "cell_m", "clutter")
+_EVAL_KEYS = ("sizes", "map", "seed", "policy", "wall_height_m", "params", "terrain", "knowledge", "cell_m", "clutter", "realism")
 
 
 def _ray():
@@ -69,6 +69,7 @@ def _core_args(kwargs):
         knowledge=None if kwargs.get("knowledge") is None else str(kwargs["knowledge"]),
         cell_m=None if kwargs.get("cell_m") is None else float(kwargs["cell_m"]),
         clutter=None if kwargs.get("clutter") is None else float(kwargs["clutter"]),
+        realism=None if kwargs.get("realism") is None else str(kwargs["realism"]),
     )
 
 
