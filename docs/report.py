@@ -36,6 +36,7 @@ import fnmatch
 import functools
 import hashlib
 import json
+import math
 import re
 import subprocess
 import sys
@@ -302,7 +303,32 @@ def eval_args(rel: str) -> str:
     args.append(f"--seed {p['seed']}")
     if d.get("knowledge", "full") != "full":
         args.append(f"--knowledge {d['knowledge']}")
+    if w.get("clutter_per_100m2"):
+        args.append(f"--clutter {number(w['clutter_per_100m2'])}")
+    realism = realism_spec(p)
+    if realism:
+        args.append(f"--realism {realism}")
     return " ".join(args) + terrain_arg(p)
+
+
+REALISM_KEYS = [("imu_noise", "imu_noise_mps2"), ("imu_bias", "imu_bias_mps2"), ("attitude_noise", "attitude_noise_rad"),
+                ("position_noise", "position_noise_m"), ("latency_ms", "latency_ms")]
+REALISTIC = {"imu_noise_mps2": 0.05, "imu_bias_mps2": 0.05, "attitude_noise_rad": 0.02, "position_noise_m": 0.05, "latency_ms": 50.0}
+
+
+def number(v) -> str:
+    """A number as the command line takes it: 4.0 → 4."""
+    return str(int(v)) if float(v) == int(float(v)) else str(v)
+
+
+def realism_spec(p: dict) -> str:
+    """The `--realism` value a run's provenance records ("" for ideal sensing)."""
+    r = p.get("params", {}).get("local", {}).get("realism")
+    if not r:
+        return ""
+    if {k: float(r.get(k, 0.0)) for k in REALISTIC} == REALISTIC:
+        return "realistic"
+    return ",".join(f"{key}={number(r[field])}" for key, field in REALISM_KEYS if r.get(field))
 
 
 def terrain_arg(p: dict) -> str:
@@ -1123,6 +1149,31 @@ KNOWLEDGE_ROWS = [
 
 CELLS = ["2.0", "1.6", "1.4"]
 
+# SPEC §10's harder worlds beside the paper's: (JSON stem under docs/eval/hard, what it is).
+HARD = [("clutter4", "clutter 4 per 100 m² (the suite's default)"), ("clutter20", "clutter 20 per 100 m²"),
+        ("realistic", "`--realism realistic`"), ("clutter4-realistic", "clutter 4 and `--realism realistic`")]
+
+
+def wilson(rel: str) -> str:
+    """The 95 % Wilson interval of a JSON's success rate."""
+    d = load_json(rel)
+    n, z = d["episodes"], 1.96
+    p = float(d["success_rate"])
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return f"[{max(0.0, centre - half):.2f}, {min(1.0, centre + half):.2f}]"
+
+
+def block_bench_hard() -> list[str]:
+    rows = []
+    for stem, what in HARD:
+        rl, gait = f"docs/eval/hard/rl-m4-8-{stem}.json", f"docs/eval/hard/gait12-m4-8-{stem}.json"
+        d = load_json(rl)
+        rows.append([f"{what}, mazes {maze_span(rl)}, {d['episodes']}", code(same_episodes(rl, gait)),
+                     f"{nav_result(rl, bold=True)} {wilson(rl)}", f"{nav_result(gait)} {wilson(gait)}",
+                     measured_many([("shipped", rl), ("12-gait", gait)])])
+    return table(["world", "command (`slither …`)", "shipped RL actor", "12-gait baseline", "date · commit · machine"], rows)
+
 
 def block_bench_cells() -> list[str]:
     rows = []
@@ -1205,6 +1256,7 @@ BLOCKS = {
         "bench-terrain-mazes": block_bench_terrain_mazes,
         "bench-knowledge": block_bench_knowledge,
         "bench-cells": block_bench_cells,
+        "bench-hard": block_bench_hard,
     },
 }
 
