@@ -45,13 +45,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<worlds::PyGrid>()?;
     m.add_class::<sim::PySim>()?;
     m.add_class::<navigation::PyPolicyFile>()?;
+    m.add_class::<navigation::PyEvaluation>()?;
     m.add_class::<sim::PyGait>()?;
     m.add_function(wrap_pyfunction!(envs::reference_trace, m)?)?;
     m.add_function(wrap_pyfunction!(worlds::load_map, m)?)?;
     m.add_function(wrap_pyfunction!(navigation::navigate, m)?)?;
-    m.add_function(wrap_pyfunction!(navigation::evaluate, m)?)?;
-    m.add_function(wrap_pyfunction!(navigation::eval_shard, m)?)?;
-    m.add_function(wrap_pyfunction!(navigation::eval_report, m)?)?;
     m.add_function(wrap_pyfunction!(navigation::save_policy, m)?)?;
     m.add("OBS_DIM", slither_task::OBS_DIM)?;
     // Columns of `navigate(..., trajectory=True)`'s rows (trajectory.csv's).

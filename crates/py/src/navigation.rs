@@ -169,17 +169,28 @@ pub fn navigate(
     Ok((run.summary_json(&outcome).to_string(), rows))
 }
 
-/// What an evaluation runs with: settings, worlds and policy, from the
-/// arguments every evaluation function takes.
-struct EvalSetup {
+/// The maze/map evaluation of `slither eval` (nav::eval), set up once:
+/// random N×N mazes with sides in `sizes`, or random start/goal pairs on
+/// the map file `map`; `params`, `terrain`, `wall_height_m`, `knowledge`,
+/// `cell_m`, `clutter` and `realism` as the CLI's flags. `run` evaluates
+/// whole; `shard` and `report` split it across processes or machines
+/// (`slither.ray.evaluate`), with the same result.
+#[pyclass(module = "slither._core", name = "Evaluation")]
+pub struct PyEvaluation {
     setup: RunSetup,
     worlds: EvalWorlds,
     seed: u64,
 }
 
-impl EvalSetup {
+#[pymethods]
+impl PyEvaluation {
+    #[new]
+    #[pyo3(signature = (
+        sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
+        cell_m = None, clutter = None, realism = None,
+    ))]
     #[allow(clippy::too_many_arguments)]
-    fn load(
+    fn new(
         sizes: (usize, usize),
         map: Option<PathBuf>,
         seed: u64,
@@ -191,119 +202,52 @@ impl EvalSetup {
         cell_m: Option<f64>,
         clutter: Option<f64>,
         realism: Option<&str>,
-    ) -> PyResult<EvalSetup> {
+    ) -> PyResult<PyEvaluation> {
         let flags = world_flags(wall_height_m, terrain, knowledge, cell_m, clutter, realism)?;
         let sides = slither_plan::SideRange::new(sizes.0, sizes.1).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?;
         let setup = RunSetup::load(policy.as_deref(), params.as_deref(), &flags, seed).map_err(value_error)?;
         let worlds = match map {
             Some(path) => EvalWorlds::map(&path, &setup.world).map_err(value_error)?,
-            None => EvalWorlds::mazes(None, Some(sides), setup.world.clone())
-                .map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?,
+            None => EvalWorlds::mazes(None, Some(sides), setup.world).map_err(|e| PyValueError::new_err(format!("sizes expects {e}")))?,
         };
-        Ok(EvalSetup { setup, worlds, seed })
+        Ok(PyEvaluation { setup, worlds, seed })
     }
 
+    /// `episodes` episodes: the JSON `slither eval --json` prints.
+    fn run(&self, py: Python<'_>, episodes: usize) -> PyResult<String> {
+        let s = &self.setup;
+        let report =
+            py.allow_threads(|| nav_evaluate(&s.cfg, &self.worlds, episodes, self.seed, &s.policy, &|| {}, None)).map_err(value_error)?;
+        Ok(self.report_json(&report))
+    }
+
+    /// Episodes `first` to `stop` (excluded), as a JSON array: one shard.
+    fn shard(&self, py: Python<'_>, first: u64, stop: u64) -> PyResult<String> {
+        let s = &self.setup;
+        let runs = py
+            .allow_threads(|| slither_nav::eval::run_episodes(&s.cfg, &self.worlds, self.seed, first..stop, &s.policy, &|| {}, None))
+            .map_err(value_error)?;
+        serde_json::to_string(&runs).map_err(value_error)
+    }
+
+    /// The report of episodes given as JSON (the shards, concatenated in
+    /// episode order): field for field what `run` returns for them.
+    fn report(&self, episodes_json: &str) -> PyResult<String> {
+        let runs: Vec<slither_nav::eval::EvalEpisode> =
+            serde_json::from_str(episodes_json).map_err(|err| PyValueError::new_err(format!("episodes_json: {err}")))?;
+        if runs.is_empty() {
+            return Err(PyValueError::new_err("episodes_json holds no episode"));
+        }
+        Ok(self.report_json(&slither_nav::EvalReport::of_episodes(runs, &self.worlds, &self.setup.cfg)))
+    }
+}
+
+impl PyEvaluation {
     /// The report as `slither eval --json` prints it.
     fn report_json(&self, report: &slither_nav::EvalReport) -> String {
         let s = &self.setup;
         Provenance::new(self.seed, self.worlds.source(), s.source.clone(), &s.cfg).attach(report).to_string()
     }
-}
-
-/// The maze/map evaluation of `slither eval` (nav::eval): random N×N mazes
-/// with sides in `sizes`, or random start/goal pairs on the map file `map`;
-/// `params`, `terrain` and `wall_height_m` as in [`navigate`]. Returns the
-/// JSON `slither eval --json` prints.
-#[pyfunction]
-#[pyo3(signature = (
-    episodes, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None, clutter = None, realism = None,
-))]
-#[allow(clippy::too_many_arguments)]
-pub fn evaluate(
-    py: Python<'_>,
-    episodes: usize,
-    sizes: (usize, usize),
-    map: Option<PathBuf>,
-    seed: u64,
-    policy: Option<PathBuf>,
-    wall_height_m: Option<f64>,
-    params: Option<PathBuf>,
-    terrain: Option<&str>,
-    knowledge: Option<&str>,
-    cell_m: Option<f64>,
-    clutter: Option<f64>,
-    realism: Option<&str>,
-) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter, realism)?;
-    let s = &e.setup;
-    let report = py.allow_threads(|| nav_evaluate(&s.cfg, &e.worlds, episodes, seed, &s.policy, &|| {}, None)).map_err(value_error)?;
-    Ok(e.report_json(&report))
-}
-
-/// Episodes `first` to `stop` (excluded) of the evaluation [`evaluate`]
-/// runs with the same arguments, as a JSON array: one shard of a split
-/// evaluation (`slither.ray.evaluate`); [`eval_report`] sums the shards up.
-#[pyfunction]
-#[pyo3(signature = (
-    first, stop, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None, clutter = None, realism = None,
-))]
-#[allow(clippy::too_many_arguments)]
-pub fn eval_shard(
-    py: Python<'_>,
-    first: u64,
-    stop: u64,
-    sizes: (usize, usize),
-    map: Option<PathBuf>,
-    seed: u64,
-    policy: Option<PathBuf>,
-    wall_height_m: Option<f64>,
-    params: Option<PathBuf>,
-    terrain: Option<&str>,
-    knowledge: Option<&str>,
-    cell_m: Option<f64>,
-    clutter: Option<f64>,
-    realism: Option<&str>,
-) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter, realism)?;
-    let s = &e.setup;
-    let runs = py
-        .allow_threads(|| slither_nav::eval::run_episodes(&s.cfg, &e.worlds, seed, first..stop, &s.policy, &|| {}, None))
-        .map_err(value_error)?;
-    serde_json::to_string(&runs).map_err(value_error)
-}
-
-/// The report of [`evaluate`] from its episodes (the shards of
-/// [`eval_shard`], concatenated in episode order, as JSON), with the same
-/// arguments: field for field what [`evaluate`] returns.
-#[pyfunction]
-#[pyo3(signature = (
-    episodes_json, sizes = (4, 8), map = None, seed = 0, policy = None, wall_height_m = None, params = None, terrain = None, knowledge = None,
-    cell_m = None, clutter = None, realism = None,
-))]
-#[allow(clippy::too_many_arguments)]
-pub fn eval_report(
-    episodes_json: &str,
-    sizes: (usize, usize),
-    map: Option<PathBuf>,
-    seed: u64,
-    policy: Option<PathBuf>,
-    wall_height_m: Option<f64>,
-    params: Option<PathBuf>,
-    terrain: Option<&str>,
-    knowledge: Option<&str>,
-    cell_m: Option<f64>,
-    clutter: Option<f64>,
-    realism: Option<&str>,
-) -> PyResult<String> {
-    let e = EvalSetup::load(sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter, realism)?;
-    let runs: Vec<slither_nav::eval::EvalEpisode> =
-        serde_json::from_str(episodes_json).map_err(|err| PyValueError::new_err(format!("episodes_json: {err}")))?;
-    if runs.is_empty() {
-        return Err(PyValueError::new_err("episodes_json holds no episode"));
-    }
-    Ok(e.report_json(&slither_nav::EvalReport::of_episodes(runs, &e.worlds, &e.setup.cfg)))
 }
 
 /// Writes a slither policy file (continuous, tanh output, no observation

@@ -458,22 +458,38 @@ def evaluate(
     median_time_s, median_time_per_m, failures, runs_over_walls,
     max_wall_penetration_m, rejected_draws, too_close_draws,
     median_path_length_m, wall_height_m, by_size, provenance."""
-    lo, hi = (int(sizes), int(sizes)) if np.isscalar(sizes) else tuple(int(v) for v in sizes)
     return json.loads(
-        _core.evaluate(
-            int(episodes),
-            (lo, hi),
-            _optional_path(map),
-            _check_seed(seed),
-            _optional_path(policy),
-            None if wall_height_m is None else float(wall_height_m),
-            params=_optional_path(params),
-            terrain=_optional_terrain(terrain),
-            knowledge=None if knowledge is None else str(knowledge),
-            cell_m=None if cell_m is None else float(cell_m),
-            clutter=None if clutter is None else float(clutter),
-            realism=None if realism is None else str(realism),
-        )
+        _evaluation(
+            sizes=sizes,
+            map=map,
+            seed=seed,
+            policy=policy,
+            wall_height_m=wall_height_m,
+            params=params,
+            terrain=terrain,
+            knowledge=knowledge,
+            cell_m=cell_m,
+            clutter=clutter,
+            realism=realism,
+        ).run(int(episodes))
+    )
+
+
+def _evaluation(*, sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter, realism):
+    """The core's evaluation for `evaluate`'s arguments, checked and converted once."""
+    lo, hi = (int(sizes), int(sizes)) if np.isscalar(sizes) else tuple(int(v) for v in sizes)
+    return _core.Evaluation(
+        (lo, hi),
+        _optional_path(map),
+        _check_seed(seed),
+        _optional_path(policy),
+        None if wall_height_m is None else float(wall_height_m),
+        params=_optional_path(params),
+        terrain=_optional_terrain(terrain),
+        knowledge=None if knowledge is None else str(knowledge),
+        cell_m=None if cell_m is None else float(cell_m),
+        clutter=None if clutter is None else float(clutter),
+        realism=None if realism is None else str(realism),
     )
 
 

@@ -27,6 +27,7 @@ connect timeout (`--connect-timeout`, 5 s), not a hang.
 
 import argparse
 import csv
+import inspect
 import json
 import os
 import shutil
@@ -37,10 +38,11 @@ import time
 from pathlib import Path
 
 import slither
-from slither import _core
 
-# The keyword arguments `slither.evaluate` takes besides `episodes`.
-_EVAL_KEYS = ("sizes", "map", "seed", "policy", "wall_height_m", "params", "terrain", "knowledge", "cell_m", "clutter", "realism")
+# The keyword arguments `slither.evaluate` takes besides `episodes`, with their defaults.
+_EVAL_DEFAULTS = {
+    name: p.default for name, p in inspect.signature(slither.evaluate).parameters.items() if p.kind is inspect.Parameter.KEYWORD_ONLY
+}
 
 
 def _ray():
@@ -51,26 +53,12 @@ def _ray():
     return ray
 
 
-def _core_args(kwargs):
-    """`slither.evaluate`'s keyword arguments as `_core`'s, checked the same way."""
-    unknown = set(kwargs) - set(_EVAL_KEYS)
+def _evaluation_args(kwargs):
+    """`slither.evaluate`'s keyword arguments, completed with its defaults."""
+    unknown = set(kwargs) - set(_EVAL_DEFAULTS)
     if unknown:
-        raise TypeError(f"unexpected keyword arguments {sorted(unknown)}; evaluate takes {', '.join(_EVAL_KEYS)}")
-    sizes = kwargs.get("sizes", (4, 8))
-    lo, hi = (int(sizes), int(sizes)) if isinstance(sizes, (int, float)) else tuple(int(v) for v in sizes)
-    return dict(
-        sizes=(lo, hi),
-        map=slither._optional_path(kwargs.get("map")),
-        seed=slither._check_seed(kwargs.get("seed", 0)),
-        policy=slither._optional_path(kwargs.get("policy")),
-        wall_height_m=None if kwargs.get("wall_height_m") is None else float(kwargs["wall_height_m"]),
-        params=slither._optional_path(kwargs.get("params")),
-        terrain=slither._optional_terrain(kwargs.get("terrain")),
-        knowledge=None if kwargs.get("knowledge") is None else str(kwargs["knowledge"]),
-        cell_m=None if kwargs.get("cell_m") is None else float(kwargs["cell_m"]),
-        clutter=None if kwargs.get("clutter") is None else float(kwargs["clutter"]),
-        realism=None if kwargs.get("realism") is None else str(kwargs["realism"]),
-    )
+        raise TypeError(f"unexpected keyword arguments {sorted(unknown)}; evaluate takes {', '.join(_EVAL_DEFAULTS)}")
+    return {**_EVAL_DEFAULTS, **kwargs}
 
 
 def _shard(first, stop, args):
@@ -80,9 +68,9 @@ def _shard(first, stop, args):
     os.environ.setdefault("RAYON_NUM_THREADS", "1")
     import ray
 
-    from slither import _core as core  # imported in the worker
+    import slither as core  # imported in the worker
 
-    return json.loads(core.eval_shard(first, stop, **args)), ray.get_runtime_context().get_node_id(), os.getpid()
+    return json.loads(core._evaluation(**args).shard(first, stop)), ray.get_runtime_context().get_node_id(), os.getpid()
 
 
 def evaluate(episodes, *, episodes_per_task=4, **kwargs):
@@ -94,14 +82,14 @@ def evaluate(episodes, *, episodes_per_task=4, **kwargs):
     episodes, per_task = int(episodes), int(episodes_per_task)
     if episodes < 1 or per_task < 1:
         raise ValueError(f"episodes and episodes_per_task must be ≥ 1, got {episodes} and {per_task}")
-    args = _core_args(kwargs)
+    args = _evaluation_args(kwargs)
     # Fail here, not in a worker: the same checks, with no episode run.
-    _core.eval_shard(0, 0, **args)
+    evaluation = slither._evaluation(**args)
     task = ray.remote(num_cpus=1)(_shard)
     bounds = [(lo, min(lo + per_task, episodes)) for lo in range(0, episodes, per_task)]
     results = ray.get([task.remote(lo, hi, args) for lo, hi in bounds])
     runs = [run for shard_runs, _, _ in results for run in shard_runs]
-    report = json.loads(_core.eval_report(json.dumps(runs), **args))
+    report = json.loads(evaluation.report(json.dumps(runs)))
     report["shards"] = [{"episodes": [lo, hi], "node": node, "pid": pid} for (lo, hi), (_, node, pid) in zip(bounds, results)]
     return report
 
