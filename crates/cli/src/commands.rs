@@ -87,7 +87,7 @@ pub fn gait_sweep(seconds: f64, out: &Path, json_out: bool) -> Result<()> {
 /// `slither plan`.
 pub fn plan(t: &crate::Target, out: &Path, json_out: bool, params: Option<&Path>, flags: &slither_nav::WorldFlags) -> Result<()> {
     let (nav, settings) = slither_nav::load_params(params, &slither_nav::load_policy(None)?, flags)?;
-    let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings, &nav.plan)?;
+    let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings, &nav.plan, &t.given_ends())?;
     // The rule navigate uses too: a maze corner to corner, a map's random pair.
     let route = world.route(t.seed, &nav.plan, t.start, t.goal)?;
     let p = &route.plan;

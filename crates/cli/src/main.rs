@@ -322,8 +322,9 @@ fn parse_record(text: &str) -> Result<PathBuf, String> {
 /// Sensing errors and latency (SPEC §10).
 #[derive(Args)]
 struct RealismArg {
-    /// `ideal` (default), `realistic` (IMU σ 0.05 m/s², bias 0.05, attitude σ 0.02 rad, position σ 0.05 m,
-    /// 50 ms latency) or KEY=V,… (imu_noise, imu_bias, attitude_noise, position_noise, latency_ms).
+    /// `ideal`, `realistic` (IMU σ 0.05 m/s², bias 0.05, attitude σ 0.02 rad, position σ 0.05 m, 50 ms latency)
+    /// or KEY=V,… (imu_noise, imu_bias, attitude_noise, position_noise, latency_ms); default: the policy's
+    /// training task's (ideal for the shipped policy).
     #[arg(long, value_name = "SPEC", value_parser = parse_realism)]
     realism: Option<slither_task::Realism>,
 }
@@ -396,6 +397,13 @@ pub struct Target {
     /// Random seed (maze layout, random start/goal).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+}
+
+impl Target {
+    /// The start and goal given on the command line, which rocks keep clear of.
+    pub fn given_ends(&self) -> Vec<(f64, f64)> {
+        [self.start, self.goal].into_iter().flatten().collect()
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, ValueEnum)]

@@ -124,7 +124,7 @@ pub fn navigate_cmd(
     record: Option<&Path>,
 ) -> Result<()> {
     let RunSetup { policy, source, cfg, world: settings } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), t.seed)?;
-    let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings, &cfg.plan)?;
+    let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings, &cfg.plan, &t.given_ends())?;
     let run = NavRun::new(world, cfg, source, t.seed, t.start, t.goal)?;
     let o = drive(&run, &policy, record, json_out)?;
     let summary = run.summary_json(&o);

@@ -283,10 +283,10 @@ fn per_m(e: &EvalEpisode) -> f64 {
 /// clearance).
 pub fn episode_world(worlds: &EvalWorlds, seed: u64, plan: &PlanConfig) -> crate::Result<(World, Option<usize>)> {
     match worlds {
-        EvalWorlds::Map { world, clutter_per_100m2 } => Ok(((**world).clone().with_clutter(*clutter_per_100m2, seed, plan)?, None)),
+        EvalWorlds::Map { world, clutter_per_100m2 } => Ok(((**world).clone().with_clutter(*clutter_per_100m2, seed, plan, &[])?, None)),
         EvalWorlds::Mazes { min, max, world } => {
             let side = StdRng::seed_from_u64(seed ^ 0x51CE).random_range(*min..=*max);
-            Ok((World::maze_with(side, side, seed, world.maze()).with_clutter(world.clutter_per_100m2, seed, plan)?, Some(side)))
+            Ok((World::maze_with(side, side, seed, world.maze()).with_clutter(world.clutter_per_100m2, seed, plan, &[])?, Some(side)))
         }
     }
 }

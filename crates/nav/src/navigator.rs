@@ -159,7 +159,9 @@ pub fn navigate_observed(
 ) -> crate::Result<NavOutcome> {
     let wall_clock = Instant::now();
     let costs = world.costs(&cfg.plan);
-    let mut outcome = NavOutcome::new(start, goal, world.walls.iter().map(|w| w.height_m).reduce(f64::max));
+    // The walls' height, not the rocks' (SPEC §10's clutter is 1 m tall at any wall height).
+    let wall_height_m = world.walls.iter().filter(|w| w.shape == slither_sim::WallShape::Box).map(|w| w.height_m).reduce(f64::max);
+    let mut outcome = NavOutcome::new(start, goal, wall_height_m);
     outcome.summary.knowledge = cfg.knowledge.to_string();
     // The plan on the true map: the robot's own under full knowledge, and
     // under any knowledge what the time limit and time per metre are

@@ -49,7 +49,8 @@ impl NavRun {
     pub fn demo(cfg: NavConfig, source: PolicySource, seed: u64, settings: &WorldSettings) -> crate::Result<NavRun> {
         let mut rng = StdRng::seed_from_u64(seed);
         let (width, height) = (rng.random_range(4..=6), rng.random_range(4..=6));
-        let world = World::maze_with(width, height, seed, settings.maze()).with_clutter(settings.clutter_per_100m2, seed, &cfg.plan)?;
+        let world =
+            World::maze_with(width, height, seed, settings.maze()).with_clutter(settings.clutter_per_100m2, seed, &cfg.plan, &[])?;
         let ends = world.random_endpoints(seed, &cfg.plan)?;
         Ok(NavRun { cfg, source, world, seed, start: ends.start, goal: ends.goal })
     }

@@ -216,36 +216,51 @@ fn default_cell_m() -> f64 {
 
 impl World {
     /// The world a maze size or a map file names, the maze and its clutter
-    /// drawn with `seed` (rocks keep clear of the planner's clearance `plan`).
-    pub fn of(maze: Option<MazeSize>, map: Option<&Path>, seed: u64, settings: &WorldSettings, plan: &PlanConfig) -> crate::Result<World> {
+    /// drawn with `seed` (rocks keep clear of the planner's clearance `plan`
+    /// and of the given start and goal, `keep_clear`).
+    pub fn of(
+        maze: Option<MazeSize>,
+        map: Option<&Path>,
+        seed: u64,
+        settings: &WorldSettings,
+        plan: &PlanConfig,
+        keep_clear: &[(f64, f64)],
+    ) -> crate::Result<World> {
         let world = match (maze, map) {
             (Some(size), _) => World::maze_with(size.width, size.height, seed, settings.maze()),
             (None, Some(path)) => World::map(path, settings.wall_height_m)?,
             (None, None) => return Err(crate::error::input!("give a maze size (WxH) or a map file (YAML)")),
         };
-        world.with_clutter(settings.clutter_per_100m2, seed, plan)
+        world.with_clutter(settings.clutter_per_100m2, seed, plan, keep_clear)
     }
 
     /// This world with `per_100m2` rocks per 100 m² of its free floor (SPEC
     /// §10): vertical cylinders of radius 0.1–0.4 m and 1 m tall, at random
     /// places drawn from `seed`, each on free floor. They keep
-    /// [`ROCK_CLEAR_OF_CELL_CENTRES_M`] from a maze's cell centres, where
-    /// start and goal go. A rock is kept only if the free space around it
+    /// [`ROCK_CLEAR_OF_CELL_CENTRES_M`] plus their radius from a maze's cell
+    /// centres, where start and goal go, and from the points `keep_clear`
+    /// (a start and goal given). A rock is kept only if the free space around it
     /// stays connected under the planner's clearance (`plan`), so no rock cuts
     /// a route; a density that does not fit in [`ROCK_TRIES`] tries a rock is
     /// refused in one line.
-    pub fn with_clutter(mut self, per_100m2: f64, seed: u64, plan: &PlanConfig) -> crate::Result<World> {
-        if per_100m2 <= 0.0 {
+    pub fn with_clutter(mut self, per_100m2: f64, seed: u64, plan: &PlanConfig, keep_clear: &[(f64, f64)]) -> crate::Result<World> {
+        if !(per_100m2.is_finite() && (0.0..=MAX_CLUTTER_PER_100M2).contains(&per_100m2)) {
+            return Err(crate::error::input!(
+                "the clutter must be 0 to {MAX_CLUTTER_PER_100M2} rocks per 100 m² of free floor, got {per_100m2}"
+            ));
+        }
+        if per_100m2 == 0.0 {
             return Ok(self);
         }
         let res = self.grid.resolution_m;
         let free: Vec<usize> = (0..self.grid.cells.len()).filter(|&k| self.grid.cells[k] == Cell::Free).collect();
         let wanted = (per_100m2 * free.len() as f64 * res * res / 100.0).round() as usize;
         let mut search = SearchBlocks::new(&self.grid, plan);
-        let centres: Vec<(f64, f64)> = match &self.maze {
+        let mut centres: Vec<(f64, f64)> = match &self.maze {
             Some(m) => (0..m.width * m.height).map(|k| m.cell_centre(k % m.width, k / m.width)).collect(),
             None => Vec::new(),
         };
+        centres.extend_from_slice(keep_clear);
         let mut rng = StdRng::seed_from_u64(seed ^ 0xC1077E4);
         let (mut placed, mut tries) = (0, 0);
         while placed < wanted && tries < ROCK_TRIES * wanted {
@@ -282,7 +297,8 @@ impl World {
         (r.lo[1]..r.hi[1]).all(|j| {
             (r.lo[0]..r.hi[0]).all(|i| {
                 let (x, y) = g.cell_centre(i, j);
-                (x - centre[0]).hypot(y - centre[1]) > radius || g.get(i, j) == Cell::Free
+                // The test `fill_disc` makes, so the two agree on the rim.
+                (x - centre[0]).powi(2) + (y - centre[1]).powi(2) > radius * radius || g.get(i, j) == Cell::Free
             })
         })
     }

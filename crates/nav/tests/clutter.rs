@@ -22,7 +22,7 @@ fn rocks_come_at_the_density_asked_for_on_free_floor_clear_of_cell_centres() {
         let bare = maze(5, seed);
         let res = bare.grid.resolution_m;
         let free_m2 = bare.grid.cells.iter().filter(|&&c| c == Cell::Free).count() as f64 * res * res;
-        let world = bare.clone().with_clutter(10.0, seed, &plan).unwrap();
+        let world = bare.clone().with_clutter(10.0, seed, &plan, &[]).unwrap();
         let placed = rocks(&world);
         assert_eq!(placed.len(), (10.0 * free_m2 / 100.0).round() as usize, "seed {seed}");
         let m = world.maze.as_ref().unwrap();
@@ -40,8 +40,8 @@ fn rocks_come_at_the_density_asked_for_on_free_floor_clear_of_cell_centres() {
             assert_eq!(world.grid.get(i, j), Cell::Occupied);
         }
         // The same seed draws the same rocks, another seed others.
-        assert_eq!(rocks(&bare.clone().with_clutter(10.0, seed, &plan).unwrap()), placed);
-        assert_ne!(rocks(&maze(5, seed).with_clutter(10.0, seed + 100, &plan).unwrap()), placed);
+        assert_eq!(rocks(&bare.clone().with_clutter(10.0, seed, &plan, &[]).unwrap()), placed);
+        assert_ne!(rocks(&maze(5, seed).with_clutter(10.0, seed + 100, &plan, &[]).unwrap()), placed);
     }
 }
 
@@ -49,7 +49,7 @@ fn rocks_come_at_the_density_asked_for_on_free_floor_clear_of_cell_centres() {
 fn dense_rocks_never_cut_a_route_between_any_two_cells() {
     let plan = PlanConfig::default();
     for seed in 0..4 {
-        let world = maze(5, seed).with_clutter(50.0, seed, &plan).unwrap();
+        let world = maze(5, seed).with_clutter(50.0, seed, &plan, &[]).unwrap();
         assert!(rocks(&world).len() > 100, "seed {seed}: {} rocks", rocks(&world).len());
         let costs = world.costs(&plan);
         let m = world.maze.as_ref().unwrap();
@@ -63,13 +63,27 @@ fn dense_rocks_never_cut_a_route_between_any_two_cells() {
 }
 
 #[test]
+fn rocks_keep_clear_of_a_start_and_goal_given() {
+    let plan = PlanConfig::default();
+    let given = [(2.2, 1.5), (8.0, 7.2)];
+    let world = maze(4, 2).with_clutter(50.0, 2, &plan, &given).unwrap();
+    for r in rocks(&world) {
+        let (c, radius) = ([0.5 * (r.min[0] + r.max[0]), 0.5 * (r.min[1] + r.max[1])], 0.5 * (r.max[0] - r.min[0]));
+        for (x, y) in given {
+            assert!((x - c[0]).hypot(y - c[1]) >= 0.6 + radius - 1e-9, "a rock at {c:?} by ({x}, {y})");
+        }
+    }
+    assert!(maze(4, 2).with_clutter(f64::NAN, 2, &plan, &[]).unwrap_err().to_string().contains("0 to 50 rocks"));
+}
+
+#[test]
 fn no_clutter_is_the_bare_world_and_too_much_is_refused_in_one_line() {
     let plan = PlanConfig::default();
     let bare = maze(4, 1);
-    let same = bare.clone().with_clutter(0.0, 1, &plan).unwrap();
+    let same = bare.clone().with_clutter(0.0, 1, &plan, &[]).unwrap();
     assert_eq!((same.grid.cells, same.walls, same.label), (bare.grid.cells.clone(), bare.walls.clone(), bare.label.clone()));
     // 1.3 m cells leave no floor 0.6 m + a rock's radius from every centre.
     let narrow = World::maze_with(4, 4, 1, MazeConfig { cell_m: 1.3, ..MazeConfig::default() });
-    let e = narrow.with_clutter(50.0, 1, &plan).unwrap_err().to_string();
+    let e = narrow.with_clutter(50.0, 1, &plan, &[]).unwrap_err().to_string();
     assert!(e.contains("rocks fit") && e.contains("ask for fewer") && !e.contains('\n'), "{e}");
 }

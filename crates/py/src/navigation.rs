@@ -161,7 +161,7 @@ pub fn navigate(
     let Setup { driver, source, cfg, world: settings } = Setup::load(policy.as_deref(), actor, params.as_deref(), &flags, seed)?;
     let world = world
         .world(settings.wall_height_m, wall_height_m.is_some() || params.is_some())?
-        .with_clutter(settings.clutter_per_100m2, seed, &cfg.plan)
+        .with_clutter(settings.clutter_per_100m2, seed, &cfg.plan, &[start, goal].into_iter().flatten().collect::<Vec<_>>())
         .map_err(value_error)?;
     let run = NavRun::new(world, cfg, source, seed, start, goal).map_err(value_error)?;
     let outcome = drive(py, &run, &driver)?;

@@ -8,6 +8,7 @@ import json
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -74,10 +75,12 @@ def test_a_tune_sweep_of_slither_train_returns_a_policy_navigate_runs(local_ray,
     ]
     # Each evaluation of each run reached Tune as it happened: 3 per run.
     assert all(t["evaluations"] == 3 for t in trials), [t["evaluations"] for t in trials]
-    best = max(t["best"]["success_rate"] for t in trials)
-    assert result["best"]["best"]["success_rate"] == best
+    # The copy is the saved policy of a trial whose header scored highest.
     policy = tmp_path / "sweep" / "best.safetensors"
-    assert policy.exists() and (tmp_path / "sweep" / "best-metrics.csv").exists()
+    top = max(json.loads(Path(t["policy"]).with_suffix(".json").read_text())["extra"]["success_rate"] for t in trials)
+    chosen = [t for t in trials if Path(t["policy"]).read_bytes() == policy.read_bytes()]
+    assert chosen and chosen[0]["saved_success_rate"] == top
+    assert (tmp_path / "sweep" / "best-metrics.csv").exists()
     # Each trial trained with its own setting, written into its config.
     for t in trials:
         trained = (tmp_path / "sweep" / "trials").glob(f"*seed={t['config']['seed']}*")

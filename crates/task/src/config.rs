@@ -175,6 +175,14 @@ impl LocalNavConfig {
             w.validate()?;
         }
         self.realism.validate(self.decision_s)?;
+        if let Some([_, most]) = self.randomize.latency_ms
+            && most >= self.decision_s * 1e3
+        {
+            return Err(format!(
+                "env.randomize.latency_ms must stay below the {} ms decision period, got up to {most}",
+                self.decision_s * 1e3
+            ));
+        }
         self.randomize.validate()
     }
 }

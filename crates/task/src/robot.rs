@@ -59,6 +59,8 @@ pub struct Robot {
     /// How its senses and actions differ from the truth (SPEC §10); None:
     /// ideal, the paper's setting.
     pub errors: Option<SensingErrors>,
+    /// Parameters a latency kept from acting in a hold that stopped early.
+    pending: Option<CpgParams>,
 }
 
 /// The running mean of the IMU's specific force over a hold.
@@ -74,7 +76,7 @@ impl Robot {
         let sim = Sim::new(sim.clone(), walls)?;
         let gait = GaitController::new(gait.clone(), sim.model().n_joints(), sim.model().config.robot.torque_limit_nm)?;
         let torques = Vec::with_capacity(sim.model().n_joints());
-        Ok(Robot { sim, gait, imu: ImuMean::default(), torques, errors: None })
+        Ok(Robot { sim, gait, imu: ImuMean::default(), torques, errors: None, pending: None })
     }
 
     /// Gives the robot `realism`'s errors for an episode seeded `seed`, its
@@ -103,19 +105,24 @@ impl Robot {
     /// 20 ms); returns early with `true` when it says stop. The IMU mean
     /// restarts with each call.
     /// With a latency (SPEC §10), the parameters held before act until
-    /// `params` arrive.
+    /// `params` arrive; a hold stopped before they arrived has them arrive
+    /// at the start of the next one.
     pub fn hold(&mut self, params: CpgParams, seconds: f64, observer: &mut impl TickObserver) -> Result<bool, SimError> {
         self.imu = ImuMean::default();
-        let tick = self.gait.config().cpg.dt_s;
-        let late_s = self.errors.as_ref().map_or(0.0, |e| e.realism().latency_ms * 1e-3).min(seconds);
-        let mut stopped = false;
-        if late_s > 0.0 {
-            stopped = drive(&mut self.sim, &mut self.gait, &mut self.imu, &mut self.errors, &mut self.torques, late_s, tick, observer)?;
+        let dt = self.dt_s();
+        let every = ((self.gait.config().cpg.dt_s / dt).round() as usize).max(1);
+        let steps = (seconds / dt).round() as usize;
+        let late = self.errors.as_ref().map_or(0, |e| (e.realism().latency_ms * 1e-3 / dt).round() as usize).min(steps);
+        if let Some(sent) = self.pending.take() {
+            self.gait.set_params(sent);
         }
-        if !stopped {
+        let (sim, imu, errors, torques) = (&mut self.sim, &mut self.imu, &mut self.errors, &mut self.torques);
+        let mut stopped = drive(sim, &mut self.gait, imu, errors, torques, 0..late, every, observer)?;
+        if stopped {
+            self.pending = Some(params);
+        } else {
             self.gait.set_params(params);
-            stopped =
-                drive(&mut self.sim, &mut self.gait, &mut self.imu, &mut self.errors, &mut self.torques, seconds - late_s, tick, observer)?;
+            stopped = drive(sim, &mut self.gait, imu, errors, torques, late..steps, every, observer)?;
         }
         if let Some(errors) = &mut self.errors {
             errors.next_decision();
@@ -134,7 +141,14 @@ impl Robot {
         observer: &mut impl TickObserver,
     ) -> Result<bool, SimError> {
         self.imu = ImuMean::default();
-        drive(&mut self.sim, controller, &mut self.imu, &mut self.errors, &mut self.torques, seconds, sample_s, observer)
+        let dt = self.dt_s();
+        let (steps, every) = ((seconds / dt).round() as usize, ((sample_s / dt).round() as usize).max(1));
+        let stopped = drive(&mut self.sim, controller, &mut self.imu, &mut self.errors, &mut self.torques, 0..steps, every, observer)?;
+        // Each call is one decision of the joint-space baseline (it has no latency).
+        if let Some(errors) = &mut self.errors {
+            errors.next_decision();
+        }
+        Ok(stopped)
     }
 
     /// CPG tick, s.
@@ -224,8 +238,10 @@ impl TickObserver for NoObserver {
     }
 }
 
-/// The stepping loop shared by the gait layer and direct joint control;
-/// the IMU's samples add to `imu`, through `errors` when it has some.
+/// The stepping loop shared by the gait layer and direct joint control:
+/// physics steps `steps` of a hold (counted from 0, so a hold driven in two
+/// parts samples every `every` steps as one would), the IMU's samples added
+/// to `imu` through `errors` when it has some.
 #[allow(clippy::too_many_arguments)]
 fn drive(
     sim: &mut Sim,
@@ -233,14 +249,12 @@ fn drive(
     imu: &mut ImuMean,
     errors: &mut Option<SensingErrors>,
     torques: &mut Vec<f64>,
-    seconds: f64,
-    sample_s: f64,
+    steps: std::ops::Range<usize>,
+    every: usize,
     observer: &mut impl TickObserver,
 ) -> Result<bool, SimError> {
     let dt = sim.model().config.dt_s;
-    let steps = (seconds / dt).round() as usize;
-    let every = (sample_s / dt).round().max(1.0) as usize;
-    for k in 1..=steps {
+    for k in steps.start + 1..=steps.end {
         controller.torques(&sim.state, dt, torques);
         sim.step(torques)?;
         if k % every == 0 {

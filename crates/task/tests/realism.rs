@@ -27,16 +27,20 @@ fn settled(realism: &Realism) -> Robot {
 
 #[test]
 fn a_latency_holds_the_previous_gait_for_its_milliseconds() {
-    let mut late = settled(&Realism { latency_ms: 100.0, ..Realism::default() });
+    // 50 ms, the realistic latency: not a whole number of 20 ms CPG ticks.
+    let mut late = settled(&Realism { latency_ms: 50.0, ..Realism::default() });
     let mut prompt = settled(&Realism::default());
     let (mut a, mut b) = (Targets(Vec::new()), Targets(Vec::new()));
-    late.hold(CpgParams::SIDEWIND, 0.4, &mut a).unwrap();
-    prompt.hold(CpgParams::SIDEWIND, 0.4, &mut b).unwrap();
+    late.hold(CpgParams::SIDEWIND, 2.0, &mut a).unwrap();
+    prompt.hold(CpgParams::SIDEWIND, 2.0, &mut b).unwrap();
     let moving = |t: &[f64]| t.iter().any(|q| q.abs() > 1e-9);
-    // CPG ticks every 20 ms: the first five of the late robot are at rest.
-    assert!(a.0[..5].iter().all(|t| !moving(t)), "still at rest during the latency");
-    assert!(moving(&a.0[5]) && a.0.len() == b.0.len());
-    assert!(moving(&b.0[0]), "no latency: the new gait from the first tick");
+    // Without latency the first CPG tick of the new gait (20 ms) moves the
+    // targets; with 50 ms, that tick comes at 70 ms, seen by the 80 ms sample.
+    let first = |t: &Targets| t.0.iter().position(|t| moving(t));
+    assert_eq!((first(&a), first(&b)), (Some(3), Some(0)));
+    // Every 20 ms all the same: 100 ticks in 2 s, and 2,000 physics steps.
+    assert_eq!((a.0.len(), b.0.len()), (100, 100));
+    assert!((late.sim.state.time_s - prompt.sim.state.time_s).abs() < 1e-9);
 }
 
 #[test]

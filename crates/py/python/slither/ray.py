@@ -30,6 +30,7 @@ import csv
 import inspect
 import json
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -195,9 +196,12 @@ def sweep(search_space, *, config=None, minutes=None, out="slither-out/sweep", n
     """The shipped recipe (or `config`, a training TOML) under Ray Tune, one
     `slither train` per trial. `search_space` maps `"seed"` or a dotted
     config key to a value or a Tune domain (`tune.grid_search([...])`).
-    Returns `{"best": {...}, "trials": [...]}`; the best trial's
-    policy.safetensors and its metrics.csv are copied to `out/best.safetensors`
-    and `out/best-metrics.csv`."""
+    Returns `{"best": {...}, "trials": [...]}`. The best trial is the one
+    whose saved policy scored highest in the evaluation `slither train`
+    saved it at (its header's `success_rate`; ties to the trial listed
+    first); its policy.safetensors and metrics.csv are copied to
+    `out/best.safetensors` and `out/best-metrics.csv`. On a cluster, `out`
+    must be a folder every node sees (a shared file system)."""
     ray = _ray()
     from ray import tune
 
@@ -208,7 +212,8 @@ def sweep(search_space, *, config=None, minutes=None, out="slither-out/sweep", n
     binary = slither_binary()
 
     def trainable(space):
-        name = "-".join(f"{k}={v}" for k, v in sorted(space.items())).replace("/", "_")
+        # The trial's id too: samples of one setting must not share a folder.
+        name = "-".join(f"{k}={v}" for k, v in sorted(space.items())).replace("/", "_") + "-" + tune.get_context().get_trial_id()
         _train_trial({"out": str(out / "trials" / name), "space": space, "base": base, "binary": binary, "minutes": minutes})
 
     tuner = tune.Tuner(
@@ -224,9 +229,13 @@ def sweep(search_space, *, config=None, minutes=None, out="slither-out/sweep", n
         if r.error is not None:
             raise RuntimeError(f"a trial failed: {r.error}")
         rows = [row for row in r.metrics_dataframe.to_dict("records") if not row.get("done")]
-        best_row = max(rows, key=lambda row: (row["success_rate"], -row.get("median_time_s", float("inf"))), default=None)
-        trials.append({"config": r.config, "policy": r.metrics["policy"], "evaluations": len(rows), "best": best_row})
-    best = max(trials, key=lambda t: (t["best"]["success_rate"], -t["best"].get("median_time_s", float("inf"))))
+        policy = Path(r.metrics["policy"])
+        saved = json.loads(policy.with_suffix(".json").read_text())["extra"]["success_rate"] if policy.exists() else None
+        trials.append({"config": r.config, "policy": str(policy), "evaluations": len(rows), "saved_success_rate": saved})
+    ranked = [t for t in trials if t["saved_success_rate"] is not None]
+    if not ranked:
+        raise RuntimeError(f"no trial saved a policy: give them more decisions than their first evaluation ({out / 'trials'})")
+    best = max(ranked, key=lambda t: t["saved_success_rate"])
     shutil.copyfile(best["policy"], out / "best.safetensors")
     shutil.copyfile(Path(best["policy"]).parent / "metrics.csv", out / "best-metrics.csv")
     summary = {"best": {**best, "policy": str(out / "best.safetensors")}, "trials": trials}
@@ -238,7 +247,8 @@ def connect(address, timeout_s=5.0):
     """`ray.init(address=address)`, after checking within `timeout_s` that
     something answers there: Ray itself retries an address for a minute."""
     ray = _ray()
-    if address not in (None, "auto", "local"):
+    # HOST:PORT only: `ray://…` and other forms go to Ray as they are.
+    if address is not None and re.fullmatch(r"[\w.\-]+:\d+", address):
         host, _, port = address.rpartition(":")
         try:
             socket.create_connection((host or "127.0.0.1", int(port)), timeout=timeout_s).close()
@@ -254,6 +264,8 @@ def _parse_set(text):
         raise argparse.ArgumentTypeError(f"--set expects KEY=V1,V2,… (a dotted config key), got {text!r}")
 
     def number(v):
+        if v in ("true", "false"):
+            return v == "true"
         for kind in (int, float):
             try:
                 return kind(v)
