@@ -186,6 +186,18 @@ enum Command {
         #[arg(long, value_name = "DIR", value_parser = parse_record)]
         record: Option<PathBuf>,
     },
+    /// SPEC §10's evaluation suite: fixed tiers T0–T5 with their own seeds, a table per policy.
+    Suite {
+        /// Policy files, each run through the suite (default: the shipped policy).
+        #[arg(long)]
+        policy: Vec<PathBuf>,
+        /// Tiers to run, comma-separated (default: all, T0 to T5).
+        #[arg(long, value_name = "T0,T1,…", value_parser = |s: &str| flag_value_with("--tiers", s, slither_nav::suite::parse_tiers))]
+        tiers: Option<Vec<slither_nav::suite::Tier>>,
+        /// Print one JSON object as the last line.
+        #[arg(long)]
+        json: bool,
+    },
     /// RL over CPG parameters vs RL in joint space, same algorithm and budget (paper Fig. 22).
     Compare {
         /// Training wall time per agent, minutes.
@@ -489,6 +501,16 @@ impl Progress {
     }
 }
 
+impl Progress {
+    /// Runs `print` with the bar hidden, so its lines are not drawn over.
+    pub fn suspend<R>(&self, print: impl FnOnce() -> R) -> R {
+        match &self.0 {
+            Some(bar) => bar.suspend(print),
+            None => print(),
+        }
+    }
+}
+
 impl Drop for Progress {
     fn drop(&mut self) {
         if let Some(bar) = &self.0 {
@@ -505,6 +527,11 @@ pub struct NavigationFailed(pub String);
 /// A flag's value parsed once, at the edge; its error names the flag.
 fn flag_value<T: std::str::FromStr<Err: std::fmt::Display>>(flag: &str, text: &str) -> Result<T, String> {
     text.parse().map_err(|e| format!("{flag} expects {e}"))
+}
+
+/// [`flag_value`] for a value whose parser is a function.
+fn flag_value_with<T>(flag: &str, text: &str, parse: fn(&str) -> Result<T, String>) -> Result<T, String> {
+    parse(text).map_err(|e| format!("{flag}: {e}"))
 }
 
 /// The command line, or exit: help and version print, bad arguments are one
@@ -569,6 +596,9 @@ fn main() {
         Command::Eval { local: true, episodes, seed, policy, json, .. } => learning::eval_local(policy.as_deref(), episodes, seed, json),
         Command::Eval { episodes, size, sizes, map, seed, policy, json, world, record, .. } => {
             navigation::eval_cmd(episodes, size, sizes, map.as_deref(), seed, policy.as_deref(), json, &world, record.as_deref())
+        }
+        Command::Suite { policy, tiers, json } => {
+            navigation::suite_cmd(&policy, tiers.as_deref().unwrap_or(&slither_nav::suite::Tier::ALL), json)
         }
         Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step, cpg_agent } => {
             learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step, cpg_agent == CpgAgent::Shipped)

@@ -1,6 +1,6 @@
 //! `slither demo`, `slither navigate`, `slither eval` (SPEC §7).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use slither_nav::{EvalWorlds, NavOutcome, NavRun, Provenance, RunSetup, World, WorldFlags, evaluate};
@@ -195,6 +195,56 @@ pub fn eval_cmd(
         println!("{}", Provenance::new(seed, worlds.source(), source, &cfg).attach(&r));
     } else {
         print!("{text}");
+    }
+    Ok(())
+}
+
+/// `slither suite`: SPEC §10's tiers for each policy (the shipped one when
+/// none is given), a table each, and where two policies differ beyond
+/// their 95 % intervals.
+pub fn suite_cmd(policies: &[PathBuf], tiers: &[slither_nav::suite::Tier], json_out: bool) -> Result<()> {
+    use slither_nav::suite;
+    let cases = suite::cases(tiers);
+    let paths: Vec<Option<&Path>> = if policies.is_empty() { vec![None] } else { policies.iter().map(|p| Some(p.as_path())).collect() };
+    // Every policy loads before the first episode runs: a bad file is refused at once.
+    let loaded = paths
+        .iter()
+        .map(|p| {
+            let (policy, source) = slither_nav::load_policy_with_source(*p)?;
+            let base = slither_nav::nav_config_for(&policy)?;
+            Ok((policy, source, base))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let episodes: usize = cases.iter().map(|c| c.episodes).sum::<usize>() * loaded.len();
+    let bar = crate::Progress::new(episodes as u64, "{wide_bar} {pos}/{len} episodes");
+    let mut reports = Vec::new();
+    for (policy, source, base) in &loaded {
+        let report = suite::run(base, policy, source.clone(), &cases, &|| bar.show(None, String::new()))?;
+        bar.suspend(|| if json_out { eprint!("{}", report.text()) } else { print!("{}", report.text()) });
+        reports.push(report);
+    }
+    drop(bar);
+    let mut separated = Vec::new();
+    for (i, a) in reports.iter().enumerate() {
+        for b in &reports[i + 1..] {
+            let cases = suite::separated_cases(a, b);
+            let line = format!(
+                "{} vs {}: {} of {} cases differ beyond their 95 % intervals{}{}",
+                a.policy.path,
+                b.policy.path,
+                cases.len(),
+                a.rows.len(),
+                if cases.is_empty() { "" } else { ": " },
+                cases.join(", ")
+            );
+            crate::say!(json_out, "{line}");
+            separated.push(serde_json::json!({ "a": a.policy.path, "b": b.policy.path, "cases": cases }));
+        }
+    }
+    if json_out {
+        let mut value = serde_json::json!({ "suite_version": suite::SUITE_VERSION, "reports": reports, "separated": separated });
+        slither_nav::round_floats(&mut value, 6);
+        println!("{value}");
     }
     Ok(())
 }

@@ -120,6 +120,10 @@ pub struct EvalEpisode {
     pub replans_by_cause: crate::outcome::ReplanCounts,
     /// Every replan's search time, ms.
     pub replan_ms: Vec<f64>,
+    /// Plan length over the smoothed CoM path
+    /// ([`crate::NavSummary::path_efficiency`]).
+    #[serde(default)]
+    pub path_efficiency: Option<f64>,
 }
 
 /// An episode run again with the true map, to compare against.
@@ -374,6 +378,7 @@ fn run_episode(
         map_accuracy: o.summary.map_accuracy,
         replans_by_cause: o.summary.replans_by_cause,
         replan_ms: o.record.replans.iter().map(|r| r.latency_ms).collect(),
+        path_efficiency: o.summary.path_efficiency,
         seed: ep_seed,
         size,
         reached: o.summary.reached,

@@ -8,6 +8,7 @@
 //!   reason for every failure; [`outcome`]: what a run reports and records;
 //! - [`eval`]: zero-shot evaluation over random mazes or map endpoints;
 //!   [`figures`]: the runs behind `slither figures`; [`mod@bench`]: `slither bench`;
+//!   [`suite`]: SPEC §10's tiers of evaluations, with confidence intervals;
 //! - [`params`]: `--params FILE.toml` and [`RunSetup`], what every run starts from;
 //!   [`NavRun`]: one run, the same from the CLI, `demo` and Python;
 //! - [`recording`]: a run as ROS 2 topics in an MCAP file, written as it goes;
@@ -41,6 +42,7 @@ pub mod recording;
 pub mod run;
 mod sensing;
 pub mod shipped;
+pub mod suite;
 pub mod world;
 
 pub use digest::sha256_hex;

@@ -234,6 +234,8 @@ pub fn navigate_observed(
         outcome.record.known = Some(s.record);
     }
     outcome.summary.tally_replans(&outcome.record.replans);
+    let smoothed_m = outcome.record.smoothed_com_path_m(run.cfg.local.gait.cpg.dt_s);
+    outcome.summary.path_efficiency = (smoothed_m > 0.0).then(|| outcome.summary.path_length_m / smoothed_m);
     outcome.summary.wall_time_s = wall_clock.elapsed().as_secs_f64();
     Ok(outcome)
 }

@@ -131,6 +131,10 @@ pub struct NavSummary {
     pub replan_ms_median: Option<f64>,
     /// 99th percentile of the replans' wall times, ms.
     pub replan_ms_p99: Option<f64>,
+    /// The first plan's length over the length of the CoM's path smoothed
+    /// over one gait cycle ([`NavRecord::smoothed_com_path_m`]); None
+    /// before the robot moved.
+    pub path_efficiency: Option<f64>,
 }
 
 /// Why the navigator replanned.
@@ -282,6 +286,45 @@ impl NavRecord {
         self.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect()
     }
 
+    /// The length of the CoM's (x, y) path with its sway within a gait cycle
+    /// averaged out, m: a centred moving average over one gait cycle at the
+    /// run's median CPG frequency (`cpg_tick_s` a CPG tick), so that the
+    /// undulation is not counted as distance; the window is clamped to
+    /// 0.2–10 s, and to the plain path where the robot never moved its gait.
+    pub fn smoothed_com_path_m(&self, cpg_tick_s: f64) -> f64 {
+        let com = self.com_xy();
+        if com.len() < 2 {
+            return 0.0;
+        }
+        let mut omegas: Vec<f64> = self.decisions.iter().map(|(_, p)| p.omega_rad_per_tick.abs()).collect();
+        omegas.sort_by(f64::total_cmp);
+        let sample_s = (self.trajectory[com.len() - 1].t - self.trajectory[0].t) / (com.len() - 1) as f64;
+        let window = match quantile(&omegas, 0.5) {
+            Some(omega) if omega > 0.0 && sample_s > 0.0 => {
+                let cycle_s = (std::f64::consts::TAU / omega * cpg_tick_s).clamp(0.2, 10.0);
+                (cycle_s / sample_s).round().max(1.0) as usize
+            }
+            _ => 1,
+        };
+        let half = window / 2;
+        // Prefix sums make each window's mean O(1).
+        let mut sums = vec![(0.0, 0.0); com.len() + 1];
+        for (k, &(x, y)) in com.iter().enumerate() {
+            sums[k + 1] = (sums[k].0 + x, sums[k].1 + y);
+        }
+        let mean = |k: usize| {
+            let (lo, hi) = (k.saturating_sub(half), (k + half + 1).min(com.len()));
+            let n = (hi - lo) as f64;
+            ((sums[hi].0 - sums[lo].0) / n, (sums[hi].1 - sums[lo].1) / n)
+        };
+        // The ends are pinned where the robot was, so a short run's path is
+        // not shortened by the averaging.
+        let mut points = vec![com[0]];
+        points.extend((half..com.len().saturating_sub(half)).map(mean));
+        points.push(com[com.len() - 1]);
+        points.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum()
+    }
+
     /// `trajectory.csv`: a [`Sample`] per CPG tick, time to the
     /// millisecond, pose and joints to 10 µm / 10 µrad, the waypoint whole.
     pub fn trajectory_csv(&self) -> String {
@@ -335,6 +378,7 @@ impl NavOutcome {
             replans_by_cause: ReplanCounts::default(),
             replan_ms_median: None,
             replan_ms_p99: None,
+            path_efficiency: None,
         };
         NavOutcome { summary, record: NavRecord::default() }
     }
@@ -354,5 +398,51 @@ pub(crate) fn sample(sim: &Sim, targets: &[f64], waypoint: usize) -> Sample {
         targets: targets.to_vec(),
         waypoint,
         links: sim.link_frames().iter().map(|f| [f.pos.x as f32, f.pos.y as f32, f.pos.z as f32]).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A record of a CoM that moves along x at `speed_mps` while swaying
+    /// ±`sway_m` in y once per gait cycle at `omega` rad/tick.
+    fn swaying(speed_mps: f64, sway_m: f64, omega: f64, duration_s: f64) -> NavRecord {
+        let cycle_s = std::f64::consts::TAU / omega * 0.02;
+        let trajectory = (0..=(duration_s * 10.0) as usize)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                Sample {
+                    t,
+                    com: [speed_mps * t, sway_m * (std::f64::consts::TAU * t / cycle_s).sin(), 0.05],
+                    head: [0.0; 3],
+                    head_ypr: [0.0; 3],
+                    joints: vec![],
+                    targets: vec![],
+                    waypoint: 0,
+                    links: vec![],
+                }
+            })
+            .collect();
+        let params = CpgParams { omega_rad_per_tick: -omega, ..CpgParams::REST };
+        NavRecord { trajectory, decisions: vec![(0.0, params)], ..NavRecord::default() }
+    }
+
+    #[test]
+    fn smoothing_over_a_gait_cycle_removes_the_sway_but_not_the_progress() {
+        let record = swaying(0.1, 0.2, 0.05, 60.0);
+        let straight_m = 0.1 * 60.0;
+        let raw_m: f64 = record.com_xy().windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum();
+        let smoothed_m = record.smoothed_com_path_m(0.02);
+        assert!(raw_m > 1.5 * straight_m, "the sway adds length: {raw_m}");
+        assert!((smoothed_m - straight_m).abs() < 0.03 * straight_m, "{smoothed_m} m against {straight_m} m");
+    }
+
+    #[test]
+    fn a_body_that_never_moved_its_gait_keeps_its_plain_path() {
+        let mut record = swaying(0.1, 0.0, 0.05, 10.0);
+        record.decisions.clear();
+        assert!((record.smoothed_com_path_m(0.02) - 1.0).abs() < 1e-9);
+        assert_eq!(NavRecord::default().smoothed_com_path_m(0.02), 0.0);
     }
 }
