@@ -192,8 +192,8 @@ enum Command {
         #[arg(long)]
         policy: Vec<PathBuf>,
         /// Tiers to run, comma-separated (default: all, T0 to T5).
-        #[arg(long, value_name = "T0,T1,…", value_parser = |s: &str| flag_value_with("--tiers", s, slither_nav::suite::parse_tiers))]
-        tiers: Option<Vec<slither_nav::suite::Tier>>,
+        #[arg(long, value_name = "T0,T1,…", value_parser = |s: &str| flag_value::<TierList>("--tiers", s))]
+        tiers: Option<TierList>,
         /// Print one JSON object as the last line.
         #[arg(long)]
         json: bool,
@@ -529,9 +529,17 @@ fn flag_value<T: std::str::FromStr<Err: std::fmt::Display>>(flag: &str, text: &s
     text.parse().map_err(|e| format!("{flag} expects {e}"))
 }
 
-/// [`flag_value`] for a value whose parser is a function.
-fn flag_value_with<T>(flag: &str, text: &str, parse: fn(&str) -> Result<T, String>) -> Result<T, String> {
-    parse(text).map_err(|e| format!("{flag}: {e}"))
+/// `--tiers T0,T2`: one value holding the list (clap takes a `Vec` field
+/// for a flag given many times).
+#[derive(Clone, Debug)]
+struct TierList(Vec<slither_nav::suite::Tier>);
+
+impl std::str::FromStr for TierList {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<TierList, String> {
+        slither_nav::suite::parse_tiers(s).map(TierList)
+    }
 }
 
 /// The command line, or exit: help and version print, bad arguments are one
@@ -598,7 +606,7 @@ fn main() {
             navigation::eval_cmd(episodes, size, sizes, map.as_deref(), seed, policy.as_deref(), json, &world, record.as_deref())
         }
         Command::Suite { policy, tiers, json } => {
-            navigation::suite_cmd(&policy, tiers.as_deref().unwrap_or(&slither_nav::suite::Tier::ALL), json)
+            navigation::suite_cmd(&policy, tiers.as_ref().map_or(&slither_nav::suite::Tier::ALL[..], |t| &t.0), json)
         }
         Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step, cpg_agent } => {
             learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step, cpg_agent == CpgAgent::Shipped)

@@ -27,13 +27,13 @@ pub enum NavError {
     #[error(transparent)]
     Record(#[from] slither_io::recording::RecordingError),
     /// A file could not be read.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         /// The file.
         path: String,
-        /// Why.
-        #[source]
-        source: std::io::Error,
+        /// Why (said in the message, so not also a `source` that error
+        /// chains would print a second time).
+        cause: std::io::Error,
     },
 }
 

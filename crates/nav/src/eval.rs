@@ -331,7 +331,7 @@ pub fn run_episodes(
     record: Option<&Path>,
 ) -> crate::Result<Vec<EvalEpisode>> {
     if let Some(dir) = record {
-        std::fs::create_dir_all(dir).map_err(|source| crate::NavError::Io { path: dir.display().to_string(), source })?;
+        std::fs::create_dir_all(dir).map_err(|cause| crate::NavError::Io { path: dir.display().to_string(), cause })?;
     }
     if let EvalWorlds::Map { world: w, .. } = worlds {
         // Inflated once here; every episode's copy of the map shares it.

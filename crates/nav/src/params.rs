@@ -233,7 +233,7 @@ fn load_file(path: Option<&Path>, base: NavConfig) -> crate::Result<(NavConfig, 
         return Ok((base, FileWorld::default()));
     };
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| crate::NavError::Io { path: format!("params file {name}"), source })?;
+    let text = std::fs::read_to_string(path).map_err(|cause| crate::NavError::Io { path: format!("params file {name}"), cause })?;
     let mut file: toml::Table =
         toml::from_str(&text).map_err(|e| crate::error::input!("params file {name}: {}", slither_io::toml_error(&text, &e)))?;
     let found = match file.remove("world") {

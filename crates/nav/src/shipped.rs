@@ -20,7 +20,7 @@ pub fn load_policy_with_source(path: Option<&Path>) -> crate::Result<(Policy, cr
     let owned;
     let bytes: &[u8] = match path {
         Some(p) => {
-            owned = std::fs::read(p).map_err(|source| crate::NavError::Io { path: p.display().to_string(), source })?;
+            owned = std::fs::read(p).map_err(|cause| crate::NavError::Io { path: p.display().to_string(), cause })?;
             &owned
         }
         None => SHIPPED_POLICY,

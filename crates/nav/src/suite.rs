@@ -82,7 +82,7 @@ impl std::str::FromStr for Tier {
         Tier::ALL
             .into_iter()
             .find(|t| t.to_string().eq_ignore_ascii_case(s.trim()))
-            .ok_or_else(|| format!("unknown tier \"{s}\": the tiers are T0, T1, T2, T3, T4 and T5"))
+            .ok_or_else(|| format!("tiers among T0, T1, T2, T3, T4 and T5, comma-separated; \"{s}\" is not a tier"))
     }
 }
 
@@ -397,7 +397,7 @@ mod tests {
     fn tiers_parse_in_suite_order_and_name_the_allowed_ones() {
         assert_eq!(parse_tiers("t2,T0,T2").unwrap(), vec![Tier::T0, Tier::T2]);
         let e = parse_tiers("T0,T6").unwrap_err();
-        assert!(e.contains("\"T6\"") && e.contains("T0, T1, T2, T3, T4 and T5"), "{e}");
+        assert!(e.contains("\"T6\" is not a tier") && e.contains("T0, T1, T2, T3, T4 and T5"), "{e}");
     }
 
     #[test]
