@@ -60,6 +60,7 @@ MACHINES = [
     ("docs/eval/*", "AMD EPYC"),  # rl-*.json and docs/eval/terrain/*
     ("docs/learning/rlpd-*", "AMD EPYC"),
     ("docs/compare/*", "AMD EPYC"),
+    ("docs/suite/*", "AMD EPYC"),
     ("docs/learning/ddpg-paper/*", "2 cores shared with evaluations and builds, CPU not recorded"),
     ("*", "CPU not recorded"),
 ]
@@ -1147,47 +1148,6 @@ KNOWLEDGE_ROWS = [
 ]
 
 
-CELLS = ["2.0", "1.6", "1.4"]
-
-# SPEC §10's harder worlds beside the paper's: (JSON stem under docs/eval/hard, what it is).
-HARD = [("clutter4", "clutter 4 per 100 m² (the suite's default)"), ("clutter20", "clutter 20 per 100 m²"),
-        ("realistic", "`--realism realistic`"), ("clutter4-realistic", "clutter 4 and `--realism realistic`")]
-
-
-def wilson(rel: str) -> str:
-    """The 95 % Wilson interval of a JSON's success rate."""
-    d = load_json(rel)
-    n, z = d["episodes"], 1.96
-    p = float(d["success_rate"])
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return f"[{max(0.0, centre - half):.2f}, {min(1.0, centre + half):.2f}]"
-
-
-def block_bench_hard() -> list[str]:
-    rows = []
-    for stem, what in HARD:
-        rl, gait = f"docs/eval/hard/rl-m4-8-{stem}.json", f"docs/eval/hard/gait12-m4-8-{stem}.json"
-        d = load_json(rl)
-        rows.append([f"{what}, mazes {maze_span(rl)}, {d['episodes']}", code(same_episodes(rl, gait)),
-                     f"{nav_result(rl, bold=True)} {wilson(rl)}", f"{nav_result(gait)} {wilson(gait)}",
-                     measured_many([("shipped", rl), ("12-gait", gait)])])
-    return table(["world", "command (`slither …`)", "shipped RL actor", "12-gait baseline", "date · commit · machine"], rows)
-
-
-def block_bench_cells() -> list[str]:
-    rows = []
-    for c in CELLS:
-        rl, gait = f"docs/eval/cells/rl-m4-8-cell{c}.json", f"docs/eval/cells/gait12-m4-8-cell{c}.json"
-        if float(provenance(rl)["world"].get("cell_m", 3.0)) != float(c):
-            raise ReportError(f"{rl} was not run with {c} m cells")
-        d = load_json(rl)
-        rows.append([f"{c} m cells, mazes {maze_span(rl)}, {d['episodes']}, median plan {fixed(d['median_path_length_m'], 1)} m",
-                     code(same_episodes(rl, gait)), nav_result(rl, bold=True), nav_result(gait),
-                     measured_many([("shipped", rl), ("12-gait", gait)])])
-    return table(["episodes", "command (`slither …`)", "shipped RL actor", "12-gait baseline", "date · commit · machine"], rows)
-
-
 def readme_knowledge() -> tuple[list[str], list[str]]:
     """The README row of the knowledge modes: success and time ratio per world, from KNOWLEDGE_ROWS."""
     parts, used = {}, []
@@ -1237,11 +1197,88 @@ def block_bench_knowledge() -> list[str]:
                   "date · commit · machine"], rows)
 
 
+# SPEC §10's suite, one committed `slither suite --json` per policy: (file, name in the tables,
+# the `--policy` argument that reran it, "" for the shipped policy).
+SUITE = [("docs/suite/shipped.json", "shipped RL actor", ""),
+         ("docs/suite/gait12.json", "12-gait baseline", "policies/dagger-discrete.safetensors"),
+         ("docs/suite/td3.json", "plain TD3", "policies/td3.safetensors")]
+
+
+def suite_reports() -> list[tuple[str, str, str, dict]]:
+    """(file, name, --policy, report) of every committed suite run, all of one suite version and one case list."""
+    out = []
+    for rel, name, policy in SUITE:
+        d = load_json(rel)
+        if len(d["reports"]) != 1:
+            raise ReportError(f"{rel} holds {len(d['reports'])} reports; the tables take one policy per file")
+        out.append((rel, name, policy, d["reports"][0]))
+    versions = {r["suite_version"] for _, _, _, r in out}
+    cases = {tuple((row["tier"], row["case"]) for row in r["rows"]) for _, _, _, r in out}
+    if len(versions) != 1 or len(cases) != 1:
+        raise ReportError(f"the committed suites differ in version or cases ({sorted(versions)}): rerun them with one binary")
+    return out
+
+
+def suite_cell(row: dict, bold: bool = False) -> str:
+    """'0.97 [0.92, 0.99], 3.76 s/m' of one suite row."""
+    lo, hi = row["success_ci95"]
+    value = f"**{rate(row['success_rate'])}**" if bold else rate(row["success_rate"])
+    per_m = "" if row["median_time_per_m"] is None else f", {sig(row['median_time_per_m'])} s/m"
+    return f"{value} [{fixed(lo, 2)}, {fixed(hi, 2)}]{per_m}"
+
+
+def suite_separated(reports) -> list[str]:
+    """'tier case' of the rows where the first two policies' 95 % intervals do not overlap."""
+    (_, _, _, a), (_, _, _, b) = reports[0], reports[1]
+    return [f"{x['tier']} {x['case']}" for x, y in zip(a["rows"], b["rows"])
+            if x["success_ci95"][1] < y["success_ci95"][0] or y["success_ci95"][1] < x["success_ci95"][0]]
+
+
+def block_readme_suite() -> list[str]:
+    reports = suite_reports()
+    names = [name for _, name, _, _ in reports]
+    rows = []
+    for k, row in enumerate(reports[0][3]["rows"]):
+        target = f"≥ {fixed(row['target_success'], 2)}"
+        met = "met" if dec(row["success_rate"]) >= dec(row["target_success"]) else "**missed**"
+        rows.append([row["tier"], row["case"]] + [suite_cell(r["rows"][k], bold=(i == 0)) for i, (_, _, _, r) in enumerate(reports)]
+                    + [f"{target}: {met}"])
+    separated = suite_separated(reports)
+    lines = [f"Suite version {reports[0][3]['suite_version']}; success with its 95 % Wilson interval and the median time "
+             f"per metre of the reached runs; {reports[0][3]['rows'][0]['episodes']} episodes a case unless BENCHMARKS says "
+             f"otherwise; measured {measured_many([(n, rel) for rel, n, _, _ in reports])}.", ""]
+    lines += table(["tier", "case"] + names + ["target (shipped)"], rows)
+    lines += ["", f"The shipped actor and the 12-gait baseline differ beyond their intervals on {len(separated)} of "
+              f"{len(rows)} cases" + (f" ({', '.join(separated)})." if separated else ".")]
+    return lines
+
+
+def block_bench_suite() -> list[str]:
+    reports = suite_reports()
+    rows = []
+    for k, row in enumerate(reports[0][3]["rows"]):
+        cells = []
+        for _, _, _, r in reports:
+            x = r["rows"][k]
+            failures = ", ".join(f"{reason} {n}" for reason, n in x["failures"].items()) or "–"
+            eff = "–" if x["median_path_efficiency"] is None else fixed(x["median_path_efficiency"], 2)
+            cells.append(f"{suite_cell(x)}, eff. {eff}; {failures}")
+        rows.append([f"{row['tier']} {row['case']}", code(f"eval {row['eval_args']}")] + cells)
+    names = [f"{name}" for _, name, _, _ in reports]
+    wall = "; ".join(f"{name} {minutes(r['wall_time_s'])} min" for _, name, _, r in reports)
+    commands = ", ".join(code(f"suite --json{' --policy ' + pol if pol else ''}") for _, _, pol, _ in reports)
+    lines = table(["case", "alone (`slither …`)"] + names, rows)
+    lines += ["", f"Commands: {commands} (one file each in docs/suite/). Wall time of the whole suite: {wall}. "
+              f"Measured {measured_many([(n, rel) for rel, n, _, _ in reports])}."]
+    return lines
+
+
 # ---------------------------------------------------------------- blocks and files
 
 BLOCKS = {
     "README.md": {
         "readme-results": block_readme_results,
+        "readme-suite": block_readme_suite,
     },
     "docs/BENCHMARKS.md": {
         "bench-learning-shipped": block_bench_learning_shipped,
@@ -1255,8 +1292,7 @@ BLOCKS = {
         "bench-terrain-slopes": block_bench_terrain_slopes,
         "bench-terrain-mazes": block_bench_terrain_mazes,
         "bench-knowledge": block_bench_knowledge,
-        "bench-cells": block_bench_cells,
-        "bench-hard": block_bench_hard,
+        "bench-suite": block_bench_suite,
     },
 }
 

@@ -204,47 +204,17 @@ pub fn eval_cmd(
 /// their 95 % intervals.
 pub fn suite_cmd(policies: &[PathBuf], tiers: &[slither_nav::suite::Tier], json_out: bool) -> Result<()> {
     use slither_nav::suite;
-    let cases = suite::cases(tiers);
     let paths: Vec<Option<&Path>> = if policies.is_empty() { vec![None] } else { policies.iter().map(|p| Some(p.as_path())).collect() };
-    // Every policy loads before the first episode runs: a bad file is refused at once.
-    let loaded = paths
-        .iter()
-        .map(|p| {
-            let (policy, source) = slither_nav::load_policy_with_source(*p)?;
-            let base = slither_nav::nav_config_for(&policy)?;
-            Ok((policy, source, base))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let episodes: usize = cases.iter().map(|c| c.episodes).sum::<usize>() * loaded.len();
-    let bar = crate::Progress::new(episodes as u64, "{wide_bar} {pos}/{len} episodes");
-    let mut reports = Vec::new();
-    for (policy, source, base) in &loaded {
-        let report = suite::run(base, policy, source.clone(), &cases, &|| bar.show(None, String::new()))?;
-        bar.suspend(|| if json_out { eprint!("{}", report.text()) } else { print!("{}", report.text()) });
-        reports.push(report);
-    }
+    let bar = crate::Progress::new((suite::episodes(tiers) * paths.len()) as u64, "{wide_bar} {pos}/{len} episodes");
+    let results = suite::run_files(&paths, tiers, &|| bar.show(None, String::new()), &mut |report| {
+        bar.suspend(|| crate::say!(json_out, "{}", report.text().trim_end()))
+    })?;
     drop(bar);
-    let mut separated = Vec::new();
-    for (i, a) in reports.iter().enumerate() {
-        for b in &reports[i + 1..] {
-            let cases = suite::separated_cases(a, b);
-            let line = format!(
-                "{} vs {}: {} of {} cases differ beyond their 95 % intervals{}{}",
-                a.policy.path,
-                b.policy.path,
-                cases.len(),
-                a.rows.len(),
-                if cases.is_empty() { "" } else { ": " },
-                cases.join(", ")
-            );
-            crate::say!(json_out, "{line}");
-            separated.push(serde_json::json!({ "a": a.policy.path, "b": b.policy.path, "cases": cases }));
-        }
+    for pair in &results.separated {
+        crate::say!(json_out, "{}", pair.text());
     }
     if json_out {
-        let mut value = serde_json::json!({ "suite_version": suite::SUITE_VERSION, "reports": reports, "separated": separated });
-        slither_nav::round_floats(&mut value, 6);
-        println!("{value}");
+        println!("{}", results.json());
     }
     Ok(())
 }

@@ -49,7 +49,7 @@ pub use digest::sha256_hex;
 pub use error::{NavError, Result};
 pub use eval::{EvalReport, EvalWorlds, LocalReport, evaluate};
 pub use knowledge::Knowledge;
-pub use navigator::{LocalPolicy, NavConfig, navigate, navigate_observed};
+pub use navigator::{Guidance, LocalPolicy, NavConfig, navigate, navigate_observed};
 pub use outcome::{NavOutcome, NavRecord, NavSummary, Reason, Replan, ReplanCause, ReplanCounts, Sample};
 pub use params::{RunSetup, WorldFlags, callable_settings, load_params};
 pub use provenance::{PolicySource, Provenance, round_floats};

@@ -57,6 +57,31 @@ pub struct NavConfig {
     pub sensor: RangeSensorConfig,
     /// The map built from its scans (SPEC §9).
     pub map: MapConfig,
+    /// What the local policy steers for: the A* plan's waypoints (the
+    /// paper's hierarchy), or the final goal alone (a baseline that
+    /// measures what the global planner adds). Left out of written
+    /// configs when it is the default, so provenance reads as it did.
+    #[serde(skip_serializing_if = "Guidance::is_waypoints")]
+    pub guidance: Guidance,
+}
+
+impl Guidance {
+    fn is_waypoints(&self) -> bool {
+        *self == Guidance::Waypoints
+    }
+}
+
+/// What the local policy is given to steer for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Guidance {
+    /// The A* plan's waypoints, one after another (SPEC §6).
+    #[default]
+    Waypoints,
+    /// Only the final goal, straight from wherever the robot is: no plan
+    /// steers it (one is still made, on the true map, for the time limit
+    /// and the time per metre). Needs full knowledge.
+    GoalOnly,
 }
 
 impl Default for NavConfig {
@@ -75,6 +100,7 @@ impl Default for NavConfig {
             knowledge: Knowledge::Full,
             sensor: RangeSensorConfig::default(),
             map: MapConfig::default(),
+            guidance: Guidance::Waypoints,
         }
     }
 }
@@ -158,6 +184,9 @@ pub fn navigate_observed(
     observer: &mut dyn RunObserver,
 ) -> crate::Result<NavOutcome> {
     let wall_clock = Instant::now();
+    if cfg.guidance == Guidance::GoalOnly && cfg.knowledge != Knowledge::Full {
+        return Err(crate::error::input!("guidance = \"goal_only\" needs knowledge full (no map is built or read), got {}", cfg.knowledge));
+    }
     let costs = world.costs(&cfg.plan);
     // The walls' height, not the rocks' (SPEC §10's clutter is 1 m tall at any wall height).
     let wall_height_m = world.walls.iter().filter(|w| w.shape == slither_sim::WallShape::Box).map(|w| w.height_m).reduce(f64::max);
@@ -175,6 +204,7 @@ pub fn navigate_observed(
     };
     let mut sensing = Sensing::new(cfg, world, truth.start, truth.goal)?;
     let first = match &mut sensing {
+        None if cfg.guidance == Guidance::GoalOnly => goal_only(truth.start, truth.goal),
         None => truth.clone(),
         Some(s) => {
             let planning = Instant::now();
@@ -238,6 +268,19 @@ pub fn navigate_observed(
     outcome.summary.path_efficiency = (smoothed_m > 0.0).then(|| outcome.summary.path_length_m / smoothed_m);
     outcome.summary.wall_time_s = wall_clock.elapsed().as_secs_f64();
     Ok(outcome)
+}
+
+/// The "plan" of [`Guidance::GoalOnly`]: one waypoint, the goal, facing
+/// away from `from`.
+fn goal_only(from: (f64, f64), goal: (f64, f64)) -> slither_plan::Plan {
+    let heading_rad = (goal.1 - from.1).atan2(goal.0 - from.0);
+    slither_plan::Plan {
+        start: from,
+        goal,
+        path: vec![from, goal],
+        length_m: dist(from, goal),
+        waypoints: vec![Waypoint { x: goal.0, y: goal.1, heading_rad }],
+    }
 }
 
 /// The outcome of a run whose first plan failed: unreachable, or an
@@ -589,6 +632,7 @@ impl<'o> Drive<'o> {
         let from = (c.x, c.y);
         let searching = Instant::now();
         let found = match &mut self.sensing {
+            None if run.cfg.guidance == Guidance::GoalOnly => Ok(goal_only(from, run.goal)),
             None => plan_on(&run.world.grid, &run.costs, from, run.goal, &run.cfg.plan),
             Some(s) => s.plan(from, run.goal),
         };

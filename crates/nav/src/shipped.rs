@@ -5,8 +5,6 @@ use std::path::Path;
 
 use slither_learn::checkpoint::Policy;
 
-use slither_task::OBS_DIM;
-
 /// `policies/local-nav.safetensors`, as built into every binary.
 pub const SHIPPED_POLICY: &[u8] = include_bytes!("../../../policies/local-nav.safetensors");
 
@@ -27,7 +25,16 @@ pub fn load_policy_with_source(path: Option<&Path>) -> crate::Result<(Policy, cr
     };
     let name = path.map(|p| p.display().to_string()).unwrap_or_else(|| "the shipped policy".into());
     let policy = Policy::from_bytes(bytes, &name)?;
-    policy.check_shape(OBS_DIM, slither_gait::ACTION_DIM).map_err(|e| crate::error::input!("{name}: {e}"))?;
+    // The header's layout, if it names one this build has, says how many
+    // observations the policy takes; one it does not have is refused here.
+    let layout = slither_task::RecordedTask::of(&policy.header.extra)
+        .map_err(|e| {
+            crate::error::input!("{name}: the header's environment config cannot be read here ({e}); retrain or use a matching slither")
+        })?
+        .env()
+        .map(|env| env.observation)
+        .unwrap_or_default();
+    policy.check_shape(layout.dim(), slither_gait::ACTION_DIM).map_err(|e| crate::error::input!("{name} ({layout} observations): {e}"))?;
     let source = crate::provenance::PolicySource::new(path, bytes, &policy);
     Ok((policy, source))
 }

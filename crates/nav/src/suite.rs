@@ -363,14 +363,95 @@ impl SuiteReport {
 }
 
 /// Where two policies' suites differ beyond their 95 % intervals: the
-/// names of the cases whose success intervals do not overlap.
-pub fn separated_cases(a: &SuiteReport, b: &SuiteReport) -> Vec<String> {
-    a.rows
+/// cases whose success intervals do not overlap.
+#[derive(Clone, Debug, Serialize)]
+pub struct Separation {
+    /// One policy's path ("shipped" for the built-in one).
+    pub a: String,
+    /// The other's.
+    pub b: String,
+    /// "tier case" of each case where they differ.
+    pub cases: Vec<String>,
+    /// Cases compared.
+    pub of: usize,
+}
+
+impl Separation {
+    /// Between `a` and `b`, case by case.
+    pub fn between(a: &SuiteReport, b: &SuiteReport) -> Separation {
+        let cases = a
+            .rows
+            .iter()
+            .zip(&b.rows)
+            .filter(|(x, y)| x.case == y.case && x.separated_from(y))
+            .map(|(x, _)| format!("{} {}", x.tier, x.case))
+            .collect();
+        Separation { a: a.policy.path.clone(), b: b.policy.path.clone(), cases, of: a.rows.len().min(b.rows.len()) }
+    }
+
+    /// One line for people.
+    pub fn text(&self) -> String {
+        let list = if self.cases.is_empty() { String::new() } else { format!(": {}", self.cases.join(", ")) };
+        format!("{} vs {}: {} of {} cases differ beyond their 95 % intervals{list}", self.a, self.b, self.cases.len(), self.of)
+    }
+}
+
+/// The suite over several policies: what `slither suite --json` prints and
+/// `slither.suite` returns.
+#[derive(Clone, Debug, Serialize)]
+pub struct SuiteResults {
+    /// [`SUITE_VERSION`].
+    pub suite_version: &'static str,
+    /// One report per policy, in the order given.
+    pub reports: Vec<SuiteReport>,
+    /// Every pair of policies, compared.
+    pub separated: Vec<Separation>,
+}
+
+impl SuiteResults {
+    /// As JSON, floats to 6 significant digits like every JSON result.
+    pub fn json(&self) -> serde_json::Value {
+        let mut value = serde_json::to_value(self).expect("suite results serialise");
+        crate::provenance::round_floats(&mut value, 6);
+        value
+    }
+}
+
+/// Runs `tiers` for each policy file (None: the shipped policy), every file
+/// loaded before the first episode so that a bad one is refused at once.
+/// `on_episode` is called after each episode and `on_report` with each
+/// policy's report as it completes.
+pub fn run_files(
+    policies: &[Option<&std::path::Path>],
+    tiers: &[Tier],
+    on_episode: &(dyn Fn() + Sync),
+    on_report: &mut dyn FnMut(&SuiteReport),
+) -> crate::Result<SuiteResults> {
+    let suite_cases = cases(tiers);
+    let loaded = policies
         .iter()
-        .zip(&b.rows)
-        .filter(|(x, y)| x.case == y.case && x.separated_from(y))
-        .map(|(x, _)| format!("{} {}", x.tier, x.case))
-        .collect()
+        .map(|p| {
+            let (policy, source) = crate::load_policy_with_source(*p)?;
+            let base = crate::nav_config_for(&policy)?;
+            Ok((policy, source, base))
+        })
+        .collect::<crate::Result<Vec<_>>>()?;
+    let mut reports = Vec::with_capacity(loaded.len());
+    for (policy, source, base) in &loaded {
+        let report = run(base, policy, source.clone(), &suite_cases, on_episode)?;
+        on_report(&report);
+        reports.push(report);
+    }
+    let mut separated = Vec::new();
+    for (i, a) in reports.iter().enumerate() {
+        separated.extend(reports[i + 1..].iter().map(|b| Separation::between(a, b)));
+    }
+    Ok(SuiteResults { suite_version: SUITE_VERSION, reports, separated })
+}
+
+/// Episodes the suite runs over `tiers` for one policy.
+pub fn episodes(tiers: &[Tier]) -> usize {
+    cases(tiers).iter().map(|c| c.episodes).sum()
 }
 
 fn short_sha(sha: &str) -> &str {

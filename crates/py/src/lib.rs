@@ -51,6 +51,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(worlds::load_map, m)?)?;
     m.add_function(wrap_pyfunction!(navigation::navigate, m)?)?;
     m.add_function(wrap_pyfunction!(navigation::save_policy, m)?)?;
+    m.add_function(wrap_pyfunction!(navigation::suite, m)?)?;
     m.add("OBS_DIM", slither_task::OBS_DIM)?;
     // Columns of `navigate(..., trajectory=True)`'s rows (trajectory.csv's).
     m.add("TRAJECTORY_COLUMNS", Sample::columns(LocalNavConfig::default().sim.robot.n_links - 1))?;

@@ -250,6 +250,22 @@ impl PyEvaluation {
     }
 }
 
+/// SPEC §10's suite, as `slither suite --json` prints it: `policies` the
+/// policy files (None in the list: the shipped policy), `tiers` a
+/// comma-separated list ("T0,T2"; None: every tier).
+#[pyfunction]
+#[pyo3(signature = (policies, tiers = None))]
+pub fn suite(py: Python<'_>, policies: Vec<Option<PathBuf>>, tiers: Option<&str>) -> PyResult<String> {
+    use slither_nav::suite;
+    let tiers = match tiers {
+        Some(list) => suite::parse_tiers(list).map_err(|e| PyValueError::new_err(format!("tiers expects {e}")))?,
+        None => suite::Tier::ALL.to_vec(),
+    };
+    let paths: Vec<Option<&std::path::Path>> = policies.iter().map(|p| p.as_deref()).collect();
+    let results = py.allow_threads(|| suite::run_files(&paths, &tiers, &|| {}, &mut |_| {})).map_err(value_error)?;
+    Ok(results.json().to_string())
+}
+
 /// Writes a slither policy file (continuous, tanh output, no observation
 /// normalisation) from an actor trained elsewhere: `weights[l]` is layer
 /// l's matrix as PyTorch's `nn.Linear` holds it (out × in), `biases[l]` its

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use slither_gait::GaitConfig;
 use slither_sim::{SimConfig, WallBox};
 
+use crate::env::ObservationLayout;
 use crate::randomize::DomainRandomization;
 use crate::realism::Realism;
 use crate::reward::RewardWeights;
@@ -20,6 +21,8 @@ pub struct LocalNavConfig {
     pub gait: GaitConfig,
     /// Observation frame.
     pub frame: FrameKind,
+    /// What the policy observes (recorded in every policy header).
+    pub observation: ObservationLayout,
     /// How long an action is held, s.
     pub decision_s: f64,
     /// Decisions per training episode (80 × 2 s = 160 s); the end is a truncation.
@@ -110,6 +113,7 @@ impl Default for LocalNavConfig {
             sim: SimConfig::default(),
             gait: GaitConfig::default(),
             frame: FrameKind::Robot,
+            observation: ObservationLayout::Paper21,
             decision_s: 2.0,
             episode_decisions: 80,
             goal_square_m: 8.0,

@@ -13,8 +13,70 @@ use crate::config::{ArenaWalls, LocalNavConfig};
 use crate::reward::RewardWeights;
 use crate::robot::{FrameKind, Robot, TickObserver, axis_angle, yaw_rotation};
 
-/// Length of the observation.
+/// Length of the paper's observation ([`ObservationLayout::Paper21`]).
 pub const OBS_DIM: usize = 21;
+
+/// What the local policy observes. SPEC §9: the paper's 21 values unless a
+/// policy's header names another layout. Headers record it as
+/// `config.env.observation`; a header without it (every policy written
+/// before 2026-12-22) observes the paper's 21.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ObservationLayout {
+    /// The paper's 21: 11 joint angles, the mean IMU specific force (3),
+    /// the goal displacement in the ego frame (3), the rotation to the
+    /// waypoint frame as axis (3) and angle (1).
+    #[default]
+    Paper21,
+}
+
+impl ObservationLayout {
+    /// Every layout this build can produce.
+    pub const ALL: [ObservationLayout; 1] = [ObservationLayout::Paper21];
+
+    /// Its name in headers and configs.
+    pub fn name(self) -> &'static str {
+        match self {
+            ObservationLayout::Paper21 => "paper-21",
+        }
+    }
+
+    /// Values per observation.
+    pub fn dim(self) -> usize {
+        match self {
+            ObservationLayout::Paper21 => OBS_DIM,
+        }
+    }
+}
+
+impl std::fmt::Display for ObservationLayout {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ObservationLayout {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<ObservationLayout, String> {
+        ObservationLayout::ALL.into_iter().find(|l| l.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = ObservationLayout::ALL.iter().map(|l| l.name()).collect();
+            format!("observation layout \"{s}\" is not one this build has ({})", names.join(", "))
+        })
+    }
+}
+
+impl serde::Serialize for ObservationLayout {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for ObservationLayout {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
+    }
+}
 
 /// A goal and the heading of the waypoint frame's x axis there.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -284,7 +346,7 @@ pub fn evaluate<E: LocalTask>(
 
 impl Env for LocalNavEnv {
     fn obs_dim(&self) -> usize {
-        OBS_DIM
+        self.cfg.observation.dim()
     }
 
     fn act_dim(&self) -> usize {

@@ -40,6 +40,7 @@ __all__ = [
     "load_map",
     "navigate",
     "evaluate",
+    "suite",
     "grid_cells",
     "OBS_DIM",
     "TRAJECTORY_COLUMNS",
@@ -473,6 +474,22 @@ def evaluate(
             realism=realism,
         ).run(int(episodes))
     )
+
+
+def suite(policies=(None,), tiers=None):
+    """SPEC §10's evaluation suite, exactly as `slither suite --json`:
+    `policies` a sequence of policy files (None: the shipped policy),
+    `tiers` "T0,T2" or a sequence of tier names (default: every tier,
+    T0 to T5). Returns suite_version, reports (per policy: its rows, each
+    with tier, case, eval_args, episodes, success_rate, success_ci95,
+    median_time_per_m, median_path_efficiency, failures, target_success)
+    and separated (per pair of policies, the cases whose 95 % intervals
+    do not overlap)."""
+    if isinstance(policies, (str, bytes)) or hasattr(policies, "__fspath__"):
+        policies = [policies]
+    if tiers is not None and not isinstance(tiers, str):
+        tiers = ",".join(str(t) for t in tiers)
+    return json.loads(_core.suite([_optional_path(p) for p in policies], tiers))
 
 
 def _evaluation(*, sizes, map, seed, policy, wall_height_m, params, terrain, knowledge, cell_m, clutter, realism):
