@@ -211,6 +211,8 @@ def file_commit(rel: str) -> tuple[str, str]:
 
 def provenance(rel: str) -> dict | None:
     d = load_json(rel) if rel.endswith(".json") else None
+    if isinstance(d, dict) and "reports" in d:  # `slither suite --json`: the binary of its first report
+        return {"git_commit": d["reports"][0]["git_commit"]}
     return d.get("provenance") if isinstance(d, dict) else None
 
 
@@ -309,7 +311,17 @@ def eval_args(rel: str) -> str:
     realism = realism_spec(p)
     if realism:
         args.append(f"--realism {realism}")
+    guidance = p["params"].get("guidance", "waypoints")
+    if guidance != "waypoints":
+        params = GUIDANCE_PARAMS.get(guidance)
+        if params is None or load_toml(params).get("guidance") != guidance:
+            raise ReportError(f"{rel}: no committed params file sets guidance = {guidance!r}")
+        args.append(f"--params {params}")
     return " ".join(args) + terrain_arg(p)
+
+
+# The committed params file of each non-default guidance.
+GUIDANCE_PARAMS = {"goal_only": "configs/goal-only.toml"}
 
 
 REALISM_KEYS = [("imu_noise", "imu_noise_mps2"), ("imu_bias", "imu_bias_mps2"), ("attitude_noise", "attitude_noise_rad"),
@@ -1267,10 +1279,108 @@ def block_bench_suite() -> list[str]:
     names = [f"{name}" for _, name, _, _ in reports]
     wall = "; ".join(f"{name} {minutes(r['wall_time_s'])} min" for _, name, _, r in reports)
     commands = ", ".join(code(f"suite --json{' --policy ' + pol if pol else ''}") for _, _, pol, _ in reports)
+    wall += " (builds or tests ran beside each run, so these are bounds, not benchmarks)"
     lines = table(["case", "alone (`slither …`)"] + names, rows)
     lines += ["", f"Commands: {commands} (one file each in docs/suite/). Wall time of the whole suite: {wall}. "
               f"Measured {measured_many([(n, rel) for rel, n, _, _ in reports])}."]
     return lines
+
+
+# The paper's claims (quoted from its text) beside what slither measured.
+GOAL_ONLY = "docs/eval/goal-only-m4-8.json"  # the shipped actor without A* waypoints, NAV's m4-8 episodes
+COMPARE_TD3 = "docs/compare/compare.csv"
+DDPG_PAPER = "docs/learning/ddpg-paper/metrics.csv"
+PAPER_STEPS = 3_000_000  # Fig. 22's "3M running steps"
+
+
+def suite_row(case: str) -> dict:
+    """The shipped policy's suite row of `case`."""
+    report = load_json("docs/suite/shipped.json")["reports"][0]
+    return next(r for r in report["rows"] if r["case"] == case)
+
+
+def block_readme_claims() -> list[str]:
+    rows = []
+    # Training time.
+    seed1 = metrics("docs/learning/rlpd-seed1/metrics.csv")
+    first = first_at(seed1, "0.95")
+    t0 = [r for r in load_json("docs/suite/shipped.json")["reports"][0]["rows"] if r["tier"] == "T0"]
+    within_hour = dec(first["wall_s"]) < 3600
+    rows.append(["\"our method learns to navigate in complex mazes within hours\"",
+                 f"local success {rate(first['success_rate'])} after {decisions(first['env_steps'])} decisions, "
+                 f"{minutes(first['wall_s'])} min on 2 cores; then the suite's T0 mazes "
+                 + ", ".join(f"{r['case'].removeprefix('mazes ')} {rate(r['success_rate'])}" for r in t0),
+                 code("train --config policies/local-nav.toml"), "holds, in minutes" if within_hour else "holds"])
+    # Zero-shot deployment.
+    shipped_rows = load_json("docs/suite/shipped.json")["reports"][0]["rows"]
+    maps = [load_json(rl) for name, rl, _ in NAV if name in ("warehouse", "office")]
+    papers = [r["success_rate"] for r in t0] + [m["success_rate"] for m in maps]
+    weak = [r for r in shipped_rows if dec(r["success_rate"]) < dec("0.9")]
+    rest = [r for r in shipped_rows if r["tier"] != "T0" and r not in weak]
+    rows.append(["\"can be directly deployed to arbitrary new environments in a zero-shot fashion\"",
+                 f"the paper's mazes (T0) and the committed maps {span(papers, rate)}; the suite's other cases "
+                 f"{span([r['success_rate'] for r in rest], rate)}, except "
+                 + ", ".join(f"{r['tier']} {r['case']} {rate(r['success_rate'])}" for r in weak),
+                 code("suite"),
+                 "holds on the paper's worlds; not in " + ", ".join(f"{r['tier']} {r['case']}" for r in weak)
+                 if weak else "holds"])
+    # The planner's value.
+    planned, direct = load_json(NAV[1][1]), load_json(GOAL_ONLY)
+    reasons = {}
+    for f in direct["failures"]:
+        reasons[f["reason"]] = reasons.get(f["reason"], 0) + 1
+    why = ", ".join(f"{n} `{r}`" for r, n in sorted(reasons.items()))
+    direct_speed = "" if direct["median_time_per_m"] is None else f", {sig(direct['median_time_per_m'])} s/m"
+    holds = dec(direct["success_rate"]) < dec(planned["success_rate"])
+    rows.append(["\"the global planning module decomposes complex navigation problems into reusable simple local "
+                 "navigation problems\"",
+                 f"mazes {maze_span(GOAL_ONLY)}, {direct['episodes']} episodes: with A* waypoints {nav_result(NAV[1][1])}; "
+                 f"the same policy steering for the goal alone {rate(direct['success_rate'])}{direct_speed}"
+                 + (f" ({why})" if why else ""),
+                 code(eval_args(GOAL_ONLY)), "holds" if holds else "does not hold here"])
+    # 0.5 Hz.
+    rows.append(["\"we let RL algorithm learn at a frequency of 0.5Hz … this design enables the RL algorithm to run "
+                 "more efficiently by reducing the rolling out length\"",
+                 "not measured: no run varies the decision rate yet", "—", "not measured yet"])
+    # Fig. 22.
+    curves = load_csv(COMPARE_TD3)
+    rate_of = {}
+    for agent in ("rl-cpg", "joint-space"):
+        last = [r for r in curves if r["agent"] == agent][-1]
+        rate_of[agent] = (dec(last["env_steps"]) / dec(last["wall_s"]), dec(last["wall_s"]))
+    cpg_first = next((r for r in curves if r["agent"] == "rl-cpg" and dec(r["success_rate"]) >= dec("0.9")), None)
+    joint_best = max(dec(r["success_rate"]) for r in curves if r["agent"] == "joint-space")
+    hours = {a: fixed(PAPER_STEPS / r / 3600, 1) for a, (r, _) in rate_of.items()}
+    rows.append(["\"we compare the training time of both schemes … with 3M running steps … the RL-CPG method "
+                 "significantly reduces the training time\" (Fig. 22)",
+                 f"3M steps, extrapolated from the rates of a {minutes(rate_of['rl-cpg'][1])}-min run each: RL-CPG "
+                 f"{hours['rl-cpg']} h (a step is a 2 s decision), joint space {hours['joint-space']} h (a step is 20 ms): "
+                 f"per step the joint-space agent is the cheaper; at equal wall time RL-CPG reaches 0.9 local success in "
+                 f"{minutes(cpg_first['wall_s'])} min, joint space never passes {fixed(joint_best, 2)}",
+                 code("compare --budget-minutes 30 --n-step 3 --evaluations 20 --cpg-agent td3"),
+                 "holds in kind: less time to learn the task, not less time per step"
+                 if cpg_first and rate_of["joint-space"][0] > rate_of["rl-cpg"][0] else "holds"])
+    # DDPG.
+    ddpg = metrics(DDPG_PAPER)
+    best = max(r["success_rate"] for r in ddpg)
+    rows.append(["\"The total number of episodes is 40k that can be trained in a few hours. DDPG algorithm is "
+                 "adopted\"",
+                 f"DDPG with the paper's network widths: best local success {fixed(best, 2)} in "
+                 f"{decisions(ddpg[-1]['env_steps'])} decisions ({minutes(ddpg[-1]['wall_s'])} min), when it was "
+                 f"stopped: {fixed(dec(ddpg[-1]['env_steps']) / dec(40_000 * 80) * 100, 1)} % of 40k episodes of 80 decisions",
+                 code("train --config configs/ddpg-paper.toml"),
+                 "not shown here: the run stopped early" if best < dec("0.9") else "holds"])
+    # Ego-centric sensing.
+    t3 = suite_row("clutter 4 + realistic")
+    rows.append(["\"the robot uses ego-centric perception in training, which can be collected directly from on-body "
+                 "sensors\"",
+                 f"with realistic IMU noise and bias, attitude and position errors and 50 ms latency, among rocks: "
+                 f"{rate(t3['success_rate'])} [{fixed(t3['success_ci95'][0], 2)}, {fixed(t3['success_ci95'][1], 2)}] (T3)",
+                 code(f"eval {t3['eval_args']}"), "holds" if dec(t3["success_rate"]) >= dec("0.9") else "does not hold here"])
+    lines = table(["the paper says", "measured here", "command (`slither …`)", "verdict"], rows)
+    sources = [("training", "docs/learning/rlpd-seed1/metrics.csv"), ("suite", "docs/suite/shipped.json"),
+               ("goal only", GOAL_ONLY), ("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER)]
+    return lines + ["", f"Measured {measured_many(sources)}."]
 
 
 # ---------------------------------------------------------------- blocks and files
@@ -1279,6 +1389,7 @@ BLOCKS = {
     "README.md": {
         "readme-results": block_readme_results,
         "readme-suite": block_readme_suite,
+        "readme-claims": block_readme_claims,
     },
     "docs/BENCHMARKS.md": {
         "bench-learning-shipped": block_bench_learning_shipped,
