@@ -37,10 +37,10 @@ fn headers_record_the_layout_and_a_missing_one_is_the_papers() {
 fn a_layout_this_build_lacks_or_a_width_that_does_not_match_is_refused_in_one_line() {
     let (shipped, _) = load_policy_with_source(None).unwrap();
     let mut other = shipped.clone();
-    other.header.extra["config"]["env"]["observation"] = "paper-21+sectors-8".into();
+    other.header.extra["config"]["env"]["observation"] = "paper-21+sectors-16".into();
     let path = write(&other, "sectors");
     let e = refusal(&path);
-    assert!(e.contains("observation layout \"paper-21+sectors-8\" is not one this build has (paper-21)"), "{e}");
+    assert!(e.contains("observation layout \"paper-21+sectors-16\" is not one this build has (paper-21, paper-21+sectors-8)"), "{e}");
     std::fs::remove_file(path).ok();
 
     let mut rng = rand::rngs::StdRng::seed_from_u64(1);
@@ -50,5 +50,17 @@ fn a_layout_this_build_lacks_or_a_width_that_does_not_match_is_refused_in_one_li
     let path = write(&Policy::new(&wide, &Normalizer::new(29, false), extra), "wide");
     let e = refusal(&path);
     assert!(e.contains("paper-21 observations") && e.contains("29"), "{e}");
+    std::fs::remove_file(path).ok();
+
+    // The same actor under the layout that has 29 loads, and its task
+    // observes that layout when it navigates.
+    let mut extra = shipped.header.extra.clone();
+    extra["config"]["env"]["observation"] = "paper-21+sectors-8".into();
+    let path = write(&Policy::new(&wide, &Normalizer::new(29, false), extra), "sectors-ok");
+    let (policy, _) = load_policy_with_source(Some(&path)).unwrap();
+    let cfg = slither_nav::nav_config_for(&policy).unwrap();
+    assert_eq!(cfg.local.observation, ObservationLayout::Paper21Sectors8);
+    let run = slither_nav::navigate(&cfg, &slither_nav::World::maze(3, 3, 1, 1.0), (1.5, 1.5), (7.5, 7.5), &policy).unwrap();
+    assert!(!run.record.decisions.is_empty(), "{}", run.summary.detail);
     std::fs::remove_file(path).ok();
 }

@@ -303,7 +303,8 @@ pub fn save_policy(path: PathBuf, weights: Vec<Vec<Vec<f32>>>, biases: Vec<Vec<f
 }
 
 /// A policy file (`slither train`'s, or the shipped one) as a Python
-/// callable: observation (21 floats) → action (7 floats).
+/// callable: observation (21 floats, or as many as its header's layout
+/// has) → action (7 floats).
 #[pyclass(module = "slither._core", name = "PolicyFile")]
 pub struct PyPolicyFile {
     policy: Policy,
@@ -318,8 +319,9 @@ impl PyPolicyFile {
     }
 
     fn __call__(&self, obs: Vec<f32>) -> PyResult<Vec<f32>> {
-        if obs.len() != slither_task::OBS_DIM {
-            return Err(PyValueError::new_err(format!("an observation has {} entries, got {}", slither_task::OBS_DIM, obs.len())));
+        let want = self.policy.obs_dim();
+        if obs.len() != want {
+            return Err(PyValueError::new_err(format!("an observation of this policy has {want} entries, got {}", obs.len())));
         }
         Ok(self.policy.act(&obs))
     }

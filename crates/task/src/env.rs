@@ -27,16 +27,31 @@ pub enum ObservationLayout {
     /// waypoint frame as axis (3) and angle (1).
     #[default]
     Paper21,
+    /// The paper's 21, then [`RANGE_SECTORS`] range features: the nearest
+    /// wall or rock in each 45° sector around the observation frame's
+    /// heading (straight ahead first, then counter-clockwise), over
+    /// [`RANGE_FEATURE_MAX_M`] (1: nothing within reach). Each is the
+    /// least of [`BEAMS_PER_SECTOR`] beams cast from the head, levelled,
+    /// at the decision (SPEC §9's sensor geometry, without its noise).
+    Paper21Sectors8,
 }
+
+/// Range sectors of [`ObservationLayout::Paper21Sectors8`].
+pub const RANGE_SECTORS: usize = 8;
+/// Beams cast per sector, evenly spread across it.
+pub const BEAMS_PER_SECTOR: usize = 4;
+/// The range features' reach, m (SPEC §9's sensor's maximum range).
+pub const RANGE_FEATURE_MAX_M: f64 = 4.0;
 
 impl ObservationLayout {
     /// Every layout this build can produce.
-    pub const ALL: [ObservationLayout; 1] = [ObservationLayout::Paper21];
+    pub const ALL: [ObservationLayout; 2] = [ObservationLayout::Paper21, ObservationLayout::Paper21Sectors8];
 
     /// Its name in headers and configs.
     pub fn name(self) -> &'static str {
         match self {
             ObservationLayout::Paper21 => "paper-21",
+            ObservationLayout::Paper21Sectors8 => "paper-21+sectors-8",
         }
     }
 
@@ -44,8 +59,29 @@ impl ObservationLayout {
     pub fn dim(self) -> usize {
         match self {
             ObservationLayout::Paper21 => OBS_DIM,
+            ObservationLayout::Paper21Sectors8 => OBS_DIM + RANGE_SECTORS,
         }
     }
+}
+
+/// The range features of [`ObservationLayout::Paper21Sectors8`] for a
+/// frame heading `yaw_rad`: per sector, the nearest return over
+/// [`RANGE_FEATURE_MAX_M`].
+pub fn range_features(sim: &slither_sim::Sim, yaw_rad: f64) -> [f32; RANGE_SECTORS] {
+    let head = sim.state.head_pos;
+    let sector_rad = std::f64::consts::TAU / RANGE_SECTORS as f64;
+    let mut features = [1.0f32; RANGE_SECTORS];
+    for (s, feature) in features.iter_mut().enumerate() {
+        let nearest = (0..BEAMS_PER_SECTOR)
+            .filter_map(|b| {
+                let offset = ((b as f64 + 0.5) / BEAMS_PER_SECTOR as f64 - 0.5) * sector_rad;
+                let angle = yaw_rad + s as f64 * sector_rad + offset;
+                sim.wall_grid().cast_ray([head.x, head.y], [angle.cos(), angle.sin()], head.z, RANGE_FEATURE_MAX_M)
+            })
+            .fold(RANGE_FEATURE_MAX_M, f64::min);
+        *feature = (nearest / RANGE_FEATURE_MAX_M) as f32;
+    }
+    features
 }
 
 impl std::fmt::Display for ObservationLayout {
@@ -95,7 +131,7 @@ pub struct Goal {
 /// waypoint frame as unit axis and angle/π.
 pub fn observation(robot: &Robot, cfg: &LocalNavConfig, goal: Goal) -> Vec<f32> {
     let frame = robot.observed_frame(cfg.frame);
-    let mut obs = Vec::with_capacity(OBS_DIM);
+    let mut obs = Vec::with_capacity(cfg.observation.dim());
     obs.extend(robot.sim.state.joint_pos.iter().map(|&q| q as f32));
     obs.extend(robot.imu_mean().iter().map(|&f| (f / slither_sim::STANDARD_GRAVITY_MPS2) as f32));
     let to_goal = Vec3::new(goal.x - frame.origin.x, goal.y - frame.origin.y, 0.0);
@@ -104,6 +140,9 @@ pub fn observation(robot: &Robot, cfg: &LocalNavConfig, goal: Goal) -> Vec<f32> 
     let (axis, angle) = axis_angle(&(frame.rot.transpose() * yaw_rotation(goal.heading_rad)));
     obs.extend(axis.iter().map(|&a| a as f32));
     obs.push((angle / std::f64::consts::PI) as f32);
+    if cfg.observation == ObservationLayout::Paper21Sectors8 {
+        obs.extend(range_features(&robot.sim, frame.yaw()));
+    }
     obs
 }
 

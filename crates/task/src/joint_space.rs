@@ -7,7 +7,7 @@ use slither_learn::{Env, Step};
 
 use crate::TaskError;
 use crate::config::LocalNavConfig;
-use crate::env::{LocalNavEnv, LocalTask, OBS_DIM, ResetOptions};
+use crate::env::{LocalNavEnv, LocalTask, ResetOptions};
 use crate::robot::Controller;
 
 /// Joint-space local navigation.
@@ -65,7 +65,7 @@ impl Controller for JointControl<'_> {
 
 impl Env for JointSpaceEnv {
     fn obs_dim(&self) -> usize {
-        OBS_DIM
+        self.task.config().observation.dim()
     }
 
     fn act_dim(&self) -> usize {

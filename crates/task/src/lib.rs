@@ -43,7 +43,10 @@ pub mod robot;
 pub mod teacher;
 
 pub use config::{ArenaWalls, LocalNavConfig};
-pub use env::{Goal, LocalNavEnv, LocalTask, OBS_DIM, ObservationLayout, ResetOptions, evaluate, observation};
+pub use env::{
+    BEAMS_PER_SECTOR, Goal, LocalNavEnv, LocalTask, OBS_DIM, ObservationLayout, RANGE_FEATURE_MAX_M, RANGE_SECTORS, ResetOptions, evaluate,
+    observation, range_features,
+};
 pub use eval::{LocalEval, local_eval, local_eval_in};
 pub use joint_space::JointSpaceEnv;
 pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, sweep_csv, sweep_text, time_gait_layer};

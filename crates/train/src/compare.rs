@@ -10,7 +10,7 @@ use serde::Serialize;
 use slither_learn::checkpoint::Policy;
 use slither_learn::{Agent, AgentConfig, Algo, LoopConfig, OffPolicy};
 
-use slither_task::{JointSpaceEnv, LocalNavConfig, LocalNavEnv, LocalTask, OBS_DIM, local_eval_in};
+use slither_task::{JointSpaceEnv, LocalNavConfig, LocalNavEnv, LocalTask, local_eval_in};
 
 use crate::error::TrainError;
 
@@ -187,7 +187,7 @@ fn run_agent<E: LocalTask + 'static>(
     on_row: &mut dyn FnMut(&CompareRow),
 ) -> Result<Vec<CompareRow>, TrainError> {
     let agent_cfg = AgentConfig { gamma, ..cfg.agent.clone() };
-    let mut agent = Agent::new(OBS_DIM, template.act_dim(), agent_cfg, cfg.seed)?;
+    let mut agent = Agent::new(template.obs_dim(), template.act_dim(), agent_cfg, cfg.seed)?;
     let envs = vec![template.clone(); cfg.rollout.n_envs];
     let mut lp = OffPolicy::new(envs, cfg.rollout.clone(), gamma, cfg.seed, None);
     let budget_s = cfg.budget_minutes * 60.0;

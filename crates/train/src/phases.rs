@@ -4,7 +4,7 @@
 
 use slither_learn::checkpoint::Policy;
 use slither_learn::{Agent, Dagger, LoopConfig, OffPolicy, Replay};
-use slither_task::{LocalNavEnv, LookaheadTeacher, OBS_DIM, TaskError};
+use slither_task::{LocalNavEnv, LookaheadTeacher, TaskError};
 
 use crate::config::TrainConfig;
 use crate::error::TrainError;
@@ -59,7 +59,7 @@ impl Method {
     /// checkpoint held).
     pub(crate) fn first_phase(self, setup: &Setup, c: &Counters, saved: &mut Saved, seed: u64) -> Result<Phase, TrainError> {
         let cfg = setup.cfg;
-        let fresh = || Replay::new(OBS_DIM, setup.act_dim, cfg.rollout.buffer_size);
+        let fresh = || Replay::new(setup.obs_dim, setup.act_dim, cfg.rollout.buffer_size);
         Ok(match self {
             Method::Ddpg | Method::Td3 => {
                 let mut o = OffPolicy::new(setup.envs()?, cfg.rollout.clone(), cfg.agent.gamma, seed, saved.replay.take());
@@ -127,13 +127,15 @@ pub(crate) struct Setup<'a> {
     pub(crate) cfg: &'a TrainConfig,
     pub(crate) head: Option<Vec<[f32; slither_gait::ACTION_DIM]>>,
     pub(crate) act_dim: usize,
+    /// Observations per decision (the task's layout).
+    pub(crate) obs_dim: usize,
 }
 
 impl Setup<'_> {
     pub(crate) fn new(cfg: &TrainConfig) -> Setup<'_> {
         let head = cfg.method.uses_head(cfg).then(|| LookaheadTeacher::default().candidates);
         let act_dim = head.as_ref().map(|h| h.len()).unwrap_or(slither_gait::ACTION_DIM);
-        Setup { cfg, head, act_dim }
+        Setup { cfg, head, act_dim, obs_dim: cfg.env.observation.dim() }
     }
 
     /// `rollout.n_envs` fresh envs of the task.

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use slither_learn::{Agent, Progress, Replay};
-use slither_task::{LocalEval, LookaheadTeacher, OBS_DIM, TrainingRecord, local_eval};
+use slither_task::{LocalEval, LookaheadTeacher, TrainingRecord, local_eval};
 
 use crate::config::TrainConfig;
 use crate::error::TrainError;
@@ -115,7 +115,7 @@ impl Files {
         }
         agent.load_state_tensors(&tensors).map_err(|e| bad(format!("{e} (was it written with another config?)")))?;
         let load = |prefix: &str| -> Result<Replay, TrainError> {
-            let mut r = Replay::new(OBS_DIM, act_dim, cfg.rollout.buffer_size);
+            let mut r = Replay::new(cfg.env.observation.dim(), act_dim, cfg.rollout.buffer_size);
             r.load_tensors(prefix, &tensors).map_err(bad)?;
             Ok(r)
         };
@@ -247,7 +247,7 @@ impl<'a> Run<'a> {
         slither_io::write_atomic(&out.join("config.toml"), effective.as_bytes())
             .map_err(|cause| TrainError::WriteInto { dir: out.display().to_string(), cause })?;
         let setup = Setup::new(cfg);
-        let mut agent = Agent::new(OBS_DIM, setup.act_dim, cfg.agent.clone(), cfg.seed)?;
+        let mut agent = Agent::new(setup.obs_dim, setup.act_dim, cfg.agent.clone(), cfg.seed)?;
         let files = Files::new(out)?;
         let mut rows = Vec::new();
         let (c, mut saved) = if resume {

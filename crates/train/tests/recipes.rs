@@ -9,7 +9,9 @@ use slither_train::{MetricsRow, TrainConfig, train};
 /// decisions on 1 short goal, the prior phase and warm-up cut to 8
 /// decisions, small minibatches. Returns its rows and best policy.
 fn tiny_run(path: &str, decisions: u64) -> (TrainConfig, Vec<MetricsRow>, Policy) {
-    let text = std::fs::read_to_string(format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))).expect(path);
+    let file =
+        if std::path::Path::new(path).is_absolute() { path.to_string() } else { format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR")) };
+    let text = std::fs::read_to_string(&file).expect(path);
     let mut cfg = TrainConfig::from_toml(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
     cfg.rollout.n_envs = 2;
     cfg.rollout.warmup_steps = 8;
@@ -72,4 +74,21 @@ fn the_shipped_and_terrain_recipes_label_only_their_prior_phase() {
         assert!(!cfg.env.randomize.is_off(), "{path}: randomised episodes");
         assert_eq!(policy.header.kind(), PolicyKind::Continuous, "{path}");
     }
+}
+
+#[test]
+fn a_recipe_with_range_features_trains_an_actor_as_wide_as_its_layout_and_records_it() {
+    let mut text = std::fs::read_to_string(format!("{}/../../policies/local-nav.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    text = text.replace("[env.randomize]", "[env]\nobservation = \"paper-21+sectors-8\"\n\n[env.randomize]");
+    let dir = std::env::temp_dir().join(format!("slither-recipe-sectors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("sectors.toml");
+    std::fs::write(&config, text).unwrap();
+    let (cfg, rows, policy) = tiny_run(config.to_str().unwrap(), 16);
+    assert_eq!(cfg.env.observation, slither_task::ObservationLayout::Paper21Sectors8);
+    assert!(!rows.is_empty());
+    assert_eq!(policy.header.sizes[0], 29, "{:?}", policy.header.sizes);
+    let record = slither_task::RecordedTask::of(&policy.header.extra).unwrap();
+    assert_eq!(record.env().map(|e| e.observation), Some(slither_task::ObservationLayout::Paper21Sectors8));
+    std::fs::remove_dir_all(dir).ok();
 }
