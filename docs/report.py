@@ -36,7 +36,6 @@ import fnmatch
 import functools
 import hashlib
 import json
-import math
 import re
 import subprocess
 import sys
@@ -1304,6 +1303,8 @@ def block_readme_claims() -> list[str]:
     # Training time.
     seed1 = metrics("docs/learning/rlpd-seed1/metrics.csv")
     first = first_at(seed1, "0.95")
+    if first is None:
+        raise ReportError("docs/learning/rlpd-seed1/metrics.csv never reaches 0.95: the training row needs rewriting")
     t0 = [r for r in load_json("docs/suite/shipped.json")["reports"][0]["rows"] if r["tier"] == "T0"]
     within_hour = dec(first["wall_s"]) < 3600
     rows.append(["\"our method learns to navigate in complex mazes within hours\"",
@@ -1322,8 +1323,8 @@ def block_readme_claims() -> list[str]:
                  f"{span([r['success_rate'] for r in rest], rate)}, except "
                  + ", ".join(f"{r['tier']} {r['case']} {rate(r['success_rate'])}" for r in weak),
                  code("suite"),
-                 "holds on the paper's worlds; not in " + ", ".join(f"{r['tier']} {r['case']}" for r in weak)
-                 if weak else "holds"])
+                 ("holds on the paper's worlds; " if all(dec(p) >= dec("0.97") for p in papers) else "does not hold on the paper's worlds; ")
+                 + "not in " + ", ".join(f"{r['tier']} {r['case']}" for r in weak) if weak else "holds"])
     # The planner's value.
     planned, direct = load_json(NAV[1][1]), load_json(GOAL_ONLY)
     reasons = {}
@@ -1351,15 +1352,19 @@ def block_readme_claims() -> list[str]:
     cpg_first = next((r for r in curves if r["agent"] == "rl-cpg" and dec(r["success_rate"]) >= dec("0.9")), None)
     joint_best = max(dec(r["success_rate"]) for r in curves if r["agent"] == "joint-space")
     hours = {a: fixed(PAPER_STEPS / r / 3600, 1) for a, (r, _) in rate_of.items()}
+    reached = f"RL-CPG reaches 0.9 local success in {minutes(cpg_first['wall_s'])} min" if cpg_first else \
+        "RL-CPG never reaches 0.9 local success"
+    cheaper = "joint-space" if rate_of["joint-space"][0] > rate_of["rl-cpg"][0] else "RL-CPG"
+
     rows.append(["\"we compare the training time of both schemes … with 3M running steps … the RL-CPG method "
                  "significantly reduces the training time\" (Fig. 22)",
                  f"3M steps, extrapolated from the rates of a {minutes(rate_of['rl-cpg'][1])}-min run each: RL-CPG "
                  f"{hours['rl-cpg']} h (a step is a 2 s decision), joint space {hours['joint-space']} h (a step is 20 ms): "
-                 f"per step the joint-space agent is the cheaper; at equal wall time RL-CPG reaches 0.9 local success in "
-                 f"{minutes(cpg_first['wall_s'])} min, joint space never passes {fixed(joint_best, 2)}",
+                 f"per step the {cheaper} agent is the cheaper; at equal wall time {reached}, joint space never passes "
+                 f"{fixed(joint_best, 2)}",
                  code("compare --budget-minutes 30 --n-step 3 --evaluations 20 --cpg-agent td3"),
-                 "holds in kind: less time to learn the task, not less time per step"
-                 if cpg_first and rate_of["joint-space"][0] > rate_of["rl-cpg"][0] else "holds"])
+                 ("holds in kind: less time to learn the task, not less time per step" if cheaper == "joint-space" else "holds")
+                 if cpg_first and dec(joint_best) < dec("0.9") else "does not hold here"])
     # DDPG.
     ddpg = metrics(DDPG_PAPER)
     best = max(r["success_rate"] for r in ddpg)

@@ -204,8 +204,8 @@ pub fn eval_cmd(
 /// their 95 % intervals.
 pub fn suite_cmd(policies: &[PathBuf], tiers: &[slither_nav::suite::Tier], json_out: bool) -> Result<()> {
     use slither_nav::suite;
-    let paths: Vec<Option<&Path>> = if policies.is_empty() { vec![None] } else { policies.iter().map(|p| Some(p.as_path())).collect() };
-    let bar = crate::Progress::new((suite::episodes(tiers) * paths.len()) as u64, "{wide_bar} {pos}/{len} episodes");
+    let paths: Vec<Option<&Path>> = policies.iter().map(|p| Some(p.as_path())).collect();
+    let bar = crate::Progress::new((suite::episodes(tiers) * paths.len().max(1)) as u64, "{wide_bar} {pos}/{len} episodes");
     let results = suite::run_files(&paths, tiers, &|| bar.show(None, String::new()), &mut |report| {
         bar.suspend(|| crate::say!(json_out, "{}", report.text().trim_end()))
     })?;

@@ -273,7 +273,9 @@ impl EvalReport {
     }
 }
 
-fn median(mut v: Vec<f64>) -> Option<f64> {
+/// The median every evaluation reports: the upper middle value of an even
+/// count (None when empty).
+pub(crate) fn median(mut v: Vec<f64>) -> Option<f64> {
     v.sort_by(f64::total_cmp);
     (!v.is_empty()).then(|| v[v.len() / 2])
 }

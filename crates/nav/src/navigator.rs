@@ -106,6 +106,15 @@ impl Default for NavConfig {
 }
 
 impl NavConfig {
+    /// Whether the guidance works with the knowledge: goal-only steering
+    /// builds and reads no map, so it needs the true one.
+    pub fn check_guidance(&self) -> Result<(), String> {
+        if self.guidance == Guidance::GoalOnly && self.knowledge != Knowledge::Full {
+            return Err(format!("guidance = \"goal_only\" needs knowledge full (no map is built or read), got {}", self.knowledge));
+        }
+        Ok(())
+    }
+
     /// Seeds what a run draws from its seed: the terrain, the sensor's
     /// noise and a stale map's errors.
     pub fn seed_run(&mut self, seed: u64) {
@@ -184,9 +193,7 @@ pub fn navigate_observed(
     observer: &mut dyn RunObserver,
 ) -> crate::Result<NavOutcome> {
     let wall_clock = Instant::now();
-    if cfg.guidance == Guidance::GoalOnly && cfg.knowledge != Knowledge::Full {
-        return Err(crate::error::input!("guidance = \"goal_only\" needs knowledge full (no map is built or read), got {}", cfg.knowledge));
-    }
+    cfg.check_guidance().map_err(crate::NavError::Input)?;
     let costs = world.costs(&cfg.plan);
     // The walls' height, not the rocks' (SPEC §10's clutter is 1 m tall at any wall height).
     let wall_height_m = world.walls.iter().filter(|w| w.shape == slither_sim::WallShape::Box).map(|w| w.height_m).reduce(f64::max);

@@ -287,8 +287,8 @@ impl NavRecord {
     }
 
     /// The length of the CoM's (x, y) path with its sway within a gait cycle
-    /// averaged out, m: a centred moving average over one gait cycle at the
-    /// run's median CPG frequency (`cpg_tick_s` a CPG tick), so that the
+    /// averaged out, m: a moving average over one gait cycle at the run's
+    /// median CPG frequency (`cpg_tick_s` a CPG tick), so that the
     /// undulation is not counted as distance; the window is clamped to
     /// 0.2–10 s, and to the plain path where the robot never moved its gait.
     pub fn smoothed_com_path_m(&self, cpg_tick_s: f64) -> f64 {
@@ -306,21 +306,19 @@ impl NavRecord {
             }
             _ => 1,
         };
-        let half = window / 2;
         // Prefix sums make each window's mean O(1).
         let mut sums = vec![(0.0, 0.0); com.len() + 1];
         for (k, &(x, y)) in com.iter().enumerate() {
             sums[k + 1] = (sums[k].0 + x, sums[k].1 + y);
         }
-        let mean = |k: usize| {
-            let (lo, hi) = (k.saturating_sub(half), (k + half + 1).min(com.len()));
-            let n = (hi - lo) as f64;
-            ((sums[hi].0 - sums[lo].0) / n, (sums[hi].1 - sums[lo].1) / n)
+        let mean = |lo: usize| {
+            let hi = lo + window;
+            ((sums[hi].0 - sums[lo].0) / window as f64, (sums[hi].1 - sums[lo].1) / window as f64)
         };
-        // The ends are pinned where the robot was, so a short run's path is
-        // not shortened by the averaging.
+        // Exactly one cycle per window, the ends pinned where the robot was;
+        // a run shorter than a cycle counts as the straight line between them.
         let mut points = vec![com[0]];
-        points.extend((half..com.len().saturating_sub(half)).map(mean));
+        points.extend((0..(com.len() + 1).saturating_sub(window)).map(mean));
         points.push(com[com.len() - 1]);
         points.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum()
     }

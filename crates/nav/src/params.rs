@@ -151,6 +151,8 @@ pub fn load_settings(path: Option<&Path>, base: NavConfig, flags: &WorldFlags) -
         format!("knowledge {flag} contradicts world.knowledge = \"{file}\" in the params file; give one")
     })?
     .unwrap_or_default();
+    // Knowledge is final only now: a params file's guidance is checked against it here, once.
+    cfg.check_guidance().map_err(crate::NavError::Input)?;
     Ok((cfg, world))
 }
 

@@ -27,13 +27,8 @@ pub fn load_policy_with_source(path: Option<&Path>) -> crate::Result<(Policy, cr
     let policy = Policy::from_bytes(bytes, &name)?;
     // The header's layout, if it names one this build has, says how many
     // observations the policy takes; one it does not have is refused here.
-    let layout = slither_task::RecordedTask::of(&policy.header.extra)
-        .map_err(|e| {
-            crate::error::input!("{name}: the header's environment config cannot be read here ({e}); retrain or use a matching slither")
-        })?
-        .env()
-        .map(|env| env.observation)
-        .unwrap_or_default();
+    let layout =
+        recorded_task(&policy).map_err(|e| crate::error::input!("{name}: {e}"))?.env().map(|env| env.observation).unwrap_or_default();
     policy.check_shape(layout.dim(), slither_gait::ACTION_DIM).map_err(|e| crate::error::input!("{name} ({layout} observations): {e}"))?;
     let source = crate::provenance::PolicySource::new(path, bytes, &policy);
     Ok((policy, source))
@@ -45,11 +40,7 @@ pub fn load_policy_with_source(path: Option<&Path>) -> crate::Result<(Policy, cr
 /// robot or decision period does not silently run on the defaults.
 pub fn nav_config_for(policy: &Policy) -> crate::Result<crate::NavConfig> {
     let mut cfg = crate::NavConfig::default();
-    let record = slither_task::RecordedTask::of(&policy.header.extra).map_err(|e| {
-        crate::error::input!(
-            "the policy's header has an environment config this build cannot read ({e}); retrain or use a matching slither"
-        )
-    })?;
+    let record = recorded_task(policy).map_err(crate::NavError::Input)?;
     if let Some(local) = record.env() {
         cfg.local =
             local.clone().validated().map_err(|e| crate::error::input!("the policy's stored environment config is invalid: {e}"))?;
@@ -58,4 +49,11 @@ pub fn nav_config_for(policy: &Policy) -> crate::Result<crate::NavConfig> {
         cfg.local.randomize = slither_task::DomainRandomization::default();
     }
     Ok(cfg)
+}
+
+/// The training record in `policy`'s header, or why this build cannot read it.
+fn recorded_task(policy: &Policy) -> Result<slither_task::RecordedTask, String> {
+    slither_task::RecordedTask::of(&policy.header.extra).map_err(|e| {
+        format!("the policy's header has an environment config this build cannot read ({e}); retrain or use a matching slither")
+    })
 }

@@ -55,18 +55,6 @@ pub enum Tier {
 impl Tier {
     /// Every tier, in order.
     pub const ALL: [Tier; 6] = [Tier::T0, Tier::T1, Tier::T2, Tier::T3, Tier::T4, Tier::T5];
-
-    /// What the tier tests, in a few words.
-    pub fn what(self) -> &'static str {
-        match self {
-            Tier::T0 => "the paper's worlds",
-            Tier::T1 => "terrain",
-            Tier::T2 => "confined",
-            Tier::T3 => "cluttered, noisy and late",
-            Tier::T4 => "unknown and stale maps",
-            Tier::T5 => "all at once",
-        }
-    }
 }
 
 impl std::fmt::Display for Tier {
@@ -79,10 +67,11 @@ impl std::str::FromStr for Tier {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Tier, String> {
-        Tier::ALL
-            .into_iter()
-            .find(|t| t.to_string().eq_ignore_ascii_case(s.trim()))
-            .ok_or_else(|| format!("tiers among T0, T1, T2, T3, T4 and T5, comma-separated; \"{s}\" is not a tier"))
+        Tier::ALL.into_iter().find(|t| t.to_string().eq_ignore_ascii_case(s.trim())).ok_or_else(|| {
+            let names: Vec<String> = Tier::ALL.iter().map(Tier::to_string).collect();
+            let (last, rest) = names.split_last().expect("tiers exist");
+            format!("tiers among {} and {last}, comma-separated; \"{s}\" is not a tier", rest.join(", "))
+        })
     }
 }
 
@@ -254,8 +243,7 @@ impl SuiteRow {
         for f in &report.failures {
             *failures.entry(f.reason.name().to_string()).or_insert(0) += 1;
         }
-        let mut efficiency: Vec<f64> = report.runs.iter().filter(|e| e.reached).filter_map(|e| e.path_efficiency).collect();
-        efficiency.sort_by(f64::total_cmp);
+        let efficiency: Vec<f64> = report.runs.iter().filter(|e| e.reached).filter_map(|e| e.path_efficiency).collect();
         SuiteRow {
             tier: case.tier,
             case: case.name.to_string(),
@@ -264,7 +252,7 @@ impl SuiteRow {
             success_rate: report.success_rate,
             success_ci95: [low, high],
             median_time_per_m: report.median_time_per_m,
-            median_path_efficiency: crate::outcome::quantile(&efficiency, 0.5),
+            median_path_efficiency: crate::eval::median(efficiency),
             failures,
             target_success: case.target_success,
             wall_time_s,
@@ -283,7 +271,7 @@ impl SuiteRow {
 pub struct SuiteReport {
     /// [`SUITE_VERSION`].
     pub suite_version: &'static str,
-    /// `slither` version and commit.
+    /// `slither` version.
     pub slither_version: &'static str,
     /// Git commit the binary was built from.
     pub git_commit: Option<&'static str>,
@@ -308,8 +296,9 @@ pub fn run(
     let mut rows = Vec::with_capacity(cases.len());
     for case in cases {
         let case_started = std::time::Instant::now();
-        let (mut cfg, world) = load_settings(None, base.clone(), &case.flags)?;
-        cfg.seed_run(case.seed);
+        // Every episode seeds its own run (`evaluate`), so the case's seed
+        // needs no setting here.
+        let (cfg, world) = load_settings(None, base.clone(), &case.flags)?;
         let worlds = EvalWorlds::Mazes { min: case.sides.min, max: case.sides.max, world };
         let report = evaluate(&cfg, &worlds, case.episodes, case.seed, policy, on_episode, None)?;
         rows.push(SuiteRow::of(case, &report, case_started.elapsed().as_secs_f64()));
@@ -417,8 +406,9 @@ impl SuiteResults {
     }
 }
 
-/// Runs `tiers` for each policy file (None: the shipped policy), every file
-/// loaded before the first episode so that a bad one is refused at once.
+/// Runs `tiers` for each policy file (None: the shipped policy; no file at
+/// all: the shipped policy alone), every file loaded before the first
+/// episode so that a bad one is refused at once.
 /// `on_episode` is called after each episode and `on_report` with each
 /// policy's report as it completes.
 pub fn run_files(
@@ -428,6 +418,7 @@ pub fn run_files(
     on_report: &mut dyn FnMut(&SuiteReport),
 ) -> crate::Result<SuiteResults> {
     let suite_cases = cases(tiers);
+    let policies = if policies.is_empty() { &[None][..] } else { policies };
     let loaded = policies
         .iter()
         .map(|p| {

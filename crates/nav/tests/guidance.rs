@@ -32,3 +32,13 @@ fn goal_only_without_the_map_is_refused() {
     let e = navigate(&cfg, &World::maze(3, 3, 1, 1.0), (1.5, 1.5), (7.5, 7.5), &policy).unwrap_err().to_string();
     assert!(e.contains("needs knowledge full") && e.contains("none"), "{e}");
 }
+
+#[test]
+fn a_params_file_asking_for_goal_only_without_the_map_is_refused_when_it_loads() {
+    let file = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/goal-only.toml"));
+    let flags = slither_nav::WorldFlags { knowledge: Some(Knowledge::Stale(2)), ..Default::default() };
+    let e = slither_nav::params::load_settings(Some(file), NavConfig::default(), &flags).unwrap_err().to_string();
+    assert!(e.contains("needs knowledge full") && e.contains("stale:2"), "{e}");
+    let (cfg, _) = slither_nav::params::load_settings(Some(file), NavConfig::default(), &Default::default()).unwrap();
+    assert_eq!(cfg.guidance, Guidance::GoalOnly);
+}

@@ -1,5 +1,5 @@
 //! Observation layouts (SPEC §9): a policy header records the layout its
-//! actor observes, and a policy whose layout or width this build cannot
+//! actor observes (the paper's by leaving it out), and a policy whose layout or width this build cannot
 //! feed is refused in one line before it runs.
 
 use rand::SeedableRng;
@@ -24,8 +24,12 @@ fn refusal(path: &std::path::Path) -> String {
 
 #[test]
 fn headers_record_the_layout_and_a_missing_one_is_the_papers() {
+    // The paper's layout is left out, so paper-21 headers read as before;
+    // any other is written.
     let env = serde_json::to_value(LocalNavConfig::default()).unwrap();
-    assert_eq!(env["observation"], "paper-21");
+    assert!(env.get("observation").is_none(), "{env}");
+    let sectors = LocalNavConfig { observation: ObservationLayout::Paper21Sectors8, ..LocalNavConfig::default() };
+    assert_eq!(serde_json::to_value(sectors).unwrap()["observation"], "paper-21+sectors-8");
     assert_eq!(ObservationLayout::Paper21.dim(), slither_task::OBS_DIM);
     // The shipped policy predates the key: it observes the paper's 21.
     let (shipped, _) = load_policy_with_source(None).unwrap();

@@ -21,7 +21,10 @@ pub struct LocalNavConfig {
     pub gait: GaitConfig,
     /// Observation frame.
     pub frame: FrameKind,
-    /// What the policy observes (recorded in every policy header).
+    /// What the policy observes. Left out of written configs when it is
+    /// the paper's, so the headers of paper-21 policies read as they did
+    /// (a header without it observes the paper's 21).
+    #[serde(skip_serializing_if = "ObservationLayout::is_paper")]
     pub observation: ObservationLayout,
     /// How long an action is held, s.
     pub decision_s: f64,

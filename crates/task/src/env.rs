@@ -17,9 +17,8 @@ use crate::robot::{FrameKind, Robot, TickObserver, axis_angle, yaw_rotation};
 pub const OBS_DIM: usize = 21;
 
 /// What the local policy observes. SPEC §9: the paper's 21 values unless a
-/// policy's header names another layout. Headers record it as
-/// `config.env.observation`; a header without it (every policy written
-/// before 2026-12-22) observes the paper's 21.
+/// policy's header names another layout, as `config.env.observation`; a
+/// header without it (every paper-21 policy) observes the paper's 21.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ObservationLayout {
     /// The paper's 21: 11 joint angles, the mean IMU specific force (3),
@@ -53,6 +52,11 @@ impl ObservationLayout {
             ObservationLayout::Paper21 => "paper-21",
             ObservationLayout::Paper21Sectors8 => "paper-21+sectors-8",
         }
+    }
+
+    /// Whether it is the paper's 21 (the default).
+    pub fn is_paper(&self) -> bool {
+        *self == ObservationLayout::Paper21
     }
 
     /// Values per observation.

@@ -482,7 +482,8 @@ def suite(policies=(None,), tiers=None):
     `tiers` "T0,T2" or a sequence of tier names (default: every tier,
     T0 to T5). Returns suite_version, reports (per policy: its rows, each
     with tier, case, eval_args, episodes, success_rate, success_ci95,
-    median_time_per_m, median_path_efficiency, failures, target_success)
+    median_time_per_m, median_path_efficiency, failures, target_success,
+    wall_time_s)
     and separated (per pair of policies, the cases whose 95 % intervals
     do not overlap)."""
     if isinstance(policies, (str, bytes)) or hasattr(policies, "__fspath__"):
