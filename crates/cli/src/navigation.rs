@@ -3,7 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use slither_nav::{EvalWorlds, NavOutcome, NavRun, Provenance, RunSetup, World, WorldFlags, evaluate};
+use slither_nav::recording::Ros2Recorder;
+use slither_nav::{EvalWorlds, NavOutcome, NavRun, Provenance, RunSetup, TrajectoryCsv, World, WorldFlags, evaluate};
 use slither_viz::{KnownLayer, MapFigure, ReplayFrame, ReplayPage, save_gif, save_map_figure, save_replay, write_atomic};
 
 use crate::commands::create_dir;
@@ -15,7 +16,7 @@ pub fn run_map(title: String, o: &NavOutcome) -> MapFigure<'static> {
         title,
         path: o.record.path.clone(),
         waypoints: o.record.plans.first().cloned().unwrap_or_default(),
-        trace: o.record.com_xy(),
+        trace: o.record.com_xy.clone(),
         start: Some(o.summary.start),
         goal: Some(o.summary.goal),
         ..Default::default()
@@ -30,12 +31,10 @@ fn write_outputs(
     summary: &serde_json::Value,
     gif: bool,
 ) -> Result<()> {
-    create_dir(out)?;
     // The terrain the run had, shaded under the map (none on flat ground).
     let ground = slither_sim::Terrain::new(&sim.terrain, sim.terrain_seed)
         .map(|t| slither_viz::ground::ground_codes(&world.grid, &t, sim.ground.mu_coulomb));
     write_atomic(&out.join("summary.json"), serde_json::to_string_pretty(summary)?.as_bytes())?;
-    write_atomic(&out.join("trajectory.csv"), o.record.trajectory_csv().as_bytes())?;
     if let Some(known) = &o.record.known_map {
         // The map as built, trinary (unknown = 205): `--map map_built.yaml` loads it.
         slither_plan::save_map(known, out, "map_built")?;
@@ -65,7 +64,8 @@ fn write_outputs(
     };
     save_replay(&out.join("replay.html"), &replay)?;
     if gif {
-        // About 5 frames per simulated second, played 4× faster than real time.
+        // About 5 frames per simulated second, played 4× faster than real
+        // time (a long run's GIF is thinned further: `save_gif`).
         save_gif(&out.join("run.gif"), &replay, 420, 2, 50)?;
     }
     Ok(())
@@ -77,7 +77,7 @@ fn write_outputs(
 /// `cpg_params.png`, `decisions.csv`).
 fn write_plots(out: &Path, o: &NavOutcome) -> Result<()> {
     use slither_viz::runs::{com_path, cpg_params, yaw_and_pitch_tracks};
-    com_path("CoM path, top view", &o.record.path, &o.record.com_xy()).save(&crate::figure_path(out, "com_trajectory"))?;
+    com_path("CoM path, top view", &o.record.path, &o.record.com_xy).save(&crate::figure_path(out, "com_trajectory"))?;
     for (kind, plot) in yaw_and_pitch_tracks(|kind| format!("{kind} joints: target (wide) and measured"), &o.record.joint_samples()) {
         plot.save(&crate::figure_path(out, &format!("joints_{kind}")))?;
     }
@@ -99,12 +99,25 @@ fn report(o: &NavOutcome, summary: &serde_json::Value, out: &Path, json_out: boo
     Ok(())
 }
 
-/// Drives `run`, recorded into `record` if given.
-fn drive(run: &NavRun, policy: &dyn slither_nav::LocalPolicy, record: Option<&Path>, json_out: bool) -> Result<NavOutcome> {
+/// Drives `run`, streaming `trajectory.csv` into `out` as it goes (so a
+/// long run's samples are never all in memory) and recording into
+/// `record` if given.
+fn drive(run: &NavRun, policy: &dyn slither_nav::LocalPolicy, out: &Path, record: Option<&Path>, json_out: bool) -> Result<NavOutcome> {
+    create_dir(out)?;
+    let csv = TrajectoryCsv::create(&out.join("trajectory.csv"))?;
     Ok(match record {
-        None => run.drive(policy)?,
+        None => {
+            let mut csv = csv;
+            let o = run.drive_observed(policy, &mut csv)?;
+            csv.finish()?;
+            o
+        }
         Some(path) => {
-            let o = run.drive_recorded(policy, path)?;
+            let mut both = (csv, Ros2Recorder::create(path, &run.cfg.local.sim, 0.0)?);
+            let o = run.drive_observed(policy, &mut both)?;
+            let (csv, recorder) = both;
+            csv.finish()?;
+            recorder.finish()?;
             crate::say!(json_out, "  recorded {} (ROS 2 topics; open it in Foxglove or play it with `ros2 bag play`)", path.display());
             o
         }
@@ -126,7 +139,7 @@ pub fn navigate_cmd(
     let RunSetup { policy, source, cfg, world: settings } = RunSetup::load(policy, world.params.as_deref(), &world.flags(), t.seed)?;
     let world = World::of(t.maze, t.map.as_deref(), t.seed, &settings, &cfg.plan, &t.given_ends())?;
     let run = NavRun::new(world, cfg, source, t.seed, t.start, t.goal)?;
-    let o = drive(&run, &policy, record, json_out)?;
+    let o = drive(&run, &policy, out, record, json_out)?;
     let summary = run.summary_json(&o);
     write_outputs(out, &run.world, &run.cfg.local.sim, &o, &summary, gif)?;
     if plots {
@@ -161,7 +174,7 @@ pub fn demo(
         goal.1,
         policy.header.kind()
     );
-    let o = drive(&run, &policy, record, json_out)?;
+    let o = drive(&run, &policy, out, record, json_out)?;
     let summary = run.summary_json(&o);
     write_outputs(out, &run.world, &run.cfg.local.sim, &o, &summary, true)?;
     crate::say!(json_out, "  and {}/run.gif; open replay.html in a browser to watch the run", out.display());

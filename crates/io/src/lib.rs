@@ -45,6 +45,26 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     std::fs::rename(&tmp, path).map_err(io)
 }
 
+/// [`write_atomic`] for a file written piece by piece: `write` fills a
+/// buffered writer on the temporary sibling, which is renamed into place
+/// only if every write and the flush succeeded.
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), WriteError> {
+    use std::io::Write as _;
+    let io = |source| WriteError { path: path.display().to_string(), source };
+    let tmp = temp_path(path);
+    let mut out = std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(io)?);
+    let written = write(&mut out).and_then(|()| out.flush());
+    drop(out);
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(e));
+    }
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
 /// The temporary sibling [`write_atomic`] writes first: `dir/.tmp-PID-name`,
 /// keeping the extension (plotters picks the image format from it).
 pub fn temp_path(path: &Path) -> PathBuf {

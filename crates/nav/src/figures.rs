@@ -71,7 +71,7 @@ impl FigureRun {
             "mean_speed_mps": self.mean_speed_mps, "primitives": self.primitives,
             "decisions": self.outcome.record.decisions,
             // The figures draw every CPG tick (0.02 s).
-            "com": self.outcome.record.com_xy().into_iter().step_by(5).collect::<Vec<_>>(),
+            "com": self.outcome.record.com_xy.iter().step_by(5).collect::<Vec<_>>(),
         })
     }
 }

@@ -11,6 +11,8 @@
 //!   [`suite`]: SPEC §10's tiers of evaluations, with confidence intervals;
 //! - [`params`]: `--params FILE.toml` and [`RunSetup`], what every run starts from;
 //!   [`NavRun`]: one run, the same from the CLI, `demo` and Python;
+//! - [`trajectory`]: a run's samples, streamed to whoever wants every one and
+//!   kept in memory as a bounded, evenly spaced set;
 //! - [`recording`]: a run as ROS 2 topics in an MCAP file, written as it goes;
 //! - [`provenance`]: what produced an output; [`shipped`]: the shipped policy.
 //!
@@ -43,6 +45,7 @@ pub mod run;
 mod sensing;
 pub mod shipped;
 pub mod suite;
+pub mod trajectory;
 pub mod world;
 
 pub use digest::sha256_hex;
@@ -50,9 +53,10 @@ pub use error::{NavError, Result};
 pub use eval::{EvalReport, EvalWorlds, LocalReport, evaluate};
 pub use knowledge::Knowledge;
 pub use navigator::{Guidance, LocalPolicy, NavConfig, navigate, navigate_observed};
-pub use outcome::{NavOutcome, NavRecord, NavSummary, Reason, Replan, ReplanCause, ReplanCounts, Sample};
+pub use outcome::{NavOutcome, NavRecord, NavSummary, Reason, Replan, ReplanCause, ReplanCounts};
 pub use params::{RunSetup, WorldFlags, callable_settings, load_params};
 pub use provenance::{PolicySource, Provenance, round_floats};
 pub use run::NavRun;
 pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source, nav_config_for};
+pub use trajectory::{KEPT_SAMPLES, Sample, Thinned, TrajectoryCsv, TrajectoryRows};
 pub use world::{Endpoints, Route, World, WorldSettings, WorldSource, grid_walls, maze_walls};

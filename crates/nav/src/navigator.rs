@@ -13,9 +13,10 @@ use slither_sim::{RangeSensorConfig, Sim};
 use slither_task::{Goal, LocalNavConfig, NoObserver, Robot, TickObserver, observation};
 
 use crate::knowledge::Knowledge;
-use crate::outcome::{NavOutcome, Reason, Replan, ReplanCause, Sample, sample};
+use crate::outcome::{NavOutcome, Reason, Replan, ReplanCause};
 use crate::recording::{RunObserver, Unobserved};
 use crate::sensing::{Sensing, path_ahead};
+use crate::trajectory::Trace;
 use crate::world::World;
 
 /// Newly occupied cells this close to the robot do not make it replan: it
@@ -263,12 +264,13 @@ pub fn navigate_observed(
     drive.sample();
     let mut outcome = drive.outcome;
     outcome.summary.sim_time_s = drive.robot.sim.state.time_s - run.t0;
+    drive.trace.finish(&mut outcome.record);
     if let Some(s) = drive.sensing {
         let accuracy = s.map.accuracy(&world.grid);
         outcome.summary.map_cells_observed = Some(accuracy.cells_observed);
         outcome.summary.map_accuracy = Some(accuracy.accuracy);
         outcome.record.known_map = Some(s.map.grid().clone());
-        outcome.record.known = Some(s.record);
+        outcome.record.known = Some(s.into_record());
     }
     outcome.summary.tally_replans(&outcome.record.replans);
     let smoothed_m = outcome.record.smoothed_com_path_m(run.cfg.local.gait.cpg.dt_s);
@@ -362,6 +364,8 @@ struct Drive<'o> {
     best_t: f64,
     ticks: usize,
     replans_since_waypoint: u32,
+    /// The samples kept so far.
+    trace: Trace,
     outcome: NavOutcome,
     observer: &'o mut dyn RunObserver,
 }
@@ -381,7 +385,7 @@ struct Watch<'a> {
     prev: (f64, f64),
     moved_m: f64,
     max_penetration_m: f64,
-    trace: Vec<Sample>,
+    trace: &'a mut Trace,
     /// Offset into `ahead` of the farthest waypoint within reach.
     arrived: Option<usize>,
     over_wall: bool,
@@ -403,8 +407,7 @@ impl TickObserver for Watch<'_> {
         let walls = sim.wall_report();
         self.max_penetration_m = self.max_penetration_m.max(walls.max_penetration_m);
         if self.ticks.is_multiple_of(self.sample_every) || walls.over_wall {
-            self.trace.push(sample(sim, targets, self.wp));
-            self.observer.sample(sim, sim.state.time_s);
+            self.trace.take(sim, targets, self.wp, &mut *self.observer);
         }
         if walls.over_wall {
             self.over_wall = true;
@@ -474,6 +477,7 @@ impl<'o> Drive<'o> {
             best_t: 0.0,
             ticks: 0,
             replans_since_waypoint: 0,
+            trace: Trace::new(),
             outcome,
             observer,
         }
@@ -481,9 +485,7 @@ impl<'o> Drive<'o> {
 
     /// A trajectory sample now, outside a hold (the first and the last).
     fn sample(&mut self) {
-        let sim = &self.robot.sim;
-        self.outcome.record.trajectory.push(sample(sim, self.robot.gait.targets(), self.wp));
-        self.observer.sample(sim, sim.state.time_s);
+        self.trace.take(&self.robot.sim, self.robot.gait.targets(), self.wp, &mut *self.observer);
     }
 
     /// One decision through every stage; false once the run is over.
@@ -548,7 +550,7 @@ impl<'o> Drive<'o> {
             prev: self.last_pos,
             moved_m: 0.0,
             max_penetration_m: self.outcome.summary.max_wall_penetration_m,
-            trace: Vec::new(),
+            trace: &mut self.trace,
             arrived: None,
             over_wall: false,
             sensing: self.sensing.as_mut(),
@@ -557,8 +559,7 @@ impl<'o> Drive<'o> {
             observer: &mut *self.observer,
         };
         let held = self.robot.hold(params, run.cfg.local.decision_s, &mut watch);
-        let Watch { prev, moved_m, max_penetration_m, trace, arrived, over_wall, blocked, .. } = watch;
-        self.outcome.record.trajectory.extend(trace);
+        let Watch { prev, moved_m, max_penetration_m, arrived, over_wall, blocked, .. } = watch;
         self.outcome.summary.travelled_m += moved_m;
         self.outcome.summary.max_wall_penetration_m = max_penetration_m;
         self.last_pos = prev;

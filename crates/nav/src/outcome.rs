@@ -1,10 +1,10 @@
 //! What a navigation run reports ([`NavSummary`]: summary.json) and what it
 //! records as it goes ([`NavRecord`]: trajectory, decisions, plans).
 
+use crate::trajectory::Sample;
 use serde::{Deserialize, Serialize};
 use slither_gait::CpgParams;
 use slither_plan::Waypoint;
-use slither_sim::Sim;
 
 /// Why a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -39,47 +39,6 @@ impl Reason {
             Reason::Diverged => "diverged",
             Reason::OverWall => "over_wall",
         }
-    }
-}
-
-/// One trajectory sample.
-#[derive(Clone, Debug, Serialize)]
-pub struct Sample {
-    /// Simulated time, s.
-    pub t: f64,
-    /// Centre of mass, m.
-    pub com: [f64; 3],
-    /// Head position, m.
-    pub head: [f64; 3],
-    /// Head yaw, pitch, roll (ZYX), rad.
-    pub head_ypr: [f64; 3],
-    /// Joint angles, rad.
-    pub joints: Vec<f64>,
-    /// The gait's joint targets (what the PID tracks), rad.
-    pub targets: Vec<f64>,
-    /// Index of the waypoint being driven to.
-    pub waypoint: usize,
-    /// Link origins (head first), m: what the replay draws.
-    pub links: Vec<[f32; 3]>,
-}
-
-impl Sample {
-    /// Names of [`Sample::row`]'s values (trajectory.csv's header) for a
-    /// body with `joints` joints.
-    pub fn columns(joints: usize) -> Vec<String> {
-        let pose =
-            ["t_s", "com_x_m", "com_y_m", "com_z_m", "head_x_m", "head_y_m", "head_z_m", "head_yaw_rad", "head_pitch_rad", "head_roll_rad"];
-        let q = (1..=joints).map(|j| format!("q{j}_rad"));
-        let target = (1..=joints).map(|j| format!("q{j}_target_rad"));
-        pose.iter().map(|c| c.to_string()).chain(q).chain(target).chain(["waypoint".to_string()]).collect()
-    }
-
-    /// The sample as one row of numbers, in [`Sample::columns`] order.
-    pub fn row(&self) -> Vec<f64> {
-        let mut row = vec![self.t];
-        row.extend(self.com.iter().chain(&self.head).chain(&self.head_ypr).chain(&self.joints).chain(&self.targets));
-        row.push(self.waypoint as f64);
-        row
     }
 }
 
@@ -181,8 +140,16 @@ pub struct NavRecord {
     pub plans: Vec<Vec<Waypoint>>,
     /// The path of the first plan, m.
     pub path: Vec<(f64, f64)>,
-    /// Samples every `sample_s`.
+    /// Samples every `sample_s`, as [`crate::trajectory::Thinned`] kept
+    /// them: every one in a run of at most
+    /// [`crate::trajectory::KEPT_SAMPLES`], else every `trajectory_stride`-th
+    /// and the last (`trajectory.csv` has them all).
     pub trajectory: Vec<Sample>,
+    /// Samples taken between two kept in `trajectory` (1: all were kept).
+    pub trajectory_stride: usize,
+    /// The CoM's (x, y) at every sample, m: the trace the map figures draw
+    /// and the path [`NavRecord::smoothed_com_path_m`] measures.
+    pub com_xy: Vec<(f64, f64)>,
     /// Every decision of the local policy: (simulated time it started, s;
     /// the CPG parameters it chose), for plots of what the policy did.
     pub decisions: Vec<(f64, CpgParams)>,
@@ -202,7 +169,8 @@ pub struct KnownRecord {
     pub prior: slither_plan::OccupancyGrid,
     /// (simulated time, s; cell index; new state), in time order.
     pub changes: Vec<(f64, u32, slither_plan::Cell)>,
-    /// Every scan, in time order.
+    /// The scans in time order: every one in a run of at most
+    /// [`crate::trajectory::KEPT_SAMPLES`], else an evenly spaced set and the last.
     pub scans: Vec<slither_sim::Scan>,
     /// Each beam's angle from the head's heading, rad.
     pub beam_angles_rad: Vec<f64>,
@@ -281,24 +249,20 @@ impl NavRecord {
         self.trajectory.iter().map(|s| (s.t - t0, s.joints.as_slice(), s.targets.as_slice())).collect()
     }
 
-    /// The CoM's (x, y) at every sample, m: the trace the map figures draw.
-    pub fn com_xy(&self) -> Vec<(f64, f64)> {
-        self.trajectory.iter().map(|s| (s.com[0], s.com[1])).collect()
-    }
-
     /// The length of the CoM's (x, y) path with its sway within a gait cycle
     /// averaged out, m: a moving average over one gait cycle at the run's
     /// median CPG frequency (`cpg_tick_s` a CPG tick), so that the
     /// undulation is not counted as distance; the window is clamped to
     /// 0.2–10 s, and to the plain path where the robot never moved its gait.
     pub fn smoothed_com_path_m(&self, cpg_tick_s: f64) -> f64 {
-        let com = self.com_xy();
-        if com.len() < 2 {
+        let com = &self.com_xy;
+        if com.len() < 2 || self.trajectory.len() < 2 {
             return 0.0;
         }
         let mut omegas: Vec<f64> = self.decisions.iter().map(|(_, p)| p.omega_rad_per_tick.abs()).collect();
         omegas.sort_by(f64::total_cmp);
-        let sample_s = (self.trajectory[com.len() - 1].t - self.trajectory[0].t) / (com.len() - 1) as f64;
+        let (first, last) = (&self.trajectory[0], &self.trajectory[self.trajectory.len() - 1]);
+        let sample_s = (last.t - first.t) / (com.len() - 1) as f64;
         let window = match quantile(&omegas, 0.5) {
             Some(omega) if omega > 0.0 && sample_s > 0.0 => {
                 let cycle_s = (std::f64::consts::TAU / omega * cpg_tick_s).clamp(0.2, 10.0);
@@ -321,23 +285,6 @@ impl NavRecord {
         points.extend((0..(com.len() + 1).saturating_sub(window)).map(mean));
         points.push(com[com.len() - 1]);
         points.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum()
-    }
-
-    /// `trajectory.csv`: a [`Sample`] per CPG tick, time to the
-    /// millisecond, pose and joints to 10 µm / 10 µrad, the waypoint whole.
-    pub fn trajectory_csv(&self) -> String {
-        use std::fmt::Write as _;
-        let joints = self.trajectory.first().map_or(0, |s| s.joints.len());
-        let mut csv = Sample::columns(joints).join(",") + "\n";
-        for s in &self.trajectory {
-            let row = s.row();
-            let _ = write!(csv, "{:.3}", row[0]);
-            for v in &row[1..row.len() - 1] {
-                let _ = write!(csv, ",{v:.5}");
-            }
-            let _ = writeln!(csv, ",{}", s.waypoint);
-        }
-        csv
     }
 
     /// `decisions.csv`: the 7 CPG parameters the policy chose, a row per decision.
@@ -382,23 +329,6 @@ impl NavOutcome {
     }
 }
 
-/// The trajectory sample of `sim` now.
-pub(crate) fn sample(sim: &Sim, targets: &[f64], waypoint: usize) -> Sample {
-    let com = sim.com();
-    let s = &sim.state;
-    let (roll, pitch, yaw) = s.head_rot.euler_angles();
-    Sample {
-        t: s.time_s,
-        com: [com.x, com.y, com.z],
-        head: [s.head_pos.x, s.head_pos.y, s.head_pos.z],
-        head_ypr: [yaw, pitch, roll],
-        joints: s.joint_pos.clone(),
-        targets: targets.to_vec(),
-        waypoint,
-        links: sim.link_frames().iter().map(|f| [f.pos.x as f32, f.pos.y as f32, f.pos.z as f32]).collect(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -407,7 +337,7 @@ mod tests {
     /// ±`sway_m` in y once per gait cycle at `omega` rad/tick.
     fn swaying(speed_mps: f64, sway_m: f64, omega: f64, duration_s: f64) -> NavRecord {
         let cycle_s = std::f64::consts::TAU / omega * 0.02;
-        let trajectory = (0..=(duration_s * 10.0) as usize)
+        let trajectory: Vec<Sample> = (0..=(duration_s * 10.0) as usize)
             .map(|k| {
                 let t = k as f64 * 0.1;
                 Sample {
@@ -423,14 +353,15 @@ mod tests {
             })
             .collect();
         let params = CpgParams { omega_rad_per_tick: -omega, ..CpgParams::REST };
-        NavRecord { trajectory, decisions: vec![(0.0, params)], ..NavRecord::default() }
+        let com_xy = trajectory.iter().map(|s| (s.com[0], s.com[1])).collect();
+        NavRecord { trajectory, trajectory_stride: 1, com_xy, decisions: vec![(0.0, params)], ..NavRecord::default() }
     }
 
     #[test]
     fn smoothing_over_a_gait_cycle_removes_the_sway_but_not_the_progress() {
         let record = swaying(0.1, 0.2, 0.05, 60.0);
         let straight_m = 0.1 * 60.0;
-        let raw_m: f64 = record.com_xy().windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum();
+        let raw_m: f64 = record.com_xy.windows(2).map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1)).sum();
         let smoothed_m = record.smoothed_com_path_m(0.02);
         assert!(raw_m > 1.5 * straight_m, "the sway adds length: {raw_m}");
         assert!((smoothed_m - straight_m).abs() < 0.03 * straight_m, "{smoothed_m} m against {straight_m} m");

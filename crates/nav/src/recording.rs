@@ -41,6 +41,7 @@ use slither_task::open_loop::{GaitRun, SETTLE_S, run_open_loop_observed};
 
 use crate::navigator::{LocalPolicy, NavConfig, navigate_observed};
 use crate::outcome::NavOutcome;
+use crate::trajectory::Sample;
 use crate::world::World;
 
 /// [`crate::navigate`], recorded as it goes into the MCAP file at `path`.
@@ -72,7 +73,7 @@ pub fn record_gait(
     struct Samples<'a>(&'a mut Ros2Recorder);
     impl TickObserver for Samples<'_> {
         fn after_tick(&mut self, sim: &Sim, _targets: &[f64]) -> bool {
-            self.0.sample(sim, sim.state.time_s);
+            self.0.record_state(sim, sim.state.time_s);
             false
         }
     }
@@ -86,8 +87,8 @@ pub fn record_gait(
 /// What the navigator tells about a run as it happens; every method does
 /// nothing unless implemented.
 pub trait RunObserver {
-    /// A trajectory sample (a row of `trajectory.csv`) was taken of `sim`.
-    fn sample(&mut self, _sim: &Sim, _t_s: f64) {}
+    /// `sample` (a row of `trajectory.csv`) was taken of `sim`.
+    fn sample(&mut self, _sim: &Sim, _sample: &Sample) {}
     /// A decision set the gait to `params` at `t_s`.
     fn decision(&mut self, _t_s: f64, _params: &CpgParams) {}
     /// A plan (the first or a replan) was made at `t_s`.
@@ -105,6 +106,56 @@ pub trait RunObserver {
 pub struct Unobserved;
 
 impl RunObserver for Unobserved {}
+
+/// Both observers see every event, the first first: a recording and
+/// `trajectory.csv` written from one run.
+impl<A: RunObserver, B: RunObserver> RunObserver for (A, B) {
+    fn sample(&mut self, sim: &Sim, sample: &Sample) {
+        self.0.sample(sim, sample);
+        self.1.sample(sim, sample);
+    }
+    fn decision(&mut self, t_s: f64, params: &CpgParams) {
+        self.0.decision(t_s, params);
+        self.1.decision(t_s, params);
+    }
+    fn plan(&mut self, t_s: f64, path: &[(f64, f64)]) {
+        self.0.plan(t_s, path);
+        self.1.plan(t_s, path);
+    }
+    fn waypoint(&mut self, t_s: f64, waypoint: &Waypoint) {
+        self.0.waypoint(t_s, waypoint);
+        self.1.waypoint(t_s, waypoint);
+    }
+    fn scan(&mut self, scan: &Scan, sensor: &RangeSensorConfig) {
+        self.0.scan(scan, sensor);
+        self.1.scan(scan, sensor);
+    }
+    fn map(&mut self, t_s: f64, map: &OccupancyGrid) {
+        self.0.map(t_s, map);
+        self.1.map(t_s, map);
+    }
+}
+
+impl<T: RunObserver + ?Sized> RunObserver for &mut T {
+    fn sample(&mut self, sim: &Sim, sample: &Sample) {
+        (**self).sample(sim, sample);
+    }
+    fn decision(&mut self, t_s: f64, params: &CpgParams) {
+        (**self).decision(t_s, params);
+    }
+    fn plan(&mut self, t_s: f64, path: &[(f64, f64)]) {
+        (**self).plan(t_s, path);
+    }
+    fn waypoint(&mut self, t_s: f64, waypoint: &Waypoint) {
+        (**self).waypoint(t_s, waypoint);
+    }
+    fn scan(&mut self, scan: &Scan, sensor: &RangeSensorConfig) {
+        (**self).scan(scan, sensor);
+    }
+    fn map(&mut self, t_s: f64, map: &OccupancyGrid) {
+        (**self).map(t_s, map);
+    }
+}
 
 /// Records a run as ROS 2 topics (see the module's table).
 pub struct Ros2Recorder {
@@ -165,10 +216,9 @@ impl Ros2Recorder {
             self.recording = None;
         }
     }
-}
 
-impl RunObserver for Ros2Recorder {
-    fn sample(&mut self, sim: &Sim, t_s: f64) {
+    /// The topics of `sim`'s state, stamped `t_s`: `/tf`, `/joint_states`, `/imu`, `/odom`.
+    fn record_state(&mut self, sim: &Sim, t_s: f64) {
         let ns = self.stamp_ns(t_s);
         let tf = TfMessage {
             transforms: sim
@@ -213,6 +263,12 @@ impl RunObserver for Ros2Recorder {
             r.write("/imu", ns, &imu)?;
             r.write("/odom", ns, &odom)
         });
+    }
+}
+
+impl RunObserver for Ros2Recorder {
+    fn sample(&mut self, sim: &Sim, sample: &Sample) {
+        self.record_state(sim, sample.t);
     }
 
     fn decision(&mut self, t_s: f64, p: &CpgParams) {

@@ -5,10 +5,10 @@
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
-use crate::navigator::{LocalPolicy, NavConfig, navigate};
+use crate::navigator::{LocalPolicy, NavConfig, navigate, navigate_observed};
 use crate::outcome::NavOutcome;
 use crate::provenance::{PolicySource, Provenance};
-use crate::recording::navigate_recorded;
+use crate::recording::RunObserver;
 use crate::world::{World, WorldSettings};
 
 /// A run ready to drive: the settings, the world, start and goal, and
@@ -60,10 +60,11 @@ impl NavRun {
         navigate(&self.cfg, &self.world, self.start, self.goal, policy)
     }
 
-    /// [`NavRun::drive`], recording the run as it goes into the MCAP file
-    /// at `record` (`--record`; [`crate::recording`]).
-    pub fn drive_recorded(&self, policy: &dyn LocalPolicy, record: &std::path::Path) -> crate::Result<NavOutcome> {
-        navigate_recorded(&self.cfg, &self.world, self.start, self.goal, policy, record)
+    /// [`NavRun::drive`], telling `observer` about the run as it goes
+    /// (`trajectory.csv` streamed to disk: [`crate::TrajectoryCsv`]; a
+    /// recording: [`crate::recording::Ros2Recorder`]; both: a pair of them).
+    pub fn drive_observed(&self, policy: &dyn LocalPolicy, observer: &mut dyn RunObserver) -> crate::Result<NavOutcome> {
+        navigate_observed(&self.cfg, &self.world, self.start, self.goal, policy, observer)
     }
 
     /// `summary.json`: the outcome's summary with this run's provenance.

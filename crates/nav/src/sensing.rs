@@ -3,10 +3,11 @@
 //! knowledge mode hands it.
 
 use slither_plan::{MapUpdate, OnlineMap, Plan, PlanError};
-use slither_sim::{RangeSensor, Sim};
+use slither_sim::{RangeSensor, Scan, Sim};
 
 use crate::navigator::NavConfig;
 use crate::recording::RunObserver;
+use crate::trajectory::{KEPT_SAMPLES, Thinned};
 use crate::world::World;
 
 /// The sensor and the map it feeds.
@@ -14,8 +15,11 @@ pub(crate) struct Sensing {
     /// The map as known now.
     pub(crate) map: OnlineMap,
     sensor: RangeSensor,
-    /// What the replay and the GIF draw: the prior, each change, each scan.
-    pub(crate) record: crate::outcome::KnownRecord,
+    /// What the replay and the GIF draw: the prior and each change (its
+    /// `scans` are filled from `scans` at the end).
+    record: crate::outcome::KnownRecord,
+    /// The scans, as many as the trajectory keeps samples at most.
+    scans: Thinned<Scan>,
     /// A scan changed the map since an observer last saw it.
     map_unshown: bool,
 }
@@ -38,7 +42,7 @@ impl Sensing {
             beam_angles_rad,
             max_range_m: cfg.sensor.max_range_m,
         };
-        Ok(Some(Sensing { map, sensor, record, map_unshown: true }))
+        Ok(Some(Sensing { map, sensor, record, scans: Thinned::new(KEPT_SAMPLES), map_unshown: true }))
     }
 
     /// A plan on the map as known, by its incremental search; when that
@@ -59,9 +63,15 @@ impl Sensing {
         observer.scan(&scan, cfg);
         let update = self.map.integrate(scan.origin, scan.beams(cfg), cfg.max_range_m);
         self.record.changes.extend(update.changes.iter().map(|&(k, state)| (scan.time_s, k as u32, state)));
-        self.record.scans.push(scan);
+        self.scans.push(scan);
         self.map_unshown |= update.cells_changed > 0;
         Some(update)
+    }
+
+    /// What the run's replay draws of its map: the prior, every change and
+    /// an evenly spaced set of its scans.
+    pub(crate) fn into_record(self) -> crate::outcome::KnownRecord {
+        crate::outcome::KnownRecord { scans: self.scans.into_parts().0, ..self.record }
     }
 
     /// Shows the map to `observer` at `t_s` if a scan changed it since it

@@ -13,9 +13,10 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use slither_learn::checkpoint::Policy;
 use slither_nav::params::callable_settings;
+use slither_nav::recording::{RunObserver, Unobserved};
 use slither_nav::{
-    EvalWorlds, LocalPolicy, NavConfig, NavRun, PolicySource, Provenance, RunSetup, Sample, World, WorldFlags, evaluate as nav_evaluate,
-    load_policy,
+    EvalWorlds, LocalPolicy, NavConfig, NavRun, PolicySource, Provenance, RunSetup, TrajectoryRows, World, WorldFlags,
+    evaluate as nav_evaluate, load_policy,
 };
 use slither_sim::TerrainSpec;
 
@@ -114,13 +115,18 @@ impl Setup {
     }
 }
 
-/// Drives `run` with the GIL released; a Python actor's first error is
-/// raised once the run ends.
-fn drive(py: Python<'_>, run: &NavRun, driver: &Driver) -> PyResult<slither_nav::NavOutcome> {
+/// Drives `run` with the GIL released, telling `observer` about it; a
+/// Python actor's first error is raised once the run ends.
+fn drive(
+    py: Python<'_>,
+    run: &NavRun,
+    driver: &Driver,
+    observer: &mut (impl RunObserver + Send),
+) -> PyResult<slither_nav::NavOutcome> {
     match driver {
-        Driver::File(policy) => py.allow_threads(|| run.drive(policy.as_ref())).map_err(value_error),
+        Driver::File(policy) => py.allow_threads(|| run.drive_observed(policy.as_ref(), observer)).map_err(value_error),
         Driver::Callable(actor) => {
-            let outcome = py.allow_threads(|| run.drive(actor)).map_err(value_error)?;
+            let outcome = py.allow_threads(|| run.drive_observed(actor, observer)).map_err(value_error)?;
             match actor.error.lock().map_err(value_error)?.take() {
                 Some(e) => Err(e),
                 None => Ok(outcome),
@@ -164,8 +170,13 @@ pub fn navigate(
         .with_clutter(settings.clutter_per_100m2, seed, &cfg.plan, &[start, goal].into_iter().flatten().collect::<Vec<_>>())
         .map_err(value_error)?;
     let run = NavRun::new(world, cfg, source, seed, start, goal).map_err(value_error)?;
-    let outcome = drive(py, &run, &driver)?;
-    let rows = trajectory.then(|| outcome.record.trajectory.iter().map(Sample::row).collect());
+    // Every sample, taken as the run goes (the outcome keeps a bounded set).
+    let (outcome, rows) = if trajectory {
+        let mut rows = TrajectoryRows::default();
+        (drive(py, &run, &driver, &mut rows)?, Some(rows.0))
+    } else {
+        (drive(py, &run, &driver, &mut Unobserved)?, None)
+    };
     Ok((run.summary_json(&outcome).to_string(), rows))
 }
 

@@ -170,8 +170,14 @@ fn draw_body(c: &mut Canvas, f: &crate::replay::ReplayFrame, to_px: ToPx, body_r
     }
 }
 
+/// The most frames a GIF has, besides the last: 60 s of animation at the
+/// 50 ms a frame `slither navigate --gif` shows. A longer run's GIF is
+/// thinned further, evenly, so its size does not grow with the run.
+pub const GIF_MAX_FRAMES: usize = 1200;
+
 /// Writes `replay` as an animated GIF about `size_px` across, one frame per
-/// `every` replay frames, each shown for `frame_ms`.
+/// `every` replay frames (more, evenly, where that would be over
+/// [`GIF_MAX_FRAMES`]) and the last, each shown for `frame_ms`.
 pub fn save_gif(path: &Path, replay: &ReplayPage, size_px: usize, every: usize, frame_ms: u16) -> Result<()> {
     let g = replay.grid;
     let (ex, ey) = g.extent_m();
@@ -190,6 +196,7 @@ pub fn save_gif(path: &Path, replay: &ReplayPage, size_px: usize, every: usize, 
     let mut trace = base.px;
     let mut last_com: Option<(f64, f64)> = None;
     let frames = &replay.frames;
+    let every = every.max(1).max(frames.len().div_ceil(GIF_MAX_FRAMES));
     // The robot's map as it grew, changes applied as their time comes.
     let mut known: Option<(Vec<Cell>, usize)> = replay.known.map(|k| (k.prior.cells.clone(), 0));
     for (k, f) in frames.iter().enumerate() {
@@ -212,7 +219,7 @@ pub fn save_gif(path: &Path, replay: &ReplayPage, size_px: usize, every: usize, 
             trace = c.px;
         }
         last_com = Some(p);
-        if k % every.max(1) != 0 && k + 1 != frames.len() {
+        if k % every != 0 && k + 1 != frames.len() {
             continue;
         }
         let mut c = Canvas { w, h, px: trace.clone() };
@@ -233,14 +240,14 @@ mod tests {
     use crate::replay::ReplayFrame;
     use slither_plan::{Maze, MazeConfig, OccupancyGrid};
 
-    #[test]
-    fn writes_an_animated_gif_with_one_frame_per_step() {
+    /// A GIF of `count` replay frames of a 3×3 maze, one per `every`: its frame count.
+    fn gif_frames(count: usize, every: usize) -> usize {
         let maze = Maze::kruskal(3, 3, 1, MazeConfig::default());
         let grid = OccupancyGrid::from_maze(&maze, 0.1);
-        let frames = (0..10)
+        let frames = (0..count)
             .map(|k| ReplayFrame {
                 t: k as f64 * 0.1,
-                links: (0..12).map(|l| [1.5 + 0.15 * l as f32, 1.5 + 0.1 * k as f32, 0.04]).collect(),
+                links: (0..12).map(|l| [1.5 + 0.15 * l as f32, 1.5 + 0.001 * k as f32, 0.04]).collect(),
                 waypoint: 0,
             })
             .collect();
@@ -255,10 +262,10 @@ mod tests {
             ground: None,
             known: None,
         };
-        let dir = std::env::temp_dir().join(format!("slither-gif-{}", std::process::id()));
+        let dir = std::env::temp_dir().join(format!("slither-gif-{}-{count}-{every}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("a.gif");
-        save_gif(&path, &replay, 200, 2, 50).unwrap();
+        save_gif(&path, &replay, 100, every, 50).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(&bytes[..6], b"GIF89a");
         let mut decoder = gif::DecodeOptions::new().read_info(std::fs::File::open(&path).unwrap()).unwrap();
@@ -266,7 +273,19 @@ mod tests {
         while decoder.read_next_frame().unwrap().is_some() {
             n += 1;
         }
-        assert_eq!(n, 6, "every second of 10 frames, and the last");
         std::fs::remove_dir_all(&dir).ok();
+        n
+    }
+
+    #[test]
+    fn writes_an_animated_gif_with_one_frame_per_step() {
+        assert_eq!(gif_frames(10, 2), 6, "every second of 10 frames, and the last");
+    }
+
+    #[test]
+    fn a_long_run_gif_is_thinned_evenly_to_the_bound() {
+        // 5,000 frames at every 2nd would be 2,500: every 5th is 1,000, and the last.
+        assert_eq!(gif_frames(5000, 2), 1001);
+        assert!(gif_frames(3 * GIF_MAX_FRAMES + 7, 1) <= GIF_MAX_FRAMES + 1);
     }
 }

@@ -112,15 +112,6 @@ pub enum VizError {
         #[source]
         source: gif::EncodingError,
     },
-    /// The replay page's data could not be serialised.
-    #[error("cannot serialise the replay data for {}", path.display())]
-    Json {
-        /// The page being written.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: serde_json::Error,
-    },
 }
 
 impl VizError {
@@ -192,7 +183,7 @@ pub(crate) fn save_panels<F: Figure>(path: &Path, panels: &[F], columns: usize, 
 /// Every file is written through a temporary sibling and renamed (one
 /// implementation, slither-io's), so a kill leaves either the old file or
 /// the new one.
-pub use slither_io::{temp_path, write_atomic};
+pub use slither_io::{temp_path, write_atomic, write_atomic_with};
 
 #[cfg(test)]
 mod tests {

@@ -7,12 +7,13 @@
 //! (the number of non-background pixels) on `<body>`, so a headless browser
 //! can check it without a screenshot.
 
+use std::io::Write as _;
 use std::path::Path;
 
 use serde::Serialize;
 use slither_plan::{Cell, OccupancyGrid, Waypoint};
 
-use crate::{Result, VizError, write_atomic};
+use crate::{Result, write_atomic_with};
 
 /// One frame of the replay.
 #[derive(Clone, Debug, Serialize)]
@@ -112,9 +113,9 @@ fn cell_code(c: Cell) -> u32 {
 }
 
 #[derive(Serialize)]
-struct KnownOut {
+struct KnownOut<'a> {
     /// The prior, run-length encoded as `cells` is.
-    prior: Vec<u32>,
+    prior: Codes<'a>,
     /// Beam angles from the heading, mrad.
     beams: Vec<i32>,
     max_range: f64,
@@ -129,19 +130,19 @@ struct Data<'a> {
     origin: [f64; 2],
     /// Run-length encoded cells, row-major from the bottom row: value, count, …
     /// (0 free, 1 occupied, 2 unknown).
-    cells: Vec<u32>,
+    cells: Codes<'a>,
     path: Vec<[f32; 2]>,
     waypoints: Vec<[f32; 2]>,
     start: [f64; 2],
     goal: [f64; 2],
     frames: Vec<ReplayFrameOut>,
     /// Run-length ground codes (empty on flat ground) and their colours.
-    ground: Vec<u32>,
+    ground: Codes<'a>,
     ground_colours: Vec<[u8; 3]>,
     /// crate::colours by name.
     colours: std::collections::BTreeMap<&'static str, [u8; 3]>,
     /// The robot's own map, when it built one.
-    known: Option<KnownOut>,
+    known: Option<KnownOut<'a>>,
 }
 
 #[derive(Serialize)]
@@ -158,25 +159,66 @@ struct ReplayFrameOut {
     s: Vec<i32>,
 }
 
-fn run_length(codes: impl Iterator<Item = u32>) -> Vec<u32> {
-    let mut out = Vec::new();
-    let mut cur = None;
-    let mut count = 0u32;
-    for v in codes {
-        if Some(v) == cur {
+/// `codes` run-length encoded as they come: value, count, value, count, …
+fn run_length(codes: impl Iterator<Item = u32>) -> impl Iterator<Item = u32> {
+    let mut codes = codes.peekable();
+    std::iter::from_fn(move || {
+        let value = codes.next()?;
+        let mut count = 1;
+        while codes.next_if_eq(&value).is_some() {
             count += 1;
-        } else {
-            if let Some(p) = cur {
-                out.extend([p, count]);
-            }
-            cur = Some(v);
-            count = 1;
+        }
+        Some([value, count])
+    })
+    .flatten()
+}
+
+/// Codes written run-length encoded straight into the page: a 200×200
+/// maze has 36 million cells, whose encoding is not kept in memory.
+enum Codes<'a> {
+    /// Map cells ([`cell_code`]).
+    Cells(&'a [Cell]),
+    /// Ground codes ([`crate::ground::ground_codes`]).
+    Ground(&'a [u8]),
+    /// None (flat ground): an empty list.
+    Empty,
+}
+
+impl Serialize for Codes<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            Codes::Cells(cells) => serializer.collect_seq(run_length(cells.iter().map(|&c| cell_code(c)))),
+            Codes::Ground(codes) => serializer.collect_seq(run_length(codes.iter().map(|&c| c as u32))),
+            Codes::Empty => serializer.collect_seq(std::iter::empty::<u32>()),
         }
     }
-    if let Some(p) = cur {
-        out.extend([p, count]);
+}
+
+/// Passes bytes through, writing `</` as `<\/`: `</` cannot occur in JSON
+/// numbers, and escaped in strings it cannot close the script element.
+struct ScriptSafe<W> {
+    inner: W,
+    after_lt: bool,
+}
+
+impl<W: std::io::Write> std::io::Write for ScriptSafe<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let mut start = 0;
+        for (k, &b) in buf.iter().enumerate() {
+            if b == b'/' && self.after_lt {
+                self.inner.write_all(&buf[start..k])?;
+                self.inner.write_all(b"\\")?;
+                start = k;
+            }
+            self.after_lt = b == b'<';
+        }
+        self.inner.write_all(&buf[start..])?;
+        Ok(buf.len())
     }
-    out
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
 }
 
 const PAGE: &str = include_str!("replay.html");
@@ -195,13 +237,13 @@ pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
         height: g.height,
         resolution: g.resolution_m,
         origin: [g.origin[0], g.origin[1]],
-        cells: run_length(g.cells.iter().map(|&c| cell_code(c))),
+        cells: Codes::Cells(&g.cells),
         known: replay.known.map(|k| KnownOut {
-            prior: run_length(k.prior.cells.iter().map(|&c| cell_code(c))),
+            prior: Codes::Cells(&k.prior.cells),
             beams: k.beam_angles_rad.iter().map(|a| (a * 1000.0).round() as i32).collect(),
             max_range: k.max_range_m,
         }),
-        ground: replay.ground.map_or_else(Vec::new, |codes| run_length(codes.iter().map(|&c| c as u32))),
+        ground: replay.ground.map_or(Codes::Empty, Codes::Ground),
         ground_colours: crate::ground::ground_palette(),
         colours: crate::colours::NAMED.into_iter().collect(),
         path: replay.path.iter().map(|p| [p.0 as f32, p.1 as f32]).collect(),
@@ -222,18 +264,45 @@ pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
             })
             .collect(),
     };
-    // `</` cannot occur in JSON numbers; escape it in strings so the data
-    // cannot close the script element.
-    let json = serde_json::to_string(&data).map_err(|source| VizError::Json { path: path.to_path_buf(), source })?.replace("</", "<\\/");
-    let title = html_escape(&replay.title);
-    let mut page = PAGE.replace("/*DATA*/null", &json).replace("<!--TITLE-->", &title);
+    // The template filled in, then the data streamed between its halves.
+    let mut page = PAGE.replace("<!--TITLE-->", &html_escape(&replay.title));
     for (name, [r, g, b]) in crate::colours::NAMED {
         page = page.replace(&format!("{{{{{name}}}}}"), &format!("{r},{g},{b}"));
     }
-    write_atomic(path, page.as_bytes())?;
+    let (before, after) = page.split_once("/*DATA*/null").expect("the replay template has a /*DATA*/null slot");
+    write_atomic_with(path, |out| {
+        out.write_all(before.as_bytes())?;
+        // An error here is the file's: the data itself always serialises.
+        serde_json::to_writer(ScriptSafe { inner: &mut *out, after_lt: false }, &data).map_err(std::io::Error::other)?;
+        out.write_all(after.as_bytes())
+    })?;
     Ok(())
 }
 
 fn html_escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn run_length_pairs_each_value_with_its_count() {
+        let codes = [0, 0, 0, 1, 2, 2, 0];
+        assert_eq!(run_length(codes.into_iter()).collect::<Vec<_>>(), [0, 3, 1, 1, 2, 2, 0, 1]);
+        assert_eq!(run_length(std::iter::empty()).count(), 0);
+        let json = serde_json::to_string(&Codes::Cells(&[Cell::Free, Cell::Free, Cell::Occupied, Cell::Unknown])).unwrap();
+        assert_eq!(json, "[0,2,1,1,2,1]");
+    }
+
+    #[test]
+    fn no_closing_tag_gets_through_even_split_across_writes() {
+        let mut out = Vec::new();
+        let mut safe = ScriptSafe { inner: &mut out, after_lt: false };
+        for piece in ["\"a</b", "<", "/script>\"", "1/2<3"] {
+            safe.write_all(piece.as_bytes()).unwrap();
+        }
+        assert_eq!(String::from_utf8(out).unwrap(), "\"a<\\/b<\\/script>\"1/2<3");
+    }
 }
