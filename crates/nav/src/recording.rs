@@ -136,27 +136,6 @@ impl<A: RunObserver, B: RunObserver> RunObserver for (A, B) {
     }
 }
 
-impl<T: RunObserver + ?Sized> RunObserver for &mut T {
-    fn sample(&mut self, sim: &Sim, sample: &Sample) {
-        (**self).sample(sim, sample);
-    }
-    fn decision(&mut self, t_s: f64, params: &CpgParams) {
-        (**self).decision(t_s, params);
-    }
-    fn plan(&mut self, t_s: f64, path: &[(f64, f64)]) {
-        (**self).plan(t_s, path);
-    }
-    fn waypoint(&mut self, t_s: f64, waypoint: &Waypoint) {
-        (**self).waypoint(t_s, waypoint);
-    }
-    fn scan(&mut self, scan: &Scan, sensor: &RangeSensorConfig) {
-        (**self).scan(scan, sensor);
-    }
-    fn map(&mut self, t_s: f64, map: &OccupancyGrid) {
-        (**self).map(t_s, map);
-    }
-}
-
 /// Records a run as ROS 2 topics (see the module's table).
 pub struct Ros2Recorder {
     recording: Option<Recording>,
