@@ -104,24 +104,22 @@ fn report(o: &NavOutcome, summary: &serde_json::Value, out: &Path, json_out: boo
 /// `record` if given.
 fn drive(run: &NavRun, policy: &dyn slither_nav::LocalPolicy, out: &Path, record: Option<&Path>, json_out: bool) -> Result<NavOutcome> {
     create_dir(out)?;
-    let csv = TrajectoryCsv::create(&out.join("trajectory.csv"))?;
-    Ok(match record {
-        None => {
-            let mut csv = csv;
-            let o = run.drive_observed(policy, &mut csv)?;
-            csv.finish()?;
-            o
-        }
-        Some(path) => {
-            let mut both = (csv, Ros2Recorder::create(path, &run.cfg.local.sim, 0.0)?);
-            let o = run.drive_observed(policy, &mut both)?;
-            let (csv, recorder) = both;
-            csv.finish()?;
-            recorder.finish()?;
-            crate::say!(json_out, "  recorded {} (ROS 2 topics; open it in Foxglove or play it with `ros2 bag play`)", path.display());
-            o
-        }
-    })
+    let recorder = record.map(|path| Ros2Recorder::create(path, &run.cfg.local.sim, 0.0).map(|r| (path, r))).transpose()?;
+    let mut csv = TrajectoryCsv::create(&out.join("trajectory.csv"), run.cfg.local.sim.robot.n_links - 1)?;
+    let Some((path, recorder)) = recorder else {
+        let o = run.drive_observed(policy, &mut csv)?;
+        csv.finish()?;
+        return Ok(o);
+    };
+    let mut both = (csv, recorder);
+    let o = run.drive_observed(policy, &mut both)?;
+    let (csv, recorder) = both;
+    // Both files finished before either's error is reported.
+    let (written, recorded) = (csv.finish(), recorder.finish());
+    written?;
+    recorded?;
+    crate::say!(json_out, "  recorded {} (ROS 2 topics; open it in Foxglove or play it with `ros2 bag play`)", path.display());
+    Ok(o)
 }
 
 /// `slither navigate`.

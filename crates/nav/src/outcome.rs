@@ -142,11 +142,9 @@ pub struct NavRecord {
     pub path: Vec<(f64, f64)>,
     /// Samples every `sample_s`, as [`crate::trajectory::Thinned`] kept
     /// them: every one in a run of at most
-    /// [`crate::trajectory::KEPT_SAMPLES`], else every `trajectory_stride`-th
-    /// and the last (`trajectory.csv` has them all).
+    /// [`crate::trajectory::KEPT_SAMPLES`], else every k-th (k a power of
+    /// 2) and the last (`trajectory.csv` has them all).
     pub trajectory: Vec<Sample>,
-    /// Samples taken between two kept in `trajectory` (1: all were kept).
-    pub trajectory_stride: usize,
     /// The CoM's (x, y) at every sample, m: the trace the map figures draw
     /// and the path [`NavRecord::smoothed_com_path_m`] measures.
     pub com_xy: Vec<(f64, f64)>,
@@ -162,7 +160,7 @@ pub struct NavRecord {
 }
 
 /// How the robot's map grew: the map it was given, every change of a
-/// cell's state, and every scan, for the replay and the GIF to play back.
+/// cell's state, and its scans, for the replay and the GIF to play back.
 #[derive(Clone, Debug)]
 pub struct KnownRecord {
     /// The map it was given (all unknown under `none`).
@@ -242,8 +240,8 @@ pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
 }
 
 impl NavRecord {
-    /// (time from the start, measured, target) joint angles of every
-    /// sample, as the joint plots take them.
+    /// (time from the start, measured, target) joint angles of every kept
+    /// sample (`trajectory`), as the joint plots take them.
     pub fn joint_samples(&self) -> Vec<(f64, &[f64], &[f64])> {
         let t0 = self.trajectory.first().map_or(0.0, |s| s.t);
         self.trajectory.iter().map(|s| (s.t - t0, s.joints.as_slice(), s.targets.as_slice())).collect()
@@ -354,7 +352,7 @@ mod tests {
             .collect();
         let params = CpgParams { omega_rad_per_tick: -omega, ..CpgParams::REST };
         let com_xy = trajectory.iter().map(|s| (s.com[0], s.com[1])).collect();
-        NavRecord { trajectory, trajectory_stride: 1, com_xy, decisions: vec![(0.0, params)], ..NavRecord::default() }
+        NavRecord { trajectory, com_xy, decisions: vec![(0.0, params)], ..NavRecord::default() }
     }
 
     #[test]

@@ -4,8 +4,9 @@
 //! its topics), and kept in memory only as [`Thinned`]: all of it up to a
 //! bound, then an evenly spaced subset. So a run's memory does not grow
 //! with its length, apart from the CoM's (x, y) at every sample (16 bytes,
-//! kept whole for the path length and its efficiency) and a decision's 7
-//! parameters every 2 s.
+//! kept whole for the path length and its efficiency), a decision's 7
+//! parameters every 2 s, each plan and replan, and each change of a
+//! built map's cells.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -105,9 +106,10 @@ pub struct Thinned<T> {
 }
 
 impl<T> Thinned<T> {
-    /// An empty store of at most `capacity` values (at least 2) and the latest.
+    /// An empty store of at most `capacity` values (at least 2, rounded up
+    /// to even, so that halving keeps the value that overfilled it) and the latest.
     pub fn new(capacity: usize) -> Thinned<T> {
-        Thinned { kept: Vec::new(), latest: None, stride: 1, taken: 0, capacity: capacity.max(2) }
+        Thinned { kept: Vec::new(), latest: None, stride: 1, taken: 0, capacity: capacity.max(2).next_multiple_of(2) }
     }
 
     /// Takes the next value of the stream.
@@ -165,7 +167,7 @@ impl Trace {
 
     /// Moves what was kept into `record`.
     pub(crate) fn finish(self, record: &mut crate::outcome::NavRecord) {
-        (record.trajectory, record.trajectory_stride) = self.kept.into_parts();
+        record.trajectory = self.kept.into_parts().0;
         record.com_xy = self.com_xy;
     }
 }
@@ -173,50 +175,64 @@ impl Trace {
 /// Writes `trajectory.csv` as the run goes: a line per sample, into a
 /// temporary sibling that [`TrajectoryCsv::finish`] renames into place, so
 /// a reader never sees half a file. A write error (a full disk) stops the
-/// writing and is reported by `finish`; the run goes on.
+/// writing and is reported by `finish`; the run goes on. Dropped
+/// unfinished (the run failed), it removes the temporary file.
 pub struct TrajectoryCsv {
     path: PathBuf,
     tmp: PathBuf,
     out: Option<std::io::BufWriter<std::fs::File>>,
-    header_written: bool,
     error: Option<std::io::Error>,
+    finished: bool,
 }
 
 impl TrajectoryCsv {
-    /// Starts `path` (its folder must exist).
-    pub fn create(path: &Path) -> crate::Result<TrajectoryCsv> {
+    /// Starts `path` (its folder must exist) with the header of a body
+    /// with `joints` joints.
+    pub fn create(path: &Path, joints: usize) -> crate::Result<TrajectoryCsv> {
         let tmp = slither_io::temp_path(path);
         let file = std::fs::File::create(&tmp).map_err(|cause| crate::NavError::Io { path: path.display().to_string(), cause })?;
-        Ok(TrajectoryCsv { path: path.to_path_buf(), tmp, out: Some(std::io::BufWriter::new(file)), header_written: false, error: None })
+        let mut csv =
+            TrajectoryCsv { path: path.to_path_buf(), tmp, out: Some(std::io::BufWriter::new(file)), error: None, finished: false };
+        csv.write(|out| writeln!(out, "{}", Sample::columns(joints).join(",")));
+        Ok(csv)
+    }
+
+    /// One write; the first failure stops the writing.
+    fn write(&mut self, write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>) {
+        if let Some(out) = self.out.as_mut()
+            && let Err(e) = write(out)
+        {
+            self.error = Some(e);
+            self.out = None;
+        }
     }
 
     /// Flushes and renames the file into place; the first write error, if any.
     pub fn finish(mut self) -> crate::Result<()> {
         let io = |cause| crate::NavError::Io { path: self.path.display().to_string(), cause };
-        if let Some(e) = self.error.take() {
+        let flushed = match (self.error.take(), self.out.take()) {
+            (Some(e), _) => Err(e),
+            (None, Some(mut out)) => out.flush(),
+            (None, None) => Ok(()),
+        };
+        flushed.and_then(|()| std::fs::rename(&self.tmp, &self.path)).map_err(io)?;
+        self.finished = true;
+        Ok(())
+    }
+}
+
+impl Drop for TrajectoryCsv {
+    fn drop(&mut self) {
+        if !self.finished {
+            self.out = None;
             let _ = std::fs::remove_file(&self.tmp);
-            return Err(io(e));
         }
-        if let Some(mut out) = self.out.take() {
-            out.flush().map_err(io)?;
-        }
-        std::fs::rename(&self.tmp, &self.path).map_err(io)
     }
 }
 
 impl RunObserver for TrajectoryCsv {
     fn sample(&mut self, _sim: &Sim, sample: &Sample) {
-        let Some(out) = self.out.as_mut() else { return };
-        let mut write = || -> std::io::Result<()> {
-            if !std::mem::replace(&mut self.header_written, true) {
-                writeln!(out, "{}", Sample::columns(sample.joints.len()).join(","))?;
-            }
-            out.write_all(sample.csv_line().as_bytes())
-        };
-        if let Err(e) = write() {
-            self.error = Some(e);
-            self.out = None;
-        }
+        self.write(|out| out.write_all(sample.csv_line().as_bytes()));
     }
 }
 
@@ -237,25 +253,42 @@ mod tests {
 
     #[test]
     fn thinning_keeps_every_stride_th_value_and_the_latest() {
-        for n in [0usize, 1, 2, 7, 8, 9, 17, 100, 1000, 1025] {
-            let mut t = Thinned::new(8);
-            (0..n).for_each(|k| t.push(k));
-            assert_eq!(t.taken(), n);
-            let (kept, stride) = t.into_parts();
-            assert!(kept.len() <= 9, "{n}: {} kept", kept.len());
-            if n == 0 {
-                assert!(kept.is_empty());
-                continue;
-            }
-            assert_eq!(*kept.last().unwrap(), n - 1, "{n}: the latest is kept");
-            let spaced: Vec<usize> = (0..n).step_by(stride).collect();
-            let body = if spaced.last() == Some(&(n - 1)) { &kept[..] } else { &kept[..kept.len() - 1] };
-            assert_eq!(body, &spaced[..], "{n}: every {stride}-th from the first");
-            if n <= 8 {
-                assert_eq!(stride, 1, "{n} values fit whole");
-            } else {
-                assert!(kept.len() >= 5, "{n}: at least half the store is used ({} kept)", kept.len());
+        // An odd capacity is rounded up: halving 3 + 1 values would drop the last.
+        for (capacity, kept_at_most) in [(8, 8), (3, 4)] {
+            for n in [0usize, 1, 2, 3, 4, 5, 7, 8, 9, 17, 100, 1000, 1025] {
+                let mut t = Thinned::new(capacity);
+                (0..n).for_each(|k| t.push(k));
+                assert_eq!(t.taken(), n);
+                let (kept, stride) = t.into_parts();
+                assert!(kept.len() <= kept_at_most + 1, "{n}: {} kept", kept.len());
+                if n == 0 {
+                    assert!(kept.is_empty());
+                    continue;
+                }
+                assert_eq!(*kept.last().unwrap(), n - 1, "{n}: the latest is kept");
+                let spaced: Vec<usize> = (0..n).step_by(stride).collect();
+                let body = if spaced.last() == Some(&(n - 1)) { &kept[..] } else { &kept[..kept.len() - 1] };
+                assert_eq!(body, &spaced[..], "{n}: every {stride}-th from the first");
+                if n <= kept_at_most {
+                    assert_eq!(stride, 1, "{n} values fit whole");
+                } else {
+                    assert!(kept.len() > kept_at_most / 2, "{n}: at least half the store is used ({} kept)", kept.len());
+                }
             }
         }
+    }
+
+    #[test]
+    fn a_trajectory_file_has_its_header_without_samples_and_no_leftover_when_dropped() {
+        let dir = std::env::temp_dir().join(format!("slither-trajectory-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("trajectory.csv");
+        TrajectoryCsv::create(&path, 2).unwrap().finish().unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text.trim_end(), Sample::columns(2).join(","));
+        std::fs::remove_file(&path).unwrap();
+        drop(TrajectoryCsv::create(&path, 2).unwrap());
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "an unfinished file leaves nothing");
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

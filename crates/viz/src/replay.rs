@@ -57,7 +57,7 @@ pub struct KnownLayer<'a> {
     pub prior: &'a OccupancyGrid,
     /// (simulated time, s; cell index; new state), in time order.
     pub changes: &'a [(f64, u32, Cell)],
-    /// Every scan, in time order.
+    /// The scans, in time order (a long run's are an evenly spaced set).
     pub scans: &'a [slither_sim::Scan],
     /// Each beam's angle from the head's heading, rad.
     pub beam_angles_rad: &'a [f64],
@@ -264,12 +264,17 @@ pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
             })
             .collect(),
     };
-    // The template filled in, then the data streamed between its halves.
-    let mut page = PAGE.replace("<!--TITLE-->", &html_escape(&replay.title));
-    for (name, [r, g, b]) in crate::colours::NAMED {
-        page = page.replace(&format!("{{{{{name}}}}}"), &format!("{r},{g},{b}"));
-    }
-    let (before, after) = page.split_once("/*DATA*/null").expect("the replay template has a /*DATA*/null slot");
+    // The template split at the data's slot and each half filled in (so a
+    // title cannot hold the slot), then the data streamed between them.
+    let (before, after) = PAGE.split_once("/*DATA*/null").expect("the replay template has a /*DATA*/null slot");
+    let fill = |half: &str| {
+        let mut half = half.replace("<!--TITLE-->", &html_escape(&replay.title));
+        for (name, [r, g, b]) in crate::colours::NAMED {
+            half = half.replace(&format!("{{{{{name}}}}}"), &format!("{r},{g},{b}"));
+        }
+        half
+    };
+    let (before, after) = (fill(before), fill(after));
     write_atomic_with(path, |out| {
         out.write_all(before.as_bytes())?;
         // An error here is the file's: the data itself always serialises.
