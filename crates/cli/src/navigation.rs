@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use slither_nav::recording::Ros2Recorder;
-use slither_nav::{EvalWorlds, NavOutcome, NavRun, Provenance, RunSetup, TrajectoryCsv, World, WorldFlags, evaluate};
+use slither_nav::{EvalOptions, EvalWorlds, NavOutcome, NavRun, Provenance, RunSetup, TrajectoryCsv, World, WorldFlags, evaluate};
 use slither_viz::{KnownLayer, MapFigure, ReplayFrame, ReplayPage, save_gif, save_map_figure, save_replay, write_atomic};
 
 use crate::commands::create_dir;
@@ -198,7 +198,8 @@ pub fn eval_cmd(
         None => EvalWorlds::mazes(size, sizes, settings).map_err(|e| anyhow::anyhow!("--size expects {e}"))?,
     };
     let bar = crate::Progress::new(episodes as u64, "{wide_bar} {pos}/{len}");
-    let r = evaluate(&cfg, &worlds, episodes, seed, &policy, &|| bar.show(None, String::new()), record)?;
+    let options = EvalOptions { record, ..EvalOptions::default() };
+    let r = evaluate(&cfg, &worlds, episodes, seed, &policy, &|| bar.show(None, String::new()), options)?;
     drop(bar);
     let text = r.text(&worlds);
     if json_out {

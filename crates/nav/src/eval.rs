@@ -193,7 +193,8 @@ pub struct EvalReport {
     pub wall_height_m: f64,
     /// What the robot knew before it moved (SPEC §9).
     pub knowledge: String,
-    /// Success of the same episodes under full knowledge (None under full).
+    /// Success of the same episodes under full knowledge (None under full,
+    /// or when [`EvalOptions::compare_to_full`] was off).
     pub full_success_rate: Option<f64>,
     /// Median, over episodes reached both ways, of the time over the same
     /// episode's under full knowledge.
@@ -297,12 +298,30 @@ pub fn episode_world(worlds: &EvalWorlds, seed: u64, plan: &PlanConfig) -> crate
     }
 }
 
+/// What an evaluation does besides driving its episodes.
+#[derive(Clone, Copy, Debug)]
+pub struct EvalOptions<'a> {
+    /// Records each episode into this folder (which is created) as
+    /// `seed_<episode seed>.mcap` (`eval --record DIR`).
+    pub record: Option<&'a Path>,
+    /// Drives each episode again with the true map when the knowledge is
+    /// not full, for [`EvalReport::full_success_rate`] and
+    /// [`EvalReport::median_time_ratio_to_full`]: it doubles such an
+    /// evaluation's cost, and the suite reports neither.
+    pub compare_to_full: bool,
+}
+
+impl Default for EvalOptions<'_> {
+    /// No recording; compared with the true map.
+    fn default() -> Self {
+        EvalOptions { record: None, compare_to_full: true }
+    }
+}
+
 /// Runs `episodes` navigation episodes (episode k has seed `seed + k` for
 /// its world, endpoints and terrain, so the result does not depend on the
 /// thread count) and summarises them.
-/// `on_episode` is called after each (progress bars). With `record`, each
-/// episode is recorded into that folder (which is created) as
-/// `seed_<episode seed>.mcap`.
+/// `on_episode` is called after each (progress bars).
 pub fn evaluate(
     cfg: &NavConfig,
     worlds: &EvalWorlds,
@@ -310,12 +329,12 @@ pub fn evaluate(
     seed: u64,
     policy: &dyn LocalPolicy,
     on_episode: &(dyn Fn() + Sync),
-    record: Option<&Path>,
+    options: EvalOptions,
 ) -> crate::Result<EvalReport> {
     if episodes == 0 {
         return Err(crate::error::input!("the number of episodes must be ≥ 1"));
     }
-    let runs = run_episodes(cfg, worlds, seed, 0..episodes as u64, policy, on_episode, record)?;
+    let runs = run_episodes(cfg, worlds, seed, 0..episodes as u64, policy, on_episode, options)?;
     Ok(EvalReport::of_episodes(runs, worlds, cfg))
 }
 
@@ -330,9 +349,9 @@ pub fn run_episodes(
     range: std::ops::Range<u64>,
     policy: &dyn LocalPolicy,
     on_episode: &(dyn Fn() + Sync),
-    record: Option<&Path>,
+    options: EvalOptions,
 ) -> crate::Result<Vec<EvalEpisode>> {
-    if let Some(dir) = record {
+    if let Some(dir) = options.record {
         std::fs::create_dir_all(dir).map_err(|cause| crate::NavError::Io { path: dir.display().to_string(), cause })?;
     }
     if let EvalWorlds::Map { world: w, .. } = worlds {
@@ -342,7 +361,7 @@ pub fn run_episodes(
     let runs: Vec<crate::Result<EvalEpisode>> = range
         .into_par_iter()
         .map(|k| {
-            let episode = run_episode(cfg, worlds, seed.wrapping_add(k), policy, record);
+            let episode = run_episode(cfg, worlds, seed.wrapping_add(k), policy, options);
             on_episode();
             episode
         })
@@ -356,19 +375,20 @@ fn run_episode(
     worlds: &EvalWorlds,
     ep_seed: u64,
     policy: &dyn LocalPolicy,
-    record: Option<&Path>,
+    options: EvalOptions,
 ) -> crate::Result<EvalEpisode> {
     let (world, size) = episode_world(worlds, ep_seed, &cfg.plan)?;
     let ends = world.random_endpoints(ep_seed, &cfg.plan)?;
     // Each episode on its own draw of the terrain.
     let mut cfg = cfg.clone();
     cfg.seed_run(ep_seed);
-    let o: NavOutcome = match record {
+    let o: NavOutcome = match options.record {
         None => navigate(&cfg, &world, ends.start, ends.goal, policy)?,
         Some(dir) => navigate_recorded(&cfg, &world, ends.start, ends.goal, policy, &dir.join(format!("seed_{ep_seed}.mcap")))?,
     };
     let full = match cfg.knowledge {
         Knowledge::Full => None,
+        _ if !options.compare_to_full => None,
         _ => {
             let full_cfg = NavConfig { knowledge: Knowledge::Full, ..cfg.clone() };
             let f = navigate(&full_cfg, &world, ends.start, ends.goal, policy)?;
@@ -432,7 +452,7 @@ impl EvalReport {
             median_path_length_m: median(runs.iter().map(|e| e.path_length_m).collect()),
             wall_height_m,
             knowledge: knowledge.to_string(),
-            full_success_rate: (knowledge != Knowledge::Full)
+            full_success_rate: (knowledge != Knowledge::Full && runs.iter().all(|e| e.full.is_some()))
                 .then(|| runs.iter().filter(|e| e.full.is_some_and(|f| f.reached)).count() as f64 / runs.len() as f64),
             median_time_ratio_to_full: median(runs.iter().filter_map(EvalEpisode::time_ratio_to_full).collect()),
             min_map_accuracy: runs.iter().filter_map(|e| e.map_accuracy).reduce(f64::min),

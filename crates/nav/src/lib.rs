@@ -50,7 +50,7 @@ pub mod world;
 
 pub use digest::sha256_hex;
 pub use error::{NavError, Result};
-pub use eval::{EvalReport, EvalWorlds, LocalReport, evaluate};
+pub use eval::{EvalOptions, EvalReport, EvalWorlds, LocalReport, evaluate};
 pub use knowledge::Knowledge;
 pub use navigator::{Guidance, LocalPolicy, NavConfig, navigate, navigate_observed};
 pub use outcome::{NavOutcome, NavRecord, NavSummary, Reason, Replan, ReplanCause, ReplanCounts};

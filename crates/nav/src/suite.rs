@@ -22,7 +22,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 use slither_plan::SideRange;
 
-use crate::eval::{EvalReport, EvalWorlds, evaluate};
+use crate::eval::{EvalOptions, EvalReport, EvalWorlds, evaluate};
 use crate::knowledge::Knowledge;
 use crate::navigator::{LocalPolicy, NavConfig};
 use crate::params::{WorldFlags, load_settings};
@@ -300,7 +300,9 @@ pub fn run(
         // needs no setting here.
         let (cfg, world) = load_settings(None, base.clone(), &case.flags)?;
         let worlds = EvalWorlds::Mazes { min: case.sides.min, max: case.sides.max, world };
-        let report = evaluate(&cfg, &worlds, case.episodes, case.seed, policy, on_episode, None)?;
+        // No rerun with the true map: a suite row reports neither of its figures.
+        let options = EvalOptions { record: None, compare_to_full: false };
+        let report = evaluate(&cfg, &worlds, case.episodes, case.seed, policy, on_episode, options)?;
         rows.push(SuiteRow::of(case, &report, case_started.elapsed().as_secs_f64()));
     }
     Ok(SuiteReport {

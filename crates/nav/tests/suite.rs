@@ -3,7 +3,7 @@
 //! path efficiency from the smoothed CoM path.
 
 use slither_nav::suite::{self, SuiteCase, Tier};
-use slither_nav::{EvalWorlds, WorldFlags, evaluate, load_params, load_policy_with_source, nav_config_for};
+use slither_nav::{EvalOptions, EvalWorlds, WorldFlags, evaluate, load_params, load_policy_with_source, nav_config_for};
 use slither_plan::SideRange;
 
 #[test]
@@ -37,7 +37,7 @@ fn a_case_row_is_its_evaluation_summed_up() {
     let (mut cfg, world) = load_params(None, &policy, &case.flags).unwrap();
     cfg.seed_run(case.seed);
     let worlds = EvalWorlds::Mazes { min: 3, max: 3, world };
-    let direct = evaluate(&cfg, &worlds, 6, 7, &policy, &|| {}, None).unwrap();
+    let direct = evaluate(&cfg, &worlds, 6, 7, &policy, &|| {}, EvalOptions::default()).unwrap();
     assert_eq!((direct.success_rate, direct.median_time_per_m), (row.success_rate, row.median_time_per_m));
     assert!(report.text().contains("cell 1.4 m, 3×3"), "{}", report.text());
 }
@@ -54,4 +54,17 @@ fn the_suite_has_spec_tiers_with_the_episodes_they_need() {
     assert!(h90 < 0.97 && l97 > 0.90, "90/100 → {l90}–{h90}; 97/100 → {l97}");
     let t2: Vec<f64> = all.iter().filter(|c| c.tier == Tier::T2).map(|c| c.flags.cell_m.unwrap()).collect();
     assert_eq!(t2, [2.0, 1.6, 1.4]);
+}
+
+#[test]
+fn without_the_comparison_to_the_true_map_an_evaluation_reports_the_same_episodes() {
+    let (policy, _) = load_policy_with_source(None).unwrap();
+    let flags = WorldFlags { knowledge: Some(slither_nav::Knowledge::None), ..WorldFlags::default() };
+    let (cfg, world) = load_params(None, &policy, &flags).unwrap();
+    let worlds = EvalWorlds::Mazes { min: 3, max: 3, world };
+    let compared = evaluate(&cfg, &worlds, 3, 11, &policy, &|| {}, EvalOptions::default()).unwrap();
+    let alone = evaluate(&cfg, &worlds, 3, 11, &policy, &|| {}, EvalOptions { record: None, compare_to_full: false }).unwrap();
+    assert_eq!((alone.success_rate, alone.median_time_per_m), (compared.success_rate, compared.median_time_per_m));
+    assert!(compared.full_success_rate.is_some() && compared.median_time_ratio_to_full.is_some());
+    assert_eq!((alone.full_success_rate, alone.median_time_ratio_to_full), (None, None));
 }

@@ -15,7 +15,7 @@ use slither_learn::checkpoint::Policy;
 use slither_nav::params::callable_settings;
 use slither_nav::recording::{RunObserver, Unobserved};
 use slither_nav::{
-    EvalWorlds, LocalPolicy, NavConfig, NavRun, PolicySource, Provenance, RunSetup, TrajectoryRows, World, WorldFlags,
+    EvalOptions, EvalWorlds, LocalPolicy, NavConfig, NavRun, PolicySource, Provenance, RunSetup, TrajectoryRows, World, WorldFlags,
     evaluate as nav_evaluate, load_policy,
 };
 use slither_sim::TerrainSpec;
@@ -228,7 +228,7 @@ impl PyEvaluation {
     fn run(&self, py: Python<'_>, episodes: usize) -> PyResult<String> {
         let s = &self.setup;
         let report =
-            py.allow_threads(|| nav_evaluate(&s.cfg, &self.worlds, episodes, self.seed, &s.policy, &|| {}, None)).map_err(value_error)?;
+            py.allow_threads(|| nav_evaluate(&s.cfg, &self.worlds, episodes, self.seed, &s.policy, &|| {}, EvalOptions::default())).map_err(value_error)?;
         Ok(self.report_json(&report))
     }
 
@@ -236,7 +236,7 @@ impl PyEvaluation {
     fn shard(&self, py: Python<'_>, first: u64, stop: u64) -> PyResult<String> {
         let s = &self.setup;
         let runs = py
-            .allow_threads(|| slither_nav::eval::run_episodes(&s.cfg, &self.worlds, self.seed, first..stop, &s.policy, &|| {}, None))
+            .allow_threads(|| slither_nav::eval::run_episodes(&s.cfg, &self.worlds, self.seed, first..stop, &s.policy, &|| {}, EvalOptions::default()))
             .map_err(value_error)?;
         serde_json::to_string(&runs).map_err(value_error)
     }
