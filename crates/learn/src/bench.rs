@@ -5,10 +5,9 @@ use std::time::Instant;
 
 use crate::{Agent, AgentConfig, AgentConfigError, Replay, Transition};
 
-/// Updates per second of an agent with `cfg` over `seconds`, on a replay of
-/// 10,000 deterministic filler transitions (the cost of an update does not
-/// depend on the data).
-pub fn updates_per_s(obs_dim: usize, act_dim: usize, cfg: AgentConfig, seconds: f64) -> Result<f64, AgentConfigError> {
+/// A replay of 10,000 deterministic filler transitions: the cost of an
+/// update does not depend on the data.
+pub fn filler_replay(obs_dim: usize, act_dim: usize) -> Replay {
     let mut replay = Replay::new(obs_dim, act_dim, 10_000);
     let mut x = 0.1f32;
     for _ in 0..10_000 {
@@ -17,6 +16,13 @@ pub fn updates_per_s(obs_dim: usize, act_dim: usize, cfg: AgentConfig, seconds: 
         replay.push(&Transition { obs: &obs, action: &act, label: &act, reward: x.sin(), next_obs: &obs, discount: 0.95 });
         x += 0.37;
     }
+    replay
+}
+
+/// Updates per second of an agent with `cfg` over `seconds`, on
+/// [`filler_replay`].
+pub fn updates_per_s(obs_dim: usize, act_dim: usize, cfg: AgentConfig, seconds: f64) -> Result<f64, AgentConfigError> {
+    let replay = filler_replay(obs_dim, act_dim);
     let mut agent = Agent::new(obs_dim, act_dim, cfg, 1)?;
     for _ in 0..5 {
         agent.update(&replay);

@@ -164,19 +164,21 @@ fn range_sensor_timing(sensor: &slither_sim::RangeSensorConfig, batches: usize, 
     Ok(slither_sim::bench::time_steps_with_range(maze_walls(&maze), x + 0.6, y + 1.0, batches, steps, sensor)?)
 }
 
+/// The fixed action decisions are timed under: a sidewinding gait.
+pub const DECISION_ACTION: [f32; 7] = [0.33, -0.33, 1.0, 0.32, 0.32, 0.0, 0.0];
+
 /// Decisions (2 s simulated each) per wall second of the default local
-/// task under a fixed sidewinding action, over `seconds`, on one thread.
+/// task under [`DECISION_ACTION`], over `seconds`, on one thread.
 pub fn decisions_per_s(seconds: f64) -> crate::Result<f64> {
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(1).build().map_err(|e| crate::error::input!("cannot start a one-thread pool: {e}"))?;
     pool.install(|| {
         let mut env = LocalNavEnv::new(LocalNavConfig::default())?;
         env.reset(1);
-        let action = [0.33f32, -0.33, 1.0, 0.32, 0.32, 0.0, 0.0];
         let start = Instant::now();
         let mut n = 0;
         while start.elapsed().as_secs_f64() < seconds {
-            if env.step(&action).truncated {
+            if env.step(&DECISION_ACTION).truncated {
                 env.reset(n);
             }
             n += 1;

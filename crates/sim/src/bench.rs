@@ -61,7 +61,7 @@ pub fn time_steps_with_range(
 }
 
 /// The benchmarks' joint torques: a travelling wave tracked by stiff PDs.
-fn sweep_torques(sim: &Sim, torques: &mut [f64]) {
+pub fn sweep_torques(sim: &Sim, torques: &mut [f64]) {
     let t = sim.state.time_s;
     for (j, tq) in torques.iter_mut().enumerate() {
         let amplitude = if j % 2 == 0 { 0.9 } else { 0.4 };
