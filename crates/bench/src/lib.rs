@@ -16,5 +16,5 @@
 //! `slither bench all --json` prints the same figures as one JSON object,
 //! and `slither bench compare --baseline OLD_BINARY` times two binaries in
 //! alternation. This crate holds no code: the setups are the libraries'
-//! own ([`slither_sim::bench`], [`slither_learn::bench`],
-//! [`slither_nav::bench`]).
+//! own (`slither_sim::bench`, `slither_learn::bench`,
+//! `slither_nav::bench`).
