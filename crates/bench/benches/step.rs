@@ -2,6 +2,7 @@
 //! ground and among the walls of a 20×20 maze.
 
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use slither_sim::bench::sweep_torques;
@@ -20,10 +21,17 @@ fn step(c: &mut Criterion) {
             sweep_torques(&sim, &mut torques);
             sim.step(&torques).expect("the drive does not diverge");
         }
+        // The drive is computed outside the timing, as `slither bench sim` does.
         c.bench_function(name, |b| {
-            b.iter(|| {
-                sweep_torques(&sim, &mut torques);
-                sim.step(black_box(&torques)).expect("the drive does not diverge");
+            b.iter_custom(|steps| {
+                let mut elapsed = Duration::ZERO;
+                for _ in 0..steps {
+                    sweep_torques(&sim, &mut torques);
+                    let start = Instant::now();
+                    sim.step(black_box(&torques)).expect("the drive does not diverge");
+                    elapsed += start.elapsed();
+                }
+                elapsed
             })
         });
     }

@@ -1,9 +1,9 @@
 //! # slither-bench — criterion benchmarks of the three costs everything else is made of
 //!
 //! - `step`: one physics step of the robot wriggling on flat ground and in
-//!   a 20×20 maze (the drive of `slither bench sim`);
-//! - `decision`: one decision of the default local task (2 s simulated: 20
-//!   CPG ticks, 1,000 physics steps with their PIDs, the observation);
+//!   a 20×20 maze (the drive of `slither bench sim`, outside the timing);
+//! - `decision`: one decision of the default local task (2 s simulated: 100
+//!   CPG ticks, 2,000 physics steps with their PIDs, the observation);
 //! - `update`: one learner update, batch 256, TD3 128-128 and the paper's
 //!   networks with DDPG (as `slither bench learn`).
 //!

@@ -37,6 +37,13 @@ pub enum NavError {
     },
 }
 
+/// A file that could not be written is named with its cause once.
+impl From<slither_io::WriteError> for NavError {
+    fn from(e: slither_io::WriteError) -> Self {
+        NavError::Io { path: e.path, cause: e.source }
+    }
+}
+
 /// The navigation layer's result.
 pub type Result<T, E = NavError> = std::result::Result<T, E>;
 

@@ -112,7 +112,8 @@ pub struct EvalEpisode {
     pub too_close_draws: u32,
     /// Deepest penetration of a contact sphere into a wall, m.
     pub max_wall_penetration_m: f64,
-    /// The same episode under full knowledge (None when it ran under full).
+    /// The same episode under full knowledge (None when it ran under full,
+    /// or when [`EvalOptions::compare_to_full`] was off).
     pub full: Option<FullKnowledgeRun>,
     /// The built map's accuracy at the end (None under full knowledge).
     pub map_accuracy: Option<f64>,
@@ -197,7 +198,7 @@ pub struct EvalReport {
     /// or when [`EvalOptions::compare_to_full`] was off).
     pub full_success_rate: Option<f64>,
     /// Median, over episodes reached both ways, of the time over the same
-    /// episode's under full knowledge.
+    /// episode's under full knowledge (None as `full_success_rate` is).
     pub median_time_ratio_to_full: Option<f64>,
     /// Lowest end-of-run map accuracy over the episodes (None under full).
     pub min_map_accuracy: Option<f64>,
@@ -235,12 +236,13 @@ impl EvalReport {
             self.rejected_draws,
             self.too_close_draws,
         );
-        if let Some(full) = self.full_success_rate {
+        if self.knowledge != Knowledge::Full.to_string() {
+            let full = self.full_success_rate.map_or_else(|| "–".into(), |f| format!("{f:.2}"));
             let ratio = self.median_time_ratio_to_full.map_or_else(|| "–".into(), |r| format!("{r:.2}×"));
             let ms = |v: Option<f64>| v.map_or_else(|| "–".into(), |v| format!("{v:.1} ms"));
             let _ = writeln!(
                 text,
-                "  knowledge {}: the same episodes with the true map succeed {full:.2}; median time {ratio} theirs; map accuracy ≥ {:.3}; replans {} blocked, {} stuck, {} recovery, search median {} (p99 {})",
+                "  knowledge {}: the same episodes with the true map succeed {full}; median time {ratio} theirs; map accuracy ≥ {:.3}; replans {} blocked, {} stuck, {} recovery, search median {} (p99 {})",
                 self.knowledge,
                 self.min_map_accuracy.unwrap_or(1.0),
                 self.replans_by_cause.blocked,
@@ -426,6 +428,8 @@ impl EvalReport {
 
     fn of(runs: Vec<EvalEpisode>, wall_height_m: f64, knowledge: Knowledge) -> EvalReport {
         let reached: Vec<&EvalEpisode> = runs.iter().filter(|e| e.reached).collect();
+        // The comparison with the true map, only where every episode made it.
+        let compared = knowledge != Knowledge::Full && runs.iter().all(|e| e.full.is_some());
         let mut replan_ms: Vec<f64> = runs.iter().flat_map(|e| e.replan_ms.iter().copied()).collect();
         replan_ms.sort_by(f64::total_cmp);
         let mut sizes: Vec<usize> = runs.iter().filter_map(|e| e.size).collect();
@@ -452,9 +456,11 @@ impl EvalReport {
             median_path_length_m: median(runs.iter().map(|e| e.path_length_m).collect()),
             wall_height_m,
             knowledge: knowledge.to_string(),
-            full_success_rate: (knowledge != Knowledge::Full && runs.iter().all(|e| e.full.is_some()))
+            full_success_rate: compared
                 .then(|| runs.iter().filter(|e| e.full.is_some_and(|f| f.reached)).count() as f64 / runs.len() as f64),
-            median_time_ratio_to_full: median(runs.iter().filter_map(EvalEpisode::time_ratio_to_full).collect()),
+            median_time_ratio_to_full: compared
+                .then(|| median(runs.iter().filter_map(EvalEpisode::time_ratio_to_full).collect()))
+                .flatten(),
             min_map_accuracy: runs.iter().filter_map(|e| e.map_accuracy).reduce(f64::min),
             replans_by_cause: runs.iter().fold(Default::default(), |sum, e| crate::outcome::ReplanCounts {
                 blocked: sum.blocked + e.replans_by_cause.blocked,

@@ -9,7 +9,7 @@
 //! built map's cells.
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Serialize;
 use slither_sim::Sim;
@@ -172,60 +172,38 @@ impl Trace {
     }
 }
 
-/// Writes `trajectory.csv` as the run goes: a line per sample, into a
-/// temporary sibling that [`TrajectoryCsv::finish`] renames into place, so
-/// a reader never sees half a file. A write error (a full disk) stops the
-/// writing and is reported by `finish`; the run goes on. Dropped
-/// unfinished (the run failed), it removes the temporary file.
+/// Writes `trajectory.csv` as the run goes, a line per sample, through a
+/// [`slither_io::AtomicFile`]: a reader never sees half a file, and a run
+/// that fails leaves none. A write error (a full disk) stops the writing
+/// and is reported by [`TrajectoryCsv::finish`]; the run goes on.
 pub struct TrajectoryCsv {
-    path: PathBuf,
-    tmp: PathBuf,
-    out: Option<std::io::BufWriter<std::fs::File>>,
+    file: slither_io::AtomicFile,
     error: Option<std::io::Error>,
-    finished: bool,
 }
 
 impl TrajectoryCsv {
     /// Starts `path` (its folder must exist) with the header of a body
     /// with `joints` joints.
     pub fn create(path: &Path, joints: usize) -> crate::Result<TrajectoryCsv> {
-        let tmp = slither_io::temp_path(path);
-        let file = std::fs::File::create(&tmp).map_err(|cause| crate::NavError::Io { path: path.display().to_string(), cause })?;
-        let mut csv =
-            TrajectoryCsv { path: path.to_path_buf(), tmp, out: Some(std::io::BufWriter::new(file)), error: None, finished: false };
+        let mut csv = TrajectoryCsv { file: slither_io::AtomicFile::create(path)?, error: None };
         csv.write(|out| writeln!(out, "{}", Sample::columns(joints).join(",")));
         Ok(csv)
     }
 
     /// One write; the first failure stops the writing.
-    fn write(&mut self, write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>) {
-        if let Some(out) = self.out.as_mut()
-            && let Err(e) = write(out)
+    fn write(&mut self, write: impl FnOnce(&mut slither_io::AtomicFile) -> std::io::Result<()>) {
+        if self.error.is_none()
+            && let Err(e) = write(&mut self.file)
         {
             self.error = Some(e);
-            self.out = None;
         }
     }
 
     /// Flushes and renames the file into place; the first write error, if any.
-    pub fn finish(mut self) -> crate::Result<()> {
-        let io = |cause| crate::NavError::Io { path: self.path.display().to_string(), cause };
-        let flushed = match (self.error.take(), self.out.take()) {
-            (Some(e), _) => Err(e),
-            (None, Some(mut out)) => out.flush(),
-            (None, None) => Ok(()),
-        };
-        flushed.and_then(|()| std::fs::rename(&self.tmp, &self.path)).map_err(io)?;
-        self.finished = true;
-        Ok(())
-    }
-}
-
-impl Drop for TrajectoryCsv {
-    fn drop(&mut self) {
-        if !self.finished {
-            self.out = None;
-            let _ = std::fs::remove_file(&self.tmp);
+    pub fn finish(self) -> crate::Result<()> {
+        match self.error {
+            Some(source) => Err(self.file.error(source).into()),
+            None => Ok(self.file.finish()?),
         }
     }
 }

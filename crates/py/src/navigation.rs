@@ -117,12 +117,7 @@ impl Setup {
 
 /// Drives `run` with the GIL released, telling `observer` about it; a
 /// Python actor's first error is raised once the run ends.
-fn drive(
-    py: Python<'_>,
-    run: &NavRun,
-    driver: &Driver,
-    observer: &mut (impl RunObserver + Send),
-) -> PyResult<slither_nav::NavOutcome> {
+fn drive(py: Python<'_>, run: &NavRun, driver: &Driver, observer: &mut (impl RunObserver + Send)) -> PyResult<slither_nav::NavOutcome> {
     match driver {
         Driver::File(policy) => py.allow_threads(|| run.drive_observed(policy.as_ref(), observer)).map_err(value_error),
         Driver::Callable(actor) => {
@@ -227,8 +222,9 @@ impl PyEvaluation {
     /// `episodes` episodes: the JSON `slither eval --json` prints.
     fn run(&self, py: Python<'_>, episodes: usize) -> PyResult<String> {
         let s = &self.setup;
-        let report =
-            py.allow_threads(|| nav_evaluate(&s.cfg, &self.worlds, episodes, self.seed, &s.policy, &|| {}, EvalOptions::default())).map_err(value_error)?;
+        let report = py
+            .allow_threads(|| nav_evaluate(&s.cfg, &self.worlds, episodes, self.seed, &s.policy, &|| {}, EvalOptions::default()))
+            .map_err(value_error)?;
         Ok(self.report_json(&report))
     }
 
@@ -236,7 +232,9 @@ impl PyEvaluation {
     fn shard(&self, py: Python<'_>, first: u64, stop: u64) -> PyResult<String> {
         let s = &self.setup;
         let runs = py
-            .allow_threads(|| slither_nav::eval::run_episodes(&s.cfg, &self.worlds, self.seed, first..stop, &s.policy, &|| {}, EvalOptions::default()))
+            .allow_threads(|| {
+                slither_nav::eval::run_episodes(&s.cfg, &self.worlds, self.seed, first..stop, &s.policy, &|| {}, EvalOptions::default())
+            })
             .map_err(value_error)?;
         serde_json::to_string(&runs).map_err(value_error)
     }

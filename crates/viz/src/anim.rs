@@ -2,7 +2,6 @@
 //! from above, the plan, the CoM trace and the body, with a small fixed
 //! palette so frames need no colour quantisation.
 
-use std::io::Write as _;
 use std::path::Path;
 
 use slither_plan::Cell;
@@ -186,11 +185,10 @@ pub fn save_gif(path: &Path, replay: &ReplayPage, size_px: usize, every: usize, 
     let to_px = ToPx { origin: g.origin, scale, h };
     let base = background(replay, w, h, to_px);
 
-    let tmp = crate::temp_path(path);
     let gif_error = |source| VizError::Gif { path: path.to_path_buf(), source };
-    let file = std::fs::File::create(&tmp).map_err(VizError::io(path))?;
+    let file = crate::AtomicFile::create(path)?;
     let palette: Vec<u8> = FIXED.into_iter().chain(crate::ground::ground_palette()).flatten().collect();
-    let mut enc = gif::Encoder::new(std::io::BufWriter::new(file), w as u16, h as u16, &palette).map_err(gif_error)?;
+    let mut enc = gif::Encoder::new(file, w as u16, h as u16, &palette).map_err(gif_error)?;
     enc.set_repeat(gif::Repeat::Infinite).map_err(gif_error)?;
     let body_r = (0.04 * scale).max(1.5);
     let mut trace = base.px;
@@ -230,8 +228,7 @@ pub fn save_gif(path: &Path, replay: &ReplayPage, size_px: usize, every: usize, 
     }
     // The trailer and the buffer's last bytes: a failure here is reported,
     // not lost (or a panic) in a drop.
-    enc.into_inner().and_then(|mut w| w.flush()).map_err(VizError::io(path))?;
-    std::fs::rename(&tmp, path).map_err(VizError::io(path))
+    Ok(enc.into_inner().map_err(VizError::io(path))?.finish()?)
 }
 
 #[cfg(test)]

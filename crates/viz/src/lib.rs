@@ -183,7 +183,7 @@ pub(crate) fn save_panels<F: Figure>(path: &Path, panels: &[F], columns: usize, 
 /// Every file is written through a temporary sibling and renamed (one
 /// implementation, slither-io's), so a kill leaves either the old file or
 /// the new one.
-pub use slither_io::{temp_path, write_atomic, write_atomic_with};
+pub use slither_io::{AtomicFile, temp_path, write_atomic};
 
 #[cfg(test)]
 mod tests {

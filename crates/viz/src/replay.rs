@@ -13,7 +13,7 @@ use std::path::Path;
 use serde::Serialize;
 use slither_plan::{Cell, OccupancyGrid, Waypoint};
 
-use crate::{Result, write_atomic_with};
+use crate::{AtomicFile, Result};
 
 /// One frame of the replay.
 #[derive(Clone, Debug, Serialize)]
@@ -275,13 +275,14 @@ pub fn save_replay(path: &Path, replay: &ReplayPage) -> Result<()> {
         half
     };
     let (before, after) = (fill(before), fill(after));
-    write_atomic_with(path, |out| {
-        out.write_all(before.as_bytes())?;
+    let mut out = AtomicFile::create(path)?;
+    let written = out.write_all(before.as_bytes()).and_then(|()| {
         // An error here is the file's: the data itself always serialises.
-        serde_json::to_writer(ScriptSafe { inner: &mut *out, after_lt: false }, &data).map_err(std::io::Error::other)?;
+        serde_json::to_writer(ScriptSafe { inner: &mut out, after_lt: false }, &data).map_err(std::io::Error::other)?;
         out.write_all(after.as_bytes())
-    })?;
-    Ok(())
+    });
+    written.map_err(|source| out.error(source))?;
+    Ok(out.finish()?)
 }
 
 fn html_escape(s: &str) -> String {
