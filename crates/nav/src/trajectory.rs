@@ -53,24 +53,28 @@ impl Sample {
         pose.iter().map(|c| c.to_string()).chain(q).chain(target).chain(["waypoint".to_string()]).collect()
     }
 
+    /// The pose and joint values between the time and the waypoint, in
+    /// [`Sample::columns`] order: the one place that order is written.
+    fn values(&self) -> impl Iterator<Item = &f64> {
+        self.com.iter().chain(&self.head).chain(&self.head_ypr).chain(&self.joints).chain(&self.targets)
+    }
+
     /// The sample as one row of numbers, in [`Sample::columns`] order.
     pub fn row(&self) -> Vec<f64> {
         let mut row = vec![self.t];
-        row.extend(self.com.iter().chain(&self.head).chain(&self.head_ypr).chain(&self.joints).chain(&self.targets));
+        row.extend(self.values());
         row.push(self.waypoint as f64);
         row
     }
 
-    /// The sample as a line of `trajectory.csv`: time to the millisecond,
-    /// pose and joints to 10 µm / 10 µrad, the waypoint whole.
-    pub fn csv_line(&self) -> String {
-        use std::fmt::Write as _;
-        let mut line = format!("{:.3}", self.t);
-        for v in self.com.iter().chain(&self.head).chain(&self.head_ypr).chain(&self.joints).chain(&self.targets) {
-            let _ = write!(line, ",{v:.5}");
+    /// Writes the sample as a line of `trajectory.csv`: time to the
+    /// millisecond, pose and joints to 10 µm / 10 µrad, the waypoint whole.
+    pub fn write_csv_line(&self, out: &mut impl std::io::Write) -> std::io::Result<()> {
+        write!(out, "{:.3}", self.t)?;
+        for v in self.values() {
+            write!(out, ",{v:.5}")?;
         }
-        let _ = writeln!(line, ",{}", self.waypoint);
-        line
+        writeln!(out, ",{}", self.waypoint)
     }
 }
 
@@ -210,7 +214,7 @@ impl TrajectoryCsv {
 
 impl RunObserver for TrajectoryCsv {
     fn sample(&mut self, _sim: &Sim, sample: &Sample) {
-        self.write(|out| out.write_all(sample.csv_line().as_bytes()));
+        self.write(|out| sample.write_csv_line(out));
     }
 }
 
