@@ -215,11 +215,9 @@ impl Mlp {
                     upstream.iter_mut().zip(y).for_each(|(g, &y)| *g *= 1.0 - y * y);
                 }
             } else {
-                upstream.iter_mut().zip(y).for_each(|(g, &y)| {
-                    if y <= 0.0 {
-                        *g = 0.0
-                    }
-                });
+                // A select, not a conditional store: it vectorises (a sixth
+                // of an update's time was this loop as branches).
+                upstream.iter_mut().zip(y).for_each(|(g, &y)| *g = if y <= 0.0 { 0.0 } else { *g });
                 if self.layer_norm {
                     // Through y = γẑ + β, then ẑ = (z − μ)/σ per row:
                     // dz = (dẑ − mean(dẑ) − ẑ·mean(dẑ·ẑ)) / σ.

@@ -27,6 +27,14 @@ impl JointAxis {
             JointAxis::Pitch => Vec3::y(),
         }
     }
+    /// Index of the axis in link coordinates (y = 1, z = 2).
+    #[inline]
+    pub fn index(self) -> usize {
+        match self {
+            JointAxis::Yaw => 2,
+            JointAxis::Pitch => 1,
+        }
+    }
     /// Child orientation relative to the parent for joint angle `angle` (rad).
     #[inline]
     pub fn rotation(self, angle: f64) -> Mat3 {

@@ -8,7 +8,7 @@ use crate::config::ContactConfig;
 use crate::config::SimConfig;
 use crate::contact::{friction_force, normal_force};
 use crate::model::Model;
-use crate::spatial::{ArtInertia, Force, Mat3, Motion, Transform, Vec3};
+use crate::spatial::{ArtInertia, Force, JointTransform, Mat3, Motion, Vec3};
 use crate::terrain::Terrain;
 use crate::walls::{WallBox, WallGrid};
 
@@ -34,7 +34,7 @@ pub struct State {
 struct Scratch {
     rot: Vec<Mat3>,
     pos: Vec<Vec3>,
-    xform: Vec<Transform>,
+    xform: Vec<JointTransform>,
     vel: Vec<Motion>,
     bias_acc: Vec<Motion>,
     art: Vec<ArtInertia>,
@@ -84,7 +84,7 @@ impl Sim {
         let scratch = Scratch {
             rot: vec![Mat3::identity(); n],
             pos: vec![Vec3::zeros(); n],
-            xform: vec![Transform { rot: Mat3::identity(), pos: Vec3::zeros() }; n],
+            xform: vec![JointTransform::new(crate::JointAxis::Yaw, 0.0, 0.0); n],
             vel: vec![Motion::zero(); n],
             bias_acc: vec![Motion::zero(); n],
             art: vec![zero_art; n],
@@ -207,7 +207,7 @@ impl Sim {
 
     /// Link orientations (link → world) and the parent → child transforms
     /// at the current joint angles, for [`crate::inverse`].
-    pub(crate) fn link_frames_for_dynamics(&mut self) -> (&[Mat3], &[Transform]) {
+    pub(crate) fn link_frames_for_dynamics(&mut self) -> (&[Mat3], &[JointTransform]) {
         self.kinematics();
         (&self.scratch.rot, &self.scratch.xform)
     }
@@ -239,11 +239,10 @@ impl Sim {
         s.vel[0] = self.state.head_vel;
         for i in 1..self.model.links.len() {
             let axis = self.model.axes[i - 1];
-            let joint_rot = axis.rotation(self.state.joint_pos[i - 1]);
-            let offset = self.model.links[i - 1].child_joint;
-            s.xform[i] = Transform { rot: joint_rot.transpose(), pos: offset };
-            s.pos[i] = s.pos[i - 1] + s.rot[i - 1] * offset;
-            s.rot[i] = s.rot[i - 1] * joint_rot;
+            let joint = JointTransform::new(axis, self.state.joint_pos[i - 1], self.model.links[i - 1].child_joint.x);
+            s.xform[i] = joint;
+            s.pos[i] = joint.child_position(&s.rot[i - 1], &s.pos[i - 1]);
+            s.rot[i] = joint.child_orientation(&s.rot[i - 1]);
             let joint_motion = Motion { ang: axis.unit() * self.state.joint_vel[i - 1], lin: Vec3::zeros() };
             let v = s.xform[i].motion_to_child(&s.vel[i - 1]) + joint_motion;
             s.bias_acc[i] = v.cross_motion(&joint_motion);
@@ -307,12 +306,14 @@ impl Sim {
             s.bias_force[i] = s.vel[i].cross_force(&inertia.mul_motion(&s.vel[i])) - s.ext[i];
         }
         for i in (1..n).rev() {
-            let axis = self.model.axes[i - 1].unit();
+            // The joint's motion subspace is a unit axis k: I·s is column k
+            // of the inertia, sᵀ·f is component k.
+            let k = self.model.axes[i - 1].index();
             let art = s.art[i];
-            let u = Force { ang: art.ang * axis, lin: art.cross.tr_mul(&axis) };
-            let d = axis.dot(&u.ang);
+            let u = Force { ang: art.ang.column(k).into_owned(), lin: art.cross.row(k).transpose() };
+            let d = u.ang[k];
             let inv_d = 1.0 / d;
-            let u_torque = s.torque[i] - axis.dot(&s.bias_force[i].ang);
+            let u_torque = s.torque[i] - s.bias_force[i].ang[k];
             let mut reduced = art;
             reduced.sub_outer(&u, inv_d);
             let pa = s.bias_force[i]
@@ -331,12 +332,13 @@ impl Sim {
             .solve(&minus_p0)
             .ok_or_else(|| SimError::Diverged { time_s: self.state.time_s, what: "singular head articulated inertia".into() })?;
         for i in 1..n {
-            let axis = self.model.axes[i - 1].unit();
-            let a = s.xform[i].motion_to_child(&s.acc[i - 1]) + s.bias_acc[i];
+            let k = self.model.axes[i - 1].index();
+            let mut a = s.xform[i].motion_to_child(&s.acc[i - 1]) + s.bias_acc[i];
             let u = &s.u_force[i];
             let qdd = (s.u_torque[i] - a.dot(u)) * s.inv_d[i];
             s.joint_acc[i] = qdd;
-            s.acc[i] = a + Motion { ang: axis * qdd, lin: Vec3::zeros() };
+            a.ang[k] += qdd;
+            s.acc[i] = a;
         }
         Ok(())
     }

@@ -180,3 +180,221 @@ impl ArtInertia {
         Some(Motion { ang, lin })
     }
 }
+
+/// The transform across one of COBRA's joints: the child frame turned by an
+/// angle about the parent's z axis (yaw) or y axis (pitch), its origin at
+/// `offset_x_m` on the parent's x axis (where [`crate::Model`] puts every
+/// joint). The step spends most of its arithmetic in these products, and
+/// the structure leaves at most two non-zero terms in each sum. Two terms
+/// add the same in either order and the zeros add nothing, so these
+/// products give exactly the numbers of the dense [`Transform`] ones (up to
+/// the sign of a zero; tested bit for bit) in about a third of the work.
+#[derive(Clone, Copy, Debug)]
+pub struct JointTransform {
+    /// The axis turned about.
+    pub axis: crate::JointAxis,
+    /// Cosine of the joint angle.
+    pub cos: f64,
+    /// Sine of the joint angle.
+    pub sin: f64,
+    /// Child origin on the parent's x axis, m.
+    pub offset_x_m: f64,
+}
+
+impl JointTransform {
+    /// The transform at joint angle `angle_rad` (the sine and cosine of
+    /// [`crate::JointAxis::rotation`]).
+    #[inline]
+    pub fn new(axis: crate::JointAxis, angle_rad: f64, offset_x_m: f64) -> Self {
+        let (sin, cos) = angle_rad.sin_cos();
+        JointTransform { axis, cos, sin, offset_x_m }
+    }
+
+    /// The same transform as a dense [`Transform`].
+    pub fn dense(&self) -> Transform {
+        Transform { rot: self.child_rotation().transpose(), pos: self.offset() }
+    }
+
+    /// Child origin in parent coordinates, m.
+    #[inline]
+    pub fn offset(&self) -> Vec3 {
+        Vec3::new(self.offset_x_m, 0.0, 0.0)
+    }
+
+    /// Child orientation in the parent (child → parent coordinates).
+    pub fn child_rotation(&self) -> Mat3 {
+        let (s, c) = (self.sin, self.cos);
+        match self.axis {
+            crate::JointAxis::Yaw => Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+            crate::JointAxis::Pitch => Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        }
+    }
+
+    /// The rotation as the plane it turns, (x, `q`), and the sine signed so
+    /// that a parent vector's components become `x' = c·x + σ·v_q`,
+    /// `v_q' = c·v_q − σ·x` in the child.
+    #[inline]
+    fn plane(&self) -> (usize, f64) {
+        match self.axis {
+            crate::JointAxis::Yaw => (1, self.sin),
+            crate::JointAxis::Pitch => (2, -self.sin),
+        }
+    }
+
+    /// Parent coordinates → child coordinates of a 3-vector (`Eᵀ`'s inverse, `E v`).
+    #[inline]
+    fn vec_to_child(&self, v: &Vec3) -> Vec3 {
+        let (q, sigma) = self.plane();
+        let mut r = *v;
+        r[0] = self.cos * v[0] + sigma * v[q];
+        r[q] = self.cos * v[q] - sigma * v[0];
+        r
+    }
+
+    /// Child coordinates → parent coordinates of a 3-vector (`Eᵀ v`).
+    #[inline]
+    fn vec_to_parent(&self, v: &Vec3) -> Vec3 {
+        let (q, sigma) = self.plane();
+        let mut r = *v;
+        r[0] = self.cos * v[0] - sigma * v[q];
+        r[q] = sigma * v[0] + self.cos * v[q];
+        r
+    }
+
+    /// `offset × v` with the offset on the x axis.
+    #[inline]
+    fn offset_cross(&self, v: &Vec3) -> Vec3 {
+        Vec3::new(0.0, -(self.offset_x_m * v.z), self.offset_x_m * v.y)
+    }
+
+    /// The child's orientation in the world from its parent's (`P R`, R the
+    /// child rotation).
+    #[inline]
+    pub fn child_orientation(&self, parent: &Mat3) -> Mat3 {
+        // Row i of P R is Rᵀ applied to row i of P, i.e. to the child.
+        let mut r = *parent;
+        for i in 0..3 {
+            let row = self.vec_to_child(&Vec3::new(parent[(i, 0)], parent[(i, 1)], parent[(i, 2)]));
+            for j in 0..3 {
+                r[(i, j)] = row[j];
+            }
+        }
+        r
+    }
+
+    /// The child origin in the world from the parent's pose.
+    #[inline]
+    pub fn child_position(&self, parent_rot: &Mat3, parent_pos: &Vec3) -> Vec3 {
+        parent_pos + parent_rot.column(0) * self.offset_x_m
+    }
+
+    /// [`Transform::motion_to_child`].
+    #[inline]
+    pub fn motion_to_child(&self, m: &Motion) -> Motion {
+        Motion { ang: self.vec_to_child(&m.ang), lin: self.vec_to_child(&(m.lin - self.offset_cross(&m.ang))) }
+    }
+
+    /// [`Transform::force_to_parent`].
+    #[inline]
+    pub fn force_to_parent(&self, f: &Force) -> Force {
+        let lin = self.vec_to_parent(&f.lin);
+        Force { ang: self.vec_to_parent(&f.ang) + self.offset_cross(&lin), lin }
+    }
+
+    /// `Eᵀ M E` of a 3×3 block: columns to the parent, then rows.
+    #[inline]
+    fn block_to_parent(&self, m: &Mat3) -> Mat3 {
+        let mut t = *m;
+        for j in 0..3 {
+            let col = self.vec_to_parent(&m.column(j).into_owned());
+            t.set_column(j, &col);
+        }
+        let mut r = t;
+        for i in 0..3 {
+            let row = self.vec_to_parent(&Vec3::new(t[(i, 0)], t[(i, 1)], t[(i, 2)]));
+            for j in 0..3 {
+                r[(i, j)] = row[j];
+            }
+        }
+        r
+    }
+
+    /// `[offset]× M`: the offset crossed with each column.
+    #[inline]
+    fn offset_cross_mat(&self, m: &Mat3) -> Mat3 {
+        let mut r = *m;
+        for j in 0..3 {
+            r.set_column(j, &self.offset_cross(&m.column(j).into_owned()));
+        }
+        r
+    }
+
+    /// [`Transform::inertia_to_parent`].
+    #[inline]
+    pub fn inertia_to_parent(&self, i: &ArtInertia) -> ArtInertia {
+        let ang = self.block_to_parent(&i.ang);
+        let cross = self.block_to_parent(&i.cross);
+        let lin = self.block_to_parent(&i.lin);
+        let cross_a = cross + self.offset_cross_mat(&lin);
+        // M [offset]× is −([offset]× Mᵀ)ᵀ: [offset]× is antisymmetric.
+        let ang_a = ang + self.offset_cross_mat(&cross.transpose()) + self.offset_cross_mat(&cross_a.transpose()).transpose();
+        ArtInertia { ang: ang_a, cross: cross_a, lin }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{RngExt, SeedableRng, rngs::StdRng};
+
+    use super::*;
+    use crate::JointAxis;
+
+    /// The same number, bit for bit, except that +0 and −0 count as one.
+    fn same(a: f64, b: f64) -> bool {
+        a.to_bits() == b.to_bits() || (a == 0.0 && b == 0.0)
+    }
+
+    fn assert_same<'a>(what: &str, a: impl IntoIterator<Item = &'a f64>, b: impl IntoIterator<Item = &'a f64>) {
+        for (k, (x, y)) in a.into_iter().zip(b).enumerate() {
+            assert!(same(*x, *y), "{what}[{k}]: {x:e} (structured) vs {y:e} (dense)");
+        }
+    }
+
+    fn vec3(rng: &mut StdRng) -> Vec3 {
+        Vec3::from_fn(|_, _| rng.random_range(-3.0..3.0))
+    }
+
+    fn mat3(rng: &mut StdRng) -> Mat3 {
+        Mat3::from_fn(|_, _| rng.random_range(-3.0..3.0))
+    }
+
+    #[test]
+    fn joint_transform_products_equal_the_dense_ones_bit_for_bit() {
+        let mut rng = StdRng::seed_from_u64(5);
+        for case in 0..2000 {
+            let axis = if case % 2 == 0 { JointAxis::Yaw } else { JointAxis::Pitch };
+            let angle = rng.random_range(-2.0..2.0);
+            let joint = JointTransform::new(axis, angle, rng.random_range(-0.2..0.0));
+            // The dense transform as the step built it before: Rᵀ and the offset.
+            let dense = Transform { rot: axis.rotation(angle).transpose(), pos: joint.offset() };
+            let m = Motion { ang: vec3(&mut rng), lin: vec3(&mut rng) };
+            let f = Force { ang: vec3(&mut rng), lin: vec3(&mut rng) };
+            let inertia = ArtInertia { ang: mat3(&mut rng), cross: mat3(&mut rng), lin: mat3(&mut rng) };
+            let (a, b) = (joint.motion_to_child(&m), dense.motion_to_child(&m));
+            assert_same("motion ang", &a.ang, &b.ang);
+            assert_same("motion lin", &a.lin, &b.lin);
+            let (a, b) = (joint.force_to_parent(&f), dense.force_to_parent(&f));
+            assert_same("force ang", &a.ang, &b.ang);
+            assert_same("force lin", &a.lin, &b.lin);
+            let (a, b) = (joint.inertia_to_parent(&inertia), dense.inertia_to_parent(&inertia));
+            assert_same("inertia ang", &a.ang, &b.ang);
+            assert_same("inertia cross", &a.cross, &b.cross);
+            assert_same("inertia lin", &a.lin, &b.lin);
+            let parent = mat3(&mut rng);
+            let parent_pos = vec3(&mut rng);
+            assert_same("orientation", &joint.child_orientation(&parent), &(parent * axis.rotation(angle)));
+            assert_same("position", &joint.child_position(&parent, &parent_pos), &(parent_pos + parent * joint.offset()));
+            assert_same("dense", &joint.dense().rot, &dense.rot);
+        }
+    }
+}
