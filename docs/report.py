@@ -36,7 +36,9 @@ import fnmatch
 import functools
 import hashlib
 import json
+import math
 import re
+import statistics
 import subprocess
 import sys
 import tomllib
@@ -1149,6 +1151,86 @@ def block_bench_terrain_mazes() -> list[str]:
                                                       "date · commit · machine"], rows)
 
 
+
+# The observation-frame comparison (DECISIONS, "Deviations from the paper": the rule fixed before the runs).
+FRAME_TERRAINS = ["flat", "slope:10", "rough:0.05"]
+FRAME_ARMS = [("robot", "the robot frame (`policies/local-nav.toml`)", "docs/learning/rlpd-seed{s}"),
+              ("head", "the head frame (`configs/head-frame.toml`)", "docs/learning/headframe-seed{s}")]
+FRAME_SEEDS = (1, 2, 3)
+
+
+def wilson(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """The 95 % Wilson score interval of a success rate."""
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def frame_pool(arm: str, terrains: list[str]) -> tuple[int, int, list[str]]:
+    """Successes and episodes pooled over the seeds and `terrains`, and the files read."""
+    wins = n = 0
+    files = []
+    for s in FRAME_SEEDS:
+        for t in terrains:
+            rel = terrain_file(f"frame-{arm}-s{s}", t)
+            d = load_json(rel)
+            if terrain_of(provenance(rel)) != t:
+                raise ReportError(f"{rel} was run on {terrain_of(provenance(rel))}, not {t}")
+            wins += round(float(d["success_rate"]) * d["episodes"])
+            n += d["episodes"]
+            files.append(rel)
+    return wins, n, files
+
+
+def frame_median_spm(arm: str, terrain: str) -> float:
+    """The median over the seeds of each seed's median s/m."""
+    return statistics.median(float(load_json(terrain_file(f"frame-{arm}-s{s}", terrain))["median_time_per_m"])
+                             for s in FRAME_SEEDS)
+
+
+def block_bench_terrain_frames() -> list[str]:
+    rows, files, pooled = [], [], {}
+    for arm, label, run in FRAME_ARMS:
+        cells = []
+        for t in FRAME_TERRAINS:
+            wins, n, used = frame_pool(arm, [t])
+            lo, hi = wilson(wins, n)
+            per_seed = " / ".join(rate(load_json(terrain_file(f"frame-{arm}-s{s}", t))["success_rate"]) for s in FRAME_SEEDS)
+            cells.append(f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}] ({per_seed}; {sig(frame_median_spm(arm, t))})")
+            files += used
+        wins, n, _ = frame_pool(arm, FRAME_TERRAINS[1:])
+        pooled[arm] = (wins, n, wilson(wins, n))
+        lo, hi = pooled[arm][2]
+        bests = []
+        for s in FRAME_SEEDS:
+            folder = run.format(s=s)
+            b = best_after(metrics(f"{folder}/metrics.csv"), prior_decisions(f"{folder}/config.toml"))
+            bests.append(f"{rate(b['success_rate'])}, {sig(b['median_time_s'])} s")
+            files.append(f"{folder}/metrics.csv")
+        rows.append([label, *cells, f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}]", "; ".join(bests)])
+    commands = {with_policy(eval_args(f).replace(f" --terrain {terrain_of(provenance(f))}", "") + " --terrain T", f)
+                .split(" --policy")[0].split("`")[1] for f in files if f.endswith(".json")}
+    if len(commands) != 1:
+        raise ReportError(f"the frame runs differ in more than terrain and policy: {commands}")
+    (rw, rn, (rlo, rhi)), (hw, hn, (hlo, hhi)) = pooled["robot"], pooled["head"]
+    flat_r, flat_h = frame_pool("robot", ["flat"]), frame_pool("head", ["flat"])
+    (frlo, frhi), (fhlo, fhhi) = wilson(*flat_r[:2]), wilson(*flat_h[:2])
+    terrain_better = hlo > rhi
+    flat_ok = not fhhi < frlo and frame_median_spm("head", "flat") <= 1.1 * frame_median_spm("robot", "flat")
+    verdict = ("the head frame becomes the default" if terrain_better and flat_ok else "the robot frame stays the default")
+    lines = table(["observation frame, seeds 1–3", "flat: pooled [95 %] (per seed; median s/m)", "slope:10", "rough:0.05",
+                   "both terrains, pooled", "local, best after the prior phase (per seed)"], rows)
+    return lines + [
+        "",
+        f"`{commands.pop()} --policy P`, 30 episodes per seed and terrain; "
+        f"{measured_many([(Path(f).stem, f) for f in files if f.endswith('.json')])}. By the rule fixed before "
+        f"the runs (DECISIONS, \"Deviations from the paper\"): on terrain the head frame is "
+        f"{'above' if terrain_better else 'not above'} the robot frame beyond the intervals, on flat ground "
+        f"{'no worse' if flat_ok else 'worse'} (median s/m {sig(frame_median_spm('head', 'flat'))} against "
+        f"{sig(frame_median_spm('robot', 'flat'))}): {verdict}.",
+    ]
+
 KNOWLEDGE_ROWS = [
     ("knowledge-none-4-8", "mazes 4×4–8×8, 50"),
     ("knowledge-none-12-20", "mazes 12×12–20×20, 20"),
@@ -1407,6 +1489,7 @@ BLOCKS = {
         "bench-terrain-gaits": block_bench_terrain_gaits,
         "bench-terrain-slopes": block_bench_terrain_slopes,
         "bench-terrain-mazes": block_bench_terrain_mazes,
+        "bench-terrain-frames": block_bench_terrain_frames,
         "bench-knowledge": block_bench_knowledge,
         "bench-suite": block_bench_suite,
     },

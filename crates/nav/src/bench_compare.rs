@@ -82,7 +82,10 @@ impl BenchComparison {
 
     /// A line per figure for people.
     pub fn text(&self) -> String {
-        let mut text = format!("{} interleaved rounds each; median of this binary ÷ median of the baseline:\n", self.rounds);
+        let mut text = format!(
+            "{} interleaved rounds each; medians, and this binary's over the baseline's (a time below 1× is faster):\n  {:<40} {:>12} {:>12}  {:>8}\n",
+            self.rounds, "figure", "baseline", "this binary", "ratio"
+        );
         for (path, f) in &self.figures {
             text += &format!("  {path:<40} {:>12.4} {:>12.4}  {:>7.3}×\n", f.baseline, f.current, f.ratio);
         }
