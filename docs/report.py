@@ -1217,7 +1217,12 @@ def block_bench_terrain_frames() -> list[str]:
     flat_r, flat_h = frame_pool("robot", ["flat"]), frame_pool("head", ["flat"])
     (frlo, frhi), (fhlo, fhhi) = wilson(*flat_r[:2]), wilson(*flat_h[:2])
     terrain_better = hlo > rhi
-    flat_ok = not fhhi < frlo and frame_median_spm("head", "flat") <= 1.1 * frame_median_spm("robot", "flat")
+    terrain_word = "above" if terrain_better else "below" if hhi < rlo else "within"
+    flat_success_ok = not fhhi < frlo
+    flat_speed_ok = frame_median_spm("head", "flat") <= 1.1 * frame_median_spm("robot", "flat")
+    flat_ok = flat_success_ok and flat_speed_ok
+    flat_text = ("no worse" if flat_ok else "below in success" if not flat_success_ok else
+                 "as successful but slower than the 10 % allowed")
     verdict = ("the head frame becomes the default" if terrain_better and flat_ok else "the robot frame stays the default")
     lines = table(["observation frame, seeds 1–3", "flat: pooled [95 %] (per seed; median s/m)", "slope:10", "rough:0.05",
                    "both terrains, pooled", "local, best after the prior phase (per seed)"], rows)
@@ -1225,9 +1230,9 @@ def block_bench_terrain_frames() -> list[str]:
         "",
         f"`{commands.pop()} --policy P`, 30 episodes per seed and terrain; "
         f"{measured_many([(Path(f).stem, f) for f in files if f.endswith('.json')])}. By the rule fixed before "
-        f"the runs (DECISIONS, \"Deviations from the paper\"): on terrain the head frame is "
-        f"{'above' if terrain_better else 'not above'} the robot frame beyond the intervals, on flat ground "
-        f"{'no worse' if flat_ok else 'worse'} (median s/m {sig(frame_median_spm('head', 'flat'))} against "
+        f"the runs (DECISIONS, \"Deviations from the paper\"): on terrain the head frame is {terrain_word} the robot "
+        f"frame{'' if terrain_word == 'within' else ' beyond the intervals'}; on flat ground it is {flat_text} "
+        f"(median s/m, the median of the seeds', {sig(frame_median_spm('head', 'flat'))} against "
         f"{sig(frame_median_spm('robot', 'flat'))}): {verdict}.",
     ]
 
