@@ -143,3 +143,73 @@ fn the_shipped_recipe_randomises_a_plain_task_does_not() {
     assert!(r.friction_scale.is_some() && r.mass_scale.is_some() && r.torque_limit_nm.is_some() && r.terrains.len() > 1);
     assert!(slither_task::LocalNavConfig::default().randomize.is_off());
 }
+
+#[test]
+fn every_committed_training_config_loads() {
+    // configs/ also holds navigator params files (`--params`); a training
+    // config names its method.
+    let dir = format!("{}/../../configs", env!("CARGO_MANIFEST_DIR"));
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        if path.extension().is_some_and(|e| e == "toml") && text.lines().any(|l| l.starts_with("method = ")) {
+            load(&format!("configs/{}", path.file_name().unwrap().to_string_lossy()));
+            n += 1;
+        }
+    }
+    assert!(n >= 10, "found {n} training configs in {dir}");
+}
+
+#[test]
+fn the_decision_rate_configs_are_the_shipped_recipe_per_simulated_second() {
+    let shipped = load("policies/local-nav.toml");
+    let per_second = |c: &TrainConfig| {
+        let d = c.env.decision_s;
+        [
+            c.env.episode_decisions as f64 * d,
+            (c.agent.gamma as f64).powf(1.0 / d),
+            c.rollout.updates_per_step as f64 / d,
+            c.schedule.max_decisions as f64 * d,
+            c.schedule.eval_every as f64 * d,
+            c.env.reward.proximity / d,
+            c.env.reward.smoothness / d,
+        ]
+    };
+    let want = per_second(&shipped);
+    for (hz, horizon) in [("0.25", 1), ("1", 2), ("2", 4), ("5", 10)] {
+        let cfg = load(&format!("configs/decision-rate-{hz}hz.toml"));
+        assert!((1.0 / cfg.env.decision_s - hz.parse::<f64>().unwrap()).abs() < 1e-9, "{hz} Hz");
+        for (k, (got, want)) in per_second(&cfg).iter().zip(&want).enumerate() {
+            assert!((got - want).abs() <= 1e-5 * want.abs(), "{hz} Hz, quantity {k}: {got} against the shipped {want}");
+        }
+        // The teacher: the shipped labels, each looking about 2 s ahead.
+        assert_eq!(cfg.teacher.horizon, horizon, "{hz} Hz");
+        assert_eq!((cfg.prior.decisions, cfg.prior.teacher_acts), (shipped.prior.decisions, shipped.prior.teacher_acts));
+        assert!(cfg.rollout.buffer_size as u64 >= cfg.schedule.max_decisions.min(shipped.rollout.buffer_size as u64));
+        // Nothing else differs from the shipped recipe.
+        let same = TrainConfig {
+            env: slither_task::LocalNavConfig {
+                decision_s: shipped.env.decision_s,
+                episode_decisions: shipped.env.episode_decisions,
+                reward: shipped.env.reward.clone(),
+                ..cfg.env.clone()
+            },
+            agent: slither_learn::AgentConfig { gamma: shipped.agent.gamma, ..cfg.agent.clone() },
+            rollout: slither_learn::LoopConfig {
+                updates_per_step: shipped.rollout.updates_per_step,
+                buffer_size: shipped.rollout.buffer_size,
+                ..cfg.rollout.clone()
+            },
+            schedule: slither_train::ScheduleConfig {
+                max_decisions: shipped.schedule.max_decisions,
+                eval_every: shipped.schedule.eval_every,
+                max_minutes: shipped.schedule.max_minutes,
+                ..cfg.schedule.clone()
+            },
+            teacher: slither_train::TeacherConfig { horizon: shipped.teacher.horizon, ..cfg.teacher.clone() },
+            ..cfg.clone()
+        };
+        assert_eq!(same, shipped, "{hz} Hz differs from the shipped recipe in more than its rate's scaling");
+    }
+}
