@@ -39,6 +39,11 @@ impl JointAxis {
     #[inline]
     pub fn rotation(self, angle: f64) -> Mat3 {
         let (s, c) = angle.sin_cos();
+        self.rotation_of(s, c)
+    }
+    /// [`JointAxis::rotation`] from the angle's sine and cosine.
+    #[inline]
+    pub fn rotation_of(self, s: f64, c: f64) -> Mat3 {
         match self {
             JointAxis::Yaw => Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
             JointAxis::Pitch => Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),

@@ -103,8 +103,7 @@ impl Sim {
         vels.push(v);
         for j in 1..model.links.len() {
             let axis = model.axes[j - 1];
-            let xform =
-                crate::spatial::Transform { rot: axis.rotation(self.state.joint_pos[j - 1]).transpose(), pos: model.joint_offset(j) };
+            let xform = crate::spatial::JointTransform::new(axis, self.state.joint_pos[j - 1], model.joint_offset(j).x);
             v = xform.motion_to_child(&v) + Motion { ang: axis.unit() * self.state.joint_vel[j - 1], lin: Vec3::zeros() };
             vels.push(v);
         }

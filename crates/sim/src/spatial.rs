@@ -223,11 +223,7 @@ impl JointTransform {
 
     /// Child orientation in the parent (child → parent coordinates).
     pub fn child_rotation(&self) -> Mat3 {
-        let (s, c) = (self.sin, self.cos);
-        match self.axis {
-            crate::JointAxis::Yaw => Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
-            crate::JointAxis::Pitch => Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
-        }
+        self.axis.rotation_of(self.sin, self.cos)
     }
 
     /// The rotation as the plane it turns, (x, `q`), and the sine signed so
