@@ -22,10 +22,7 @@ pub enum JointAxis {
 impl JointAxis {
     /// Unit axis in link coordinates.
     pub fn unit(self) -> Vec3 {
-        match self {
-            JointAxis::Yaw => Vec3::z(),
-            JointAxis::Pitch => Vec3::y(),
-        }
+        Vec3::ith(self.index(), 1.0)
     }
     /// Index of the axis in link coordinates (y = 1, z = 2).
     #[inline]

@@ -239,7 +239,7 @@ impl Sim {
         s.vel[0] = self.state.head_vel;
         for i in 1..self.model.links.len() {
             let axis = self.model.axes[i - 1];
-            let joint = JointTransform::new(axis, self.state.joint_pos[i - 1], self.model.links[i - 1].child_joint.x);
+            let joint = JointTransform::new(axis, self.state.joint_pos[i - 1], self.model.joint_offset(i).x);
             s.xform[i] = joint;
             s.pos[i] = joint.child_position(&s.rot[i - 1], &s.pos[i - 1]);
             s.rot[i] = joint.child_orientation(&s.rot[i - 1]);

@@ -237,7 +237,7 @@ impl JointTransform {
         }
     }
 
-    /// Parent coordinates → child coordinates of a 3-vector (`Eᵀ`'s inverse, `E v`).
+    /// Parent coordinates → child coordinates of a 3-vector (`E v`).
     #[inline]
     fn vec_to_child(&self, v: &Vec3) -> Vec3 {
         let (q, sigma) = self.plane();
@@ -268,14 +268,7 @@ impl JointTransform {
     #[inline]
     pub fn child_orientation(&self, parent: &Mat3) -> Mat3 {
         // Row i of P R is Rᵀ applied to row i of P, i.e. to the child.
-        let mut r = *parent;
-        for i in 0..3 {
-            let row = self.vec_to_child(&Vec3::new(parent[(i, 0)], parent[(i, 1)], parent[(i, 2)]));
-            for j in 0..3 {
-                r[(i, j)] = row[j];
-            }
-        }
-        r
+        map_rows(parent, |row| self.vec_to_child(row))
     }
 
     /// The child origin in the world from the parent's pose.
@@ -300,29 +293,13 @@ impl JointTransform {
     /// `Eᵀ M E` of a 3×3 block: columns to the parent, then rows.
     #[inline]
     fn block_to_parent(&self, m: &Mat3) -> Mat3 {
-        let mut t = *m;
-        for j in 0..3 {
-            let col = self.vec_to_parent(&m.column(j).into_owned());
-            t.set_column(j, &col);
-        }
-        let mut r = t;
-        for i in 0..3 {
-            let row = self.vec_to_parent(&Vec3::new(t[(i, 0)], t[(i, 1)], t[(i, 2)]));
-            for j in 0..3 {
-                r[(i, j)] = row[j];
-            }
-        }
-        r
+        map_rows(&map_columns(m, |col| self.vec_to_parent(col)), |row| self.vec_to_parent(row))
     }
 
     /// `[offset]× M`: the offset crossed with each column.
     #[inline]
     fn offset_cross_mat(&self, m: &Mat3) -> Mat3 {
-        let mut r = *m;
-        for j in 0..3 {
-            r.set_column(j, &self.offset_cross(&m.column(j).into_owned()));
-        }
-        r
+        map_columns(m, |col| self.offset_cross(col))
     }
 
     /// [`Transform::inertia_to_parent`].
@@ -336,6 +313,29 @@ impl JointTransform {
         let ang_a = ang + self.offset_cross_mat(&cross.transpose()) + self.offset_cross_mat(&cross_a.transpose()).transpose();
         ArtInertia { ang: ang_a, cross: cross_a, lin }
     }
+}
+
+/// The matrix whose columns are `f` of `m`'s columns.
+#[inline]
+fn map_columns(m: &Mat3, f: impl Fn(&Vec3) -> Vec3) -> Mat3 {
+    let mut r = *m;
+    for j in 0..3 {
+        r.set_column(j, &f(&m.column(j).into_owned()));
+    }
+    r
+}
+
+/// The matrix whose rows are `f` of `m`'s rows.
+#[inline]
+fn map_rows(m: &Mat3, f: impl Fn(&Vec3) -> Vec3) -> Mat3 {
+    let mut r = *m;
+    for i in 0..3 {
+        let row = f(&Vec3::new(m[(i, 0)], m[(i, 1)], m[(i, 2)]));
+        for j in 0..3 {
+            r[(i, j)] = row[j];
+        }
+    }
+    r
 }
 
 #[cfg(test)]
