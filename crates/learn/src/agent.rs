@@ -14,7 +14,7 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::adam::Adam;
-use crate::mlp::{Cache, Mlp, Output};
+use crate::mlp::{Cache, LateInput, Mlp, Output};
 use crate::normalizer::Normalizer;
 use crate::replay::{Batch, Replay};
 
@@ -42,6 +42,12 @@ pub struct AgentConfig {
     /// extrapolating to actions the data does not cover, which lets a
     /// learner take more updates per decision.
     pub critic_layer_norm: bool,
+    /// The critic layer whose input the action joins: 0 = the first, with
+    /// the observation; 1 = the DDPG paper's, after the first hidden layer.
+    pub critic_action_layer: usize,
+    /// L2 weight decay on the critics' weights, added to the loss as
+    /// this·½‖W‖² (the DDPG paper's 1e-2). 0 = none.
+    pub critic_weight_decay: f32,
     /// Adam step size of the actor.
     pub actor_lr: f32,
     /// Adam step size of the critics.
@@ -79,6 +85,8 @@ impl Default for AgentConfig {
             actor_hidden: vec![128, 128],
             critic_hidden: vec![128, 128],
             critic_layer_norm: false,
+            critic_action_layer: 0,
+            critic_weight_decay: 0.0,
             actor_lr: 1e-3,
             critic_lr: 1e-3,
             gamma: 0.95,
@@ -110,7 +118,12 @@ impl AgentConfig {
                 return Err(format!("{name} must be a finite number > 0, got {v}"));
             }
         }
-        for (name, v) in [("target_noise", self.target_noise), ("target_noise_clip", self.target_noise_clip), ("bc_alpha", self.bc_alpha)] {
+        for (name, v) in [
+            ("target_noise", self.target_noise),
+            ("target_noise_clip", self.target_noise_clip),
+            ("bc_alpha", self.bc_alpha),
+            ("critic_weight_decay", self.critic_weight_decay),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("{name} must be a finite number ≥ 0, got {v}"));
             }
@@ -128,6 +141,14 @@ impl AgentConfig {
             if h.is_empty() || h.iter().any(|&w| w == 0 || w > 4096) {
                 return Err(format!("{name} must list 1 or more widths in 1..=4096, got {h:?}"));
             }
+        }
+        if self.critic_action_layer > self.critic_hidden.len() {
+            return Err(format!(
+                "critic_action_layer must be 0..={} for {} hidden critic layers, got {}",
+                self.critic_hidden.len(),
+                self.critic_hidden.len(),
+                self.critic_action_layer
+            ));
         }
         Ok(())
     }
@@ -201,7 +222,10 @@ impl Agent {
         let n_critics = if cfg.algo == Algo::Td3 { 2 } else { 1 };
         let critics: Vec<Mlp> = (0..n_critics)
             .map(|_| {
-                let critic = Mlp::new(&sizes(obs_dim + act_dim, &cfg.critic_hidden, 1), Output::Linear, cfg.last_layer_scale, &mut rng);
+                // Rows are [observation | action] either way; a late action skips the first layers.
+                let late = (cfg.critic_action_layer > 0).then_some(LateInput { layer: cfg.critic_action_layer, width: act_dim });
+                let shape = sizes(obs_dim + act_dim, &cfg.critic_hidden, 1);
+                let critic = Mlp::with_late_input(&shape, late, Output::Linear, cfg.last_layer_scale, &mut rng);
                 if cfg.critic_layer_norm { critic.with_layer_norm() } else { critic }
             })
             .collect();
@@ -404,6 +428,9 @@ impl Agent {
             s.grad.clear();
             s.grad.resize(critic.params.len(), 0.0);
             critic.backward_with(&mut s.critic_cache, &s.out_grad, Some(&mut s.grad), false);
+            if self.cfg.critic_weight_decay > 0.0 {
+                critic.add_weight_decay(&mut s.grad, self.cfg.critic_weight_decay);
+            }
             opt.step(&mut critic.params, &s.grad);
         }
     }

@@ -283,7 +283,7 @@ impl Policy {
         if obs_std.iter().any(|&s| s <= 0.0) {
             return Err(content("obs_std holds values ≤ 0".into()));
         }
-        let actor = Mlp { sizes: header.sizes.clone(), output: header.output, params, layer_norm: false };
+        let actor = Mlp { sizes: header.sizes.clone(), output: header.output, params, layer_norm: false, late_input: None };
         let action_table = match header.action_table_rows {
             0 => None,
             rows if rows == actor.output_dim() => {

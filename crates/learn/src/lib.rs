@@ -35,7 +35,7 @@ pub mod trainer;
 
 pub use agent::{Agent, AgentConfig, AgentConfigError, Algo, UpdateStats};
 pub use env::{Env, Step, Teacher};
-pub use mlp::{Mlp, Output};
+pub use mlp::{LateInput, Mlp, Output};
 pub use noise::{Noise, NoiseKind};
 pub use normalizer::Normalizer;
 pub use replay::{Batch, NStep, Replay, Transition};

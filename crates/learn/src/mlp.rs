@@ -10,6 +10,11 @@
 //! found this keeps a critic from extrapolating wildly to actions its data
 //! does not cover. The gains and shifts follow every linear parameter in
 //! `params`, so a network's linear layout is the same with or without them.
+//!
+//! Optionally the last inputs of a row join later ([`LateInput`]): the DDPG
+//! paper's critic reads the observation alone in its first layer and the
+//! action from the second on. Rows still arrive whole, `[early | late]`, and
+//! the input gradient comes back in that layout.
 
 use rand::RngExt;
 use rand::rngs::StdRng;
@@ -25,6 +30,16 @@ pub enum Output {
     Tanh,
 }
 
+/// The last `width` inputs of each row skip the layers before `layer` and
+/// join that layer's input, after the previous layer's activations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LateInput {
+    /// The layer whose input they join (1 = after the first hidden layer).
+    pub layer: usize,
+    /// How many of the row's inputs, counted from its end.
+    pub width: usize,
+}
+
 /// An MLP: `sizes[0]` inputs, ReLU hidden layers, `sizes.last()` outputs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mlp {
@@ -37,6 +52,8 @@ pub struct Mlp {
     pub params: Vec<f32>,
     /// Layer-normalise hidden layers.
     pub layer_norm: bool,
+    /// Inputs that join after the first layer (`None`: all enter layer 0).
+    pub late_input: Option<LateInput>,
 }
 
 /// Per-layer activations of the last batch forward pass, kept for backprop.
@@ -51,6 +68,10 @@ pub struct Cache {
     normed: Vec<Vec<f32>>,
     /// … and 1/σ of each row.
     inv_std: Vec<Vec<f32>>,
+    /// With a late input: `[activations | late inputs]`, the joining layer's input …
+    joined: Vec<f32>,
+    /// … and the gradient w.r.t. it.
+    joined_grad: Vec<f32>,
     batch: usize,
 }
 
@@ -86,16 +107,43 @@ impl Mlp {
     /// except the last layer's weights, drawn in ±`last_layer_scale` as in the
     /// DDPG paper so initial outputs are near zero.
     pub fn new(sizes: &[usize], output: Output, last_layer_scale: f32, rng: &mut StdRng) -> Mlp {
+        Self::with_late_input(sizes, None, output, last_layer_scale, rng)
+    }
+
+    /// [`Mlp::new`] with the last inputs joining at a later layer. Panics
+    /// unless `late.layer` is a layer after the first and `late.width` leaves
+    /// at least one early input.
+    pub fn with_late_input(sizes: &[usize], late: Option<LateInput>, output: Output, last_layer_scale: f32, rng: &mut StdRng) -> Mlp {
         assert!(sizes.len() >= 2 && sizes.iter().all(|&s| s > 0), "an MLP needs at least input and output sizes, all > 0");
-        let mut params = Vec::with_capacity(Self::param_count(sizes));
+        if let Some(LateInput { layer, width }) = late {
+            assert!((1..sizes.len() - 1).contains(&layer), "a late input joins a layer after the first, got layer {layer}");
+            assert!((1..sizes[0]).contains(&width), "a late input must leave an early input, got {width} of {}", sizes[0]);
+        }
+        let mut net = Mlp { sizes: sizes.to_vec(), output, params: Vec::new(), layer_norm: false, late_input: late };
+        net.params.reserve(net.linear_param_count());
         for l in 0..sizes.len() - 1 {
-            let (fan_in, fan_out) = (sizes[l], sizes[l + 1]);
+            let (fan_in, fan_out) = (net.fan_in(l), sizes[l + 1]);
             let bound = 1.0 / (fan_in as f32).sqrt();
             let w_bound = if l + 2 == sizes.len() { last_layer_scale.min(bound) } else { bound };
-            params.extend((0..fan_in * fan_out).map(|_| rng.random_range(-w_bound..=w_bound)));
-            params.extend((0..fan_out).map(|_| rng.random_range(-bound..=bound)));
+            net.params.extend((0..fan_in * fan_out).map(|_| rng.random_range(-w_bound..=w_bound)));
+            net.params.extend((0..fan_out).map(|_| rng.random_range(-bound..=bound)));
         }
-        Mlp { sizes: sizes.to_vec(), output, params, layer_norm: false }
+        net
+    }
+
+    /// Inputs of layer `l`'s weights: fewer at layer 0 and more at the
+    /// joining layer when some inputs join late.
+    fn fan_in(&self, l: usize) -> usize {
+        match self.late_input {
+            Some(late) if l == 0 => self.sizes[0] - late.width,
+            Some(late) if l == late.layer => self.sizes[l] + late.width,
+            _ => self.sizes[l],
+        }
+    }
+
+    /// Weights and biases of every layer (the parameters before any γ, β).
+    fn linear_param_count(&self) -> usize {
+        (0..self.sizes.len() - 1).map(|l| self.fan_in(l) * self.sizes[l + 1] + self.sizes[l + 1]).sum()
     }
 
     /// The network with layer norm on its hidden layers (γ = 1, β = 0).
@@ -114,10 +162,11 @@ impl Mlp {
     /// Offset of γ of hidden layer `l` in `params` (β follows it).
     fn ln_offset(&self, l: usize) -> usize {
         // After every linear parameter and the γ, β of the hidden layers before `l`.
-        Self::param_count(&self.sizes) + 2 * self.sizes[1..=l].iter().sum::<usize>()
+        self.linear_param_count() + 2 * self.sizes[1..=l].iter().sum::<usize>()
     }
 
-    /// Number of parameters of a network with these layer widths.
+    /// Number of parameters of a network with these layer widths (no late
+    /// input, no layer norm).
     pub fn param_count(sizes: &[usize]) -> usize {
         sizes.windows(2).map(|w| w[0] * w[1] + w[1]).sum()
     }
@@ -134,8 +183,8 @@ impl Mlp {
 
     /// (offset of W, offset of b) of layer `l` in `params`.
     fn offsets(&self, l: usize) -> (usize, usize) {
-        let w = Self::param_count(&self.sizes[..=l]);
-        (w, w + self.sizes[l] * self.sizes[l + 1])
+        let w = (0..l).map(|j| self.fan_in(j) * self.sizes[j + 1] + self.sizes[j + 1]).sum::<usize>();
+        (w, w + self.fan_in(l) * self.sizes[l + 1])
     }
 
     /// Forward pass over `batch` rows of `input`, keeping activations in `cache`.
@@ -147,16 +196,30 @@ impl Mlp {
         cache.acts[0].clear();
         cache.acts[0].extend_from_slice(input);
         for l in 0..layers {
-            let (n_in, n_out) = (self.sizes[l], self.sizes[l + 1]);
+            let (n_in, n_out) = (self.fan_in(l), self.sizes[l + 1]);
             let (wo, bo) = self.offsets(l);
             let (w, b) = (&self.params[wo..bo], &self.params[bo..bo + n_out]);
             let (before, after) = cache.acts.split_at_mut(l + 1);
-            let (x, y) = (&before[l], &mut after[0]);
+            // Layer 0 reads the early columns of each row; the joining layer
+            // reads the previous activations with the late columns after them.
+            let (x, row_stride) = match self.late_input {
+                Some(late) if l == late.layer => {
+                    cache.joined.clear();
+                    let early = self.sizes[0] - late.width;
+                    for (h, row) in before[l].chunks_exact(self.sizes[l]).zip(before[0].chunks_exact(self.sizes[0])) {
+                        cache.joined.extend_from_slice(h);
+                        cache.joined.extend_from_slice(&row[early..]);
+                    }
+                    (&cache.joined[..], n_in)
+                }
+                _ => (&before[l][..], self.sizes[l]),
+            };
+            let y = &mut after[0];
             y.clear();
             for _ in 0..batch {
                 y.extend_from_slice(b);
             }
-            gemm(batch, n_in, n_out, x, n_in as isize, 1, w, n_out as isize, 1, y, 1.0);
+            gemm(batch, n_in, n_out, x, row_stride as isize, 1, w, n_out as isize, 1, y, 1.0);
             if l + 1 < layers && self.layer_norm {
                 let g = self.ln_offset(l);
                 let (gain, shift) = (&self.params[g..g + n_out], &self.params[g + n_out..g + 2 * n_out]);
@@ -207,7 +270,7 @@ impl Mlp {
         upstream.clear();
         upstream.extend_from_slice(output_grad);
         for l in (0..layers).rev() {
-            let (n_in, n_out) = (self.sizes[l], self.sizes[l + 1]);
+            let (n_in, n_out) = (self.fan_in(l), self.sizes[l + 1]);
             let y = &cache.acts[l + 1];
             // Through the activation: tanh' = 1 − y², relu' = [y > 0].
             if l + 1 == layers {
@@ -242,26 +305,61 @@ impl Mlp {
                 }
             }
             let (wo, bo) = self.offsets(l);
-            let x = &cache.acts[l];
+            let joins = matches!(self.late_input, Some(late) if l == late.layer);
+            let (x, row_stride) = if joins { (&cache.joined[..], n_in) } else { (&cache.acts[l][..], self.sizes[l]) };
             if let Some(g) = param_grad.as_deref_mut() {
                 // dW += Xᵀ · dY ; db += column sums of dY.
-                gemm(n_in, batch, n_out, x, 1, n_in as isize, &upstream, n_out as isize, 1, &mut g[wo..bo], 1.0);
+                gemm(n_in, batch, n_out, x, 1, row_stride as isize, &upstream, n_out as isize, 1, &mut g[wo..bo], 1.0);
                 let db = &mut g[bo..bo + n_out];
                 for row in upstream.chunks_exact(n_out) {
                     db.iter_mut().zip(row).for_each(|(d, &r)| *d += r);
                 }
             }
             // dX = dY · Wᵀ.
-            let mut down = std::mem::take(&mut cache.grad[l]);
+            let mut down = std::mem::take(if joins { &mut cache.joined_grad } else { &mut cache.grad[l] });
             down.clear();
             down.resize(batch * n_in, 0.0);
             if l > 0 || input_grad {
                 gemm(batch, n_out, n_in, &upstream, n_out as isize, 1, &self.params[wo..bo], 1, n_out as isize, &mut down, 0.0);
             }
             cache.grad[l + 1] = upstream;
-            upstream = down;
+            if joins {
+                // The activations' part goes on down; the late columns' part waits for layer 0.
+                let mut activations = std::mem::take(&mut cache.grad[l]);
+                activations.clear();
+                for row in down.chunks_exact(n_in) {
+                    activations.extend_from_slice(&row[..self.sizes[l]]);
+                }
+                cache.joined_grad = down;
+                upstream = activations;
+            } else {
+                upstream = down;
+            }
+        }
+        if let Some(late) = self.late_input {
+            // Rows back in the input's layout, [early | late].
+            let mut whole = std::mem::take(&mut cache.grad[0]);
+            whole.clear();
+            let early = self.sizes[0] - late.width;
+            let joined_width = self.fan_in(late.layer);
+            for (e, j) in upstream.chunks_exact(early).zip(cache.joined_grad.chunks_exact(joined_width)) {
+                whole.extend_from_slice(e);
+                whole.extend_from_slice(&j[joined_width - late.width..]);
+            }
+            upstream = whole;
         }
         cache.grad[0] = upstream;
+    }
+
+    /// Adds the gradient of `coefficient`·½‖W‖² over every weight matrix
+    /// (not the biases, gains or shifts) to `param_grad`: L2 weight decay, as
+    /// the DDPG paper puts on its critic.
+    pub fn add_weight_decay(&self, param_grad: &mut [f32], coefficient: f32) {
+        assert_eq!(param_grad.len(), self.params.len(), "parameter gradient has the wrong length");
+        for l in 0..self.sizes.len() - 1 {
+            let (wo, bo) = self.offsets(l);
+            param_grad[wo..bo].iter_mut().zip(&self.params[wo..bo]).for_each(|(g, &w)| *g += coefficient * w);
+        }
     }
 
     /// One input row through the network (allocates; for acting, not training).

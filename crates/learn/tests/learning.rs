@@ -6,7 +6,8 @@ use rand::{RngExt, SeedableRng};
 use slither_learn::checkpoint::{CheckpointError, Policy};
 use slither_learn::mlp::Cache;
 use slither_learn::{
-    Agent, AgentConfig, Algo, Dagger, Env, LoopConfig, Mlp, NStep, NoiseKind, OffPolicy, Output, Replay, Step, Teacher, Transition,
+    Agent, AgentConfig, Algo, Dagger, Env, LateInput, LoopConfig, Mlp, NStep, NoiseKind, OffPolicy, Output, Replay, Step, Teacher,
+    Transition,
 };
 
 /// Central finite differences of `loss(params)` against the analytic gradient.
@@ -93,6 +94,113 @@ fn layer_normed_critic_gradients_match_finite_differences() {
     }
     let x = [0.3f32, -0.7];
     assert!((net.predict(&x)[0] - shifted.predict(&x)[0]).abs() < 1e-4);
+}
+
+/// The late-input net's output, parameter and input gradients against the
+/// same computation from two plain nets (themselves checked against finite
+/// differences above): `first` maps the early inputs to the joining layer's
+/// pre-activations, ReLU, then `second` reads `[activations | late inputs]`.
+fn check_late_input_against_two_nets(sizes: &[usize], layer: usize, width: usize, seed: u64) {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let batch = 5;
+    let net = Mlp::with_late_input(sizes, Some(LateInput { layer, width }), Output::Linear, 0.5, &mut rng);
+    let early = sizes[0] - width;
+    let first_sizes = [&[early][..], &sizes[1..=layer]].concat();
+    let second_sizes = [&[sizes[layer] + width][..], &sizes[layer + 1..]].concat();
+    let mut first = Mlp::new(&first_sizes, Output::Linear, 0.5, &mut rng);
+    let mut second = Mlp::new(&second_sizes, Output::Linear, 0.5, &mut rng);
+    let split = first.params.len();
+    first.params.copy_from_slice(&net.params[..split]);
+    second.params.copy_from_slice(&net.params[split..]);
+
+    let input: Vec<f32> = (0..batch * sizes[0]).map(|_| rng.random_range(-1.0..1.0)).collect();
+    let upstream: Vec<f32> = (0..batch).map(|_| rng.random_range(-1.0..1.0)).collect();
+    let (mut c, mut c1, mut c2) = (Cache::default(), Cache::default(), Cache::default());
+    let y = net.forward(&input, batch, &mut c).to_vec();
+    let early_rows: Vec<f32> = input.chunks_exact(sizes[0]).flat_map(|r| r[..early].to_vec()).collect();
+    let z = first.forward(&early_rows, batch, &mut c1).to_vec();
+    let joined: Vec<f32> = z
+        .chunks_exact(sizes[layer])
+        .zip(input.chunks_exact(sizes[0]))
+        .flat_map(|(h, r)| h.iter().map(|v| v.max(0.0)).chain(r[early..].iter().copied()).collect::<Vec<_>>())
+        .collect();
+    let y2 = second.forward(&joined, batch, &mut c2).to_vec();
+    assert_eq!(y, y2, "outputs");
+
+    let mut grad = vec![0.0f32; net.params.len()];
+    net.backward(&mut c, &upstream, Some(&mut grad));
+    let mut g2 = vec![0.0f32; second.params.len()];
+    second.backward(&mut c2, &upstream, Some(&mut g2));
+    let joined_grad = c2.input_grad().to_vec();
+    let width_joined = sizes[layer] + width;
+    let activation_grad: Vec<f32> = joined_grad
+        .chunks_exact(width_joined)
+        .zip(z.chunks_exact(sizes[layer]))
+        .flat_map(|(g, z)| g[..sizes[layer]].iter().zip(z).map(|(g, z)| if *z <= 0.0 { 0.0 } else { *g }).collect::<Vec<_>>())
+        .collect();
+    let mut g1 = vec![0.0f32; first.params.len()];
+    first.backward(&mut c1, &activation_grad, Some(&mut g1));
+    assert_eq!(grad, [g1, g2].concat(), "parameter gradients");
+    let expected_input_grad: Vec<f32> = c1
+        .input_grad()
+        .chunks_exact(early)
+        .zip(joined_grad.chunks_exact(width_joined))
+        .flat_map(|(e, j)| e.iter().chain(&j[sizes[layer]..]).copied().collect::<Vec<_>>())
+        .collect();
+    assert_eq!(c.input_grad(), &expected_input_grad[..], "input gradients");
+}
+
+#[test]
+fn late_input_gradients_are_the_two_plain_nets_gradients() {
+    // The DDPG paper's critic (the action after the first hidden layer), and a later join.
+    check_late_input_against_two_nets(&[9, 16, 12, 1], 1, 3, 5);
+    check_late_input_against_two_nets(&[9, 16, 12, 1], 2, 3, 6);
+    check_late_input_against_two_nets(&[28, 32, 32, 16, 1], 1, 7, 7);
+}
+
+#[test]
+fn a_late_input_joins_after_the_first_layer() {
+    // 2 observations and 1 action into 4 hidden units and one output:
+    // y = W1 · [relu(W0 · obs + b0) | action] + b1, weights stored in × out.
+    let mut rng = StdRng::seed_from_u64(6);
+    let net = Mlp::with_late_input(&[3, 4, 1], Some(LateInput { layer: 1, width: 1 }), Output::Linear, 0.5, &mut rng);
+    assert_eq!(net.params.len(), 2 * 4 + 4 + 5 + 1);
+    let p = &net.params;
+    let (w0, b0, w1, b1) = (&p[0..8], &p[8..12], &p[12..17], p[17]);
+    for (obs, action) in [([0.3f32, -0.8], 0.5f32), ([-1.0, 0.2], -0.9), ([0.0, 0.0], 0.0)] {
+        let hidden: Vec<f32> = (0..4).map(|k| (obs[0] * w0[k] + obs[1] * w0[4 + k] + b0[k]).max(0.0)).collect();
+        let expected = hidden.iter().zip(w1).map(|(h, w)| h * w).sum::<f32>() + action * w1[4] + b1;
+        let got = net.predict(&[obs[0], obs[1], action])[0];
+        assert!((got - expected).abs() < 1e-6, "{got} against {expected}");
+    }
+    // The action never reaches the first layer: moving it moves the output
+    // by exactly its weight in the second.
+    let (a, b) = (net.predict(&[0.3, -0.8, 0.0])[0], net.predict(&[0.3, -0.8, 1.0])[0]);
+    assert!((b - a - w1[4]).abs() < 1e-6);
+}
+
+#[test]
+fn weight_decay_pulls_every_weight_and_no_bias() {
+    let mut rng = StdRng::seed_from_u64(7);
+    let net = Mlp::with_late_input(&[5, 6, 4, 1], Some(LateInput { layer: 1, width: 2 }), Output::Linear, 0.5, &mut rng).with_layer_norm();
+    let mut grad = vec![0.0f32; net.params.len()];
+    net.add_weight_decay(&mut grad, 0.01);
+    // Layout: W0 (3 × 6), b0, W1 ((6 + 2) × 4), b1, W2 (4 × 1), b2, then γ, β.
+    let weights = [(0, 18), (24, 56), (60, 64)];
+    for (k, (&g, &w)) in grad.iter().zip(&net.params).enumerate() {
+        let is_weight = weights.iter().any(|&(a, b)| (a..b).contains(&k));
+        assert_eq!(g, if is_weight { 0.01 * w } else { 0.0 }, "parameter {k}");
+    }
+    assert_eq!(net.params.len(), 65 + 2 * (6 + 4));
+}
+
+#[test]
+fn ddpg_with_the_papers_critic_solves_point_mass_reaching_in_6000_steps() {
+    // The action joins after the critic's first hidden layer and the
+    // critic's weights decay at 1e-2, as in Lillicrap et al.
+    let cfg = AgentConfig { critic_action_layer: 1, critic_weight_decay: 1e-2, ..AgentConfig::default() };
+    let rate = train_rl_with(Algo::Ddpg, cfg, 1);
+    assert!(rate >= 0.9, "DDPG with the paper's critic reached {rate} of the goals");
 }
 
 #[test]
@@ -242,7 +350,12 @@ fn success_rate(mut act: impl FnMut(&[f32]) -> Vec<f32>) -> f64 {
 }
 
 fn train_rl(algo: Algo, seed: u64) -> f64 {
-    let cfg = AgentConfig { algo, actor_hidden: vec![64, 64], critic_hidden: vec![64, 64], gamma: 0.9, ..AgentConfig::default() };
+    train_rl_with(algo, AgentConfig::default(), seed)
+}
+
+/// [`train_rl`] with `base`'s other fields (64-64 networks, γ 0.9 always).
+fn train_rl_with(algo: Algo, base: AgentConfig, seed: u64) -> f64 {
+    let cfg = AgentConfig { algo, actor_hidden: vec![64, 64], critic_hidden: vec![64, 64], gamma: 0.9, ..base };
     let mut agent = Agent::new(2, 2, cfg.clone(), seed).unwrap();
     let noise = if algo == Algo::Ddpg { NoiseKind::Ou { sigma: 0.3, theta: 0.15 } } else { NoiseKind::Gaussian { sigma: 0.3 } };
     let lc = LoopConfig { n_envs: 2, warmup_steps: 500, noise, buffer_size: 20_000, ..LoopConfig::default() };
@@ -361,4 +474,10 @@ fn a_bad_agent_config_is_an_error_not_a_panic() {
     let cfg = AgentConfig { actor_lr: -1.0, ..AgentConfig::default() };
     let e = Agent::new(3, 2, cfg, 1).map(|_| ()).unwrap_err().to_string();
     assert!(e.contains("actor_lr"), "{e}");
+    // Two hidden critic layers: the action can join layer 0, 1 or 2.
+    let cfg = AgentConfig { critic_hidden: vec![8, 8], critic_action_layer: 3, ..AgentConfig::default() };
+    let e = Agent::new(3, 2, cfg, 1).map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("critic_action_layer must be 0..=2"), "{e}");
+    let cfg = AgentConfig { critic_weight_decay: -0.1, ..AgentConfig::default() };
+    assert!(Agent::new(3, 2, cfg, 1).map(|_| ()).unwrap_err().to_string().contains("critic_weight_decay"));
 }

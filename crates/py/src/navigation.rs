@@ -306,7 +306,7 @@ pub fn save_policy(path: PathBuf, weights: Vec<Vec<Vec<f32>>>, biases: Vec<Vec<f
         return Err(PyValueError::new_err("the weights must be finite"));
     }
     let extra: serde_json::Value = serde_json::from_str(extra_json).map_err(|e| PyValueError::new_err(format!("extra_json: {e}")))?;
-    let actor = slither_learn::Mlp { sizes, output: slither_learn::Output::Tanh, params, layer_norm: false };
+    let actor = slither_learn::Mlp { sizes, output: slither_learn::Output::Tanh, params, layer_norm: false, late_input: None };
     let normalizer = slither_learn::normalizer::Normalizer::new(obs, false);
     Policy::new(&actor, &normalizer, extra).save(&path).map_err(value_error)
 }

@@ -71,7 +71,13 @@ fn a_key_left_out_is_the_shipped_recipes_at_any_depth() {
     assert!(cfg.agent.critic_layer_norm && !cfg.env.randomize.is_off());
     assert_eq!(TrainConfig { agent: TrainConfig::default().agent, ..cfg.clone() }, TrainConfig::default());
     // The committed baselines switch randomisation off in so many words.
-    for path in ["configs/td3.toml", "configs/ddpg.toml", "configs/ddpg-paper.toml", "configs/dagger-discrete.toml"] {
+    for path in [
+        "configs/td3.toml",
+        "configs/ddpg.toml",
+        "configs/ddpg-paper-nets.toml",
+        "configs/ddpg-paper-lillicrap.toml",
+        "configs/dagger-discrete.toml",
+    ] {
         assert!(load(path).env.randomize.is_off(), "{path}");
     }
     assert!(!load("configs/terrain-dr.toml").env.randomize.is_off());
@@ -83,7 +89,7 @@ fn committed_configs_mean_what_they_meant_before_versions() {
     for (name, path) in [
         ("td3", "configs/td3.toml"),
         ("ddpg", "configs/ddpg.toml"),
-        ("ddpg-paper", "configs/ddpg-paper.toml"),
+        ("ddpg-paper", "configs/ddpg-paper-nets.toml"),
         ("dagger-discrete", "configs/dagger-discrete.toml"),
         ("terrain-dr", "configs/terrain-dr.toml"),
         ("local-nav", "policies/local-nav.toml"),
@@ -212,4 +218,25 @@ fn the_decision_rate_configs_are_the_shipped_recipe_per_simulated_second() {
         };
         assert_eq!(same, shipped, "{hz} Hz differs from the shipped recipe in more than its rate's scaling");
     }
+}
+
+#[test]
+fn the_lillicrap_config_is_the_ddpg_papers_settings_on_the_papers_networks() {
+    use slither_learn::{Algo, NoiseKind};
+    let nets = load("configs/ddpg-paper-nets.toml");
+    let paper = load("configs/ddpg-paper-lillicrap.toml");
+    let a = &paper.agent;
+    assert_eq!(a.algo, Algo::Ddpg);
+    assert_eq!((a.actor_hidden.as_slice(), a.critic_hidden.as_slice()), (&[512, 256, 128][..], &[512, 512, 256][..]));
+    assert_eq!((a.actor_lr, a.critic_lr, a.tau, a.batch_size), (1e-4, 1e-3, 1e-3, 64));
+    assert_eq!((a.critic_weight_decay, a.critic_action_layer, a.last_layer_scale), (1e-2, 1, 3e-3));
+    assert!(!a.critic_layer_norm && a.bc_alpha == 0.0);
+    assert_eq!(paper.rollout.buffer_size, 1_000_000);
+    assert_eq!(paper.rollout.noise, NoiseKind::Ou { sigma: 0.2, theta: 0.15 });
+    assert_eq!(paper.rollout.updates_per_step, 1.0);
+    // The task is the same as the other file's: only the learner differs.
+    assert_eq!(paper.env, nets.env);
+    assert_eq!(paper.agent.gamma, nets.agent.gamma);
+    // The other file keeps slither's settings: no decay, the action at the input.
+    assert_eq!((nets.agent.critic_weight_decay, nets.agent.critic_action_layer), (0.0, 0));
 }

@@ -42,7 +42,12 @@ fn update_ratio(rows: &[MetricsRow]) -> f64 {
 
 #[test]
 fn plain_rl_recipes_never_ask_the_teacher_and_update_once_per_decision() {
-    for (path, method) in [("configs/td3.toml", "td3"), ("configs/ddpg.toml", "ddpg"), ("configs/ddpg-paper.toml", "ddpg")] {
+    for (path, method) in [
+        ("configs/td3.toml", "td3"),
+        ("configs/ddpg.toml", "ddpg"),
+        ("configs/ddpg-paper-nets.toml", "ddpg"),
+        ("configs/ddpg-paper-lillicrap.toml", "ddpg"),
+    ] {
         let (cfg, rows, policy) = tiny_run(path, 24);
         assert!(rows.iter().all(|r| r.labels == 0), "{path}: no teacher labels");
         assert_eq!(update_ratio(&rows), 1.0, "{path}: one learner update per decision");
@@ -52,8 +57,10 @@ fn plain_rl_recipes_never_ask_the_teacher_and_update_once_per_decision() {
         assert_eq!(policy.header.kind(), PolicyKind::Continuous, "{path}");
         assert_eq!(policy.header.sizes[1..policy.header.sizes.len() - 1], cfg.agent.actor_hidden, "{path}: the recipe's actor");
     }
-    // The paper's network widths (the one thing that recipe takes from the paper).
-    assert_eq!(tiny_run("configs/ddpg-paper.toml", 16).2.header.sizes, vec![21, 512, 256, 128, 7]);
+    // The paper's network widths (the one thing the first of those recipes takes from the paper).
+    for path in ["configs/ddpg-paper-nets.toml", "configs/ddpg-paper-lillicrap.toml"] {
+        assert_eq!(tiny_run(path, 16).2.header.sizes, vec![21, 512, 256, 128, 7], "{path}");
+    }
 }
 
 #[test]
