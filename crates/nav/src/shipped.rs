@@ -44,9 +44,11 @@ pub fn nav_config_for(policy: &Policy) -> crate::Result<crate::NavConfig> {
     if let Some(local) = record.env() {
         cfg.local =
             local.clone().validated().map_err(|e| crate::error::input!("the policy's stored environment config is invalid: {e}"))?;
-        // Training's domain randomisation is not part of the task: every
-        // run and evaluation is on the nominal robot and ground.
+        // Training's domain randomisation and maze worlds are not part of
+        // the task: every run and evaluation is on the nominal robot and
+        // ground, in the world it is given.
         cfg.local.randomize = slither_task::DomainRandomization::default();
+        cfg.local.maze = None;
     }
     Ok(cfg)
 }

@@ -663,10 +663,7 @@ fn reach_of(grid: &OccupancyGrid, plan: &PlanConfig, centre: [f64; 2], radius: f
     disc_cells(grid, centre, radius).grown(reach, grid.width, grid.height)
 }
 
-/// The maze's walls as the simulator's boxes.
-pub fn maze_walls(maze: &Maze) -> Vec<WallBox> {
-    maze.wall_rects().into_iter().map(|r| WallBox::block(r.min, r.max, maze.config.wall_height_m)).collect()
-}
+pub use slither_task::maze_walls;
 
 /// The obstacles (occupied and unknown cells) of a map as boxes: runs of
 /// cells along each row, merged with identical runs in the rows above, so

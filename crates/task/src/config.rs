@@ -6,6 +6,7 @@ use slither_gait::GaitConfig;
 use slither_sim::{SimConfig, WallBox};
 
 use crate::env::ObservationLayout;
+use crate::maze::MazeEpisodes;
 use crate::randomize::DomainRandomization;
 use crate::realism::Realism;
 use crate::reward::RewardWeights;
@@ -47,6 +48,10 @@ pub struct LocalNavConfig {
     /// policy headers of open-ground runs are as they were.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub walls: Option<ArenaWalls>,
+    /// Episodes in whole mazes instead of open ground (off by default, and
+    /// then left out of written configs): see [`MazeEpisodes`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub maze: Option<MazeEpisodes>,
     /// Sensing and actuation errors (SPEC §10; ideal by default, and then
     /// left out of written configs, so headers read as they did).
     #[serde(skip_serializing_if = "Realism::is_ideal")]
@@ -126,6 +131,7 @@ impl Default for LocalNavConfig {
             displacement_scale: 0.25,
             randomize: DomainRandomization::default(),
             walls: None,
+            maze: None,
             realism: Realism::default(),
         }
     }
@@ -180,6 +186,12 @@ impl LocalNavConfig {
         }
         if let Some(w) = &self.walls {
             w.validate()?;
+        }
+        if let Some(m) = &self.maze {
+            if self.walls.is_some() {
+                return Err("env.walls and env.maze exclude each other: a maze episode has its own walls".into());
+            }
+            m.validate()?;
         }
         self.realism.validate(self.decision_s)?;
         if let Some([_, most]) = self.randomize.latency_ms

@@ -6,10 +6,12 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use slither_gait::{ACTION_DIM, CpgParams};
 use slither_learn::{Env, Step};
+use slither_plan::Maze;
 use slither_sim::Vec3;
 
 use crate::TaskError;
 use crate::config::{ArenaWalls, LocalNavConfig};
+use crate::maze::maze_walls;
 use crate::reward::RewardWeights;
 use crate::robot::{FrameKind, Robot, TickObserver, axis_angle, yaw_rotation};
 
@@ -175,6 +177,8 @@ pub struct LocalNavEnv {
     pub over_walls: u64,
     /// Centre of the arena, (x, y) m, when the task has walls.
     arena_centre: Option<[f64; 2]>,
+    /// This episode's maze, when episodes are in mazes (`cfg.maze`).
+    maze: Option<Maze>,
     /// A discrete action head: when set, an action scores these gaits and
     /// the best-scoring one is held (see [`LocalNavEnv::with_head`]).
     pub head: Option<Vec<[f32; ACTION_DIM]>>,
@@ -206,6 +210,7 @@ impl LocalNavEnv {
             divergences: 0,
             over_walls: 0,
             arena_centre,
+            maze: None,
             head: None,
             cfg,
         };
@@ -254,11 +259,24 @@ impl LocalNavEnv {
     }
 
     /// A new goal uniform in the square around the robot (not already
-    /// reached; inside the arena's clear square when there are walls).
+    /// reached; inside the arena's clear square when there are walls); in a
+    /// maze, the centre of a random other cell.
     fn spawn_goal(&mut self) {
         let mut rng = StdRng::seed_from_u64(self.episode_seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(self.spawns));
         self.spawns += 1;
         let o = self.robot.frame(self.cfg.frame).origin;
+        if let Some(maze) = &self.maze {
+            let cell_m = maze.config.cell_m;
+            let here = ((o.x / cell_m).floor() as i64, (o.y / cell_m).floor() as i64);
+            loop {
+                let (x, y) = (rng.random_range(0..maze.width), rng.random_range(0..maze.height));
+                if (x as i64, y as i64) != here {
+                    let (gx, gy) = maze.cell_centre(x, y);
+                    self.set_goal(gx, gy, None);
+                    return;
+                }
+            }
+        }
         let half = 0.5 * self.cfg.goal_square_m;
         loop {
             let (x, y) = (o.x + rng.random_range(-half..half), o.y + rng.random_range(-half..half));
@@ -412,7 +430,9 @@ impl LocalNavEnv {
     /// The episode's robot (settled, randomised when training randomises)
     /// and fresh bookkeeping; the goal is the caller's.
     fn start_episode(&mut self, seed: u64) {
-        if self.cfg.randomize.changes_the_robot() {
+        if let Some(episodes) = &self.cfg.maze {
+            self.start_in_maze(episodes.clone(), seed);
+        } else if self.cfg.randomize.changes_the_robot() {
             // This episode's robot and ground, settled like the nominal one.
             let sim = self.cfg.randomize.draw(&self.cfg.sim, seed);
             let walls = self.arena().map(|(walls, centre)| walls.boxes(centre)).unwrap_or_default();
@@ -432,6 +452,27 @@ impl LocalNavEnv {
         self.spawns = 0;
     }
 
+    /// This episode's maze (of a side drawn from `episodes.sides`) and the
+    /// robot (randomised when training randomises) lying straight in a random
+    /// cell, centred on it, at a random heading, settled.
+    fn start_in_maze(&mut self, episodes: crate::maze::MazeEpisodes, seed: u64) {
+        let mut rng = StdRng::seed_from_u64(seed ^ 0x6D61_7A65); // "maze"
+        let side = rng.random_range(episodes.sides[0]..=episodes.sides[1]);
+        let maze = Maze::kruskal(side, side, seed, episodes.maze_config());
+        let sim = if self.cfg.randomize.changes_the_robot() { self.cfg.randomize.draw(&self.cfg.sim, seed) } else { self.cfg.sim.clone() };
+        if let Ok(mut robot) = Robot::new(&sim, &self.cfg.gait, maze_walls(&maze)) {
+            let (cx, cy) = maze.cell_centre(rng.random_range(0..side), rng.random_range(0..side));
+            let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            let body = &sim.robot;
+            let half = 0.5 * body.n_links as f64 * body.link_length_m;
+            robot.sim.place_lying(cx + half * heading.cos(), cy + half * heading.sin(), heading);
+            if robot.settle(self.cfg.settle_s).is_ok() {
+                self.start = robot;
+                self.maze = Some(maze);
+            }
+        }
+    }
+
     /// Bookkeeping after the robot moved under `action`: the reward (its
     /// proximity and smoothness terms × `time_scale`, the step's share of a
     /// decision, so a faster control rate pays the same per second), goal
@@ -445,7 +486,7 @@ impl LocalNavEnv {
             self.robot = self.start.clone();
             return Step { obs: self.observe(), reward: 0.0, terminated: true, truncated: false, successes: 0 };
         }
-        if self.arena_centre.is_some() && self.robot.sim.wall_report().over_wall {
+        if (self.arena_centre.is_some() || self.maze.is_some()) && self.robot.sim.wall_report().over_wall {
             // The mazes' rule: a body on top of a wall has left the task.
             self.over_walls += 1;
             let d = self.distance();

@@ -30,8 +30,9 @@ pub fn local_eval(
     seed: u64,
     seconds: f64,
 ) -> Result<LocalEval, crate::TaskError> {
-    // The nominal task: training's randomisation is not part of the test.
-    let nominal = LocalNavConfig { randomize: DomainRandomization::default(), ..cfg.clone() };
+    // The nominal task on open ground (or its arena): training's
+    // randomisation and maze worlds are not part of the test.
+    let nominal = LocalNavConfig { randomize: DomainRandomization::default(), maze: None, ..cfg.clone() };
     Ok(local_eval_in(&LocalNavEnv::new(nominal)?, policy, episodes, seed, seconds))
 }
 

@@ -1,4 +1,4 @@
-//! # slither-task — the RL task (layer 5 of 7: above sim, gait and learn)
+//! # slither-task — the RL task (layer 5 of 7: above sim, gait, plan and learn)
 //!
 //! The local-navigation task of SPEC §4, the part of the navigator that
 //! learns, with everything it is built from:
@@ -11,11 +11,13 @@
 //!   parameters from 21 observations); [`teacher`]: the look-ahead teacher;
 //!   [`eval`]: the local evaluation;
 //! - [`joint_space`]: the joint-space baseline env (paper Fig. 22);
+//! - [`maze`]: whole mazes as training worlds (the policy alone, no plan);
 //! - [`open_loop`]: fixed-parameter gait runs and the speed sweep;
 //! - [`record`]: what a policy file records of its training, typed.
 //!
-//! It knows nothing of mazes, plans or training loops: `slither-train`
-//! trains policies on it and `slither-nav` drives them through worlds.
+//! It knows no plans, waypoints or training loops, and mazes only as
+//! training worlds: `slither-train` trains policies on it and
+//! `slither-nav` drives them through worlds with a plan.
 //!
 //! ```
 //! use slither_learn::Env;
@@ -34,6 +36,7 @@ pub mod config;
 pub mod env;
 pub mod eval;
 pub mod joint_space;
+pub mod maze;
 pub mod open_loop;
 pub mod randomize;
 pub mod realism;
@@ -49,6 +52,7 @@ pub use env::{
 };
 pub use eval::{LocalEval, local_eval, local_eval_in};
 pub use joint_space::JointSpaceEnv;
+pub use maze::{MazeEpisodes, maze_walls};
 pub use open_loop::{GaitRun, GaitSummary, run_open_loop, sweep, sweep_csv, sweep_text, time_gait_layer};
 pub use randomize::DomainRandomization;
 pub use realism::{Realism, SensingErrors};

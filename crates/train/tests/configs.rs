@@ -240,3 +240,17 @@ fn the_lillicrap_config_is_the_ddpg_papers_settings_on_the_papers_networks() {
     // The other file keeps slither's settings: no decay, the action at the input.
     assert_eq!((nets.agent.critic_weight_decay, nets.agent.critic_action_layer), (0.0, 0));
 }
+
+#[test]
+fn the_end_to_end_config_is_the_shipped_recipe_in_whole_mazes_with_range_features() {
+    let shipped = load("policies/local-nav.toml");
+    let e2e = load("configs/end-to-end.toml");
+    assert_eq!(e2e.env.observation, slither_task::ObservationLayout::Paper21Sectors8);
+    assert_eq!(e2e.env.maze, Some(slither_task::MazeEpisodes { sides: [4, 8], cell_m: 3.0, wall_height_m: 1.0 }));
+    // Nothing else differs: the recipe and its budget are the shipped ones.
+    let same = TrainConfig {
+        env: slither_task::LocalNavConfig { observation: shipped.env.observation, maze: None, ..e2e.env.clone() },
+        ..e2e.clone()
+    };
+    assert_eq!(same, shipped);
+}

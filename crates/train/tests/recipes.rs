@@ -64,6 +64,17 @@ fn plain_rl_recipes_never_ask_the_teacher_and_update_once_per_decision() {
 }
 
 #[test]
+fn the_end_to_end_recipe_trains_in_mazes_and_its_policy_observes_the_scan() {
+    let (cfg, rows, policy) = tiny_run("configs/end-to-end.toml", 16);
+    assert!(cfg.env.maze.is_some());
+    assert!(rows.iter().any(|r| r.labels > 0), "the teacher labels the prior phase, in the mazes");
+    assert_eq!(policy.header.sizes[0], 21 + slither_task::RANGE_SECTORS);
+    let record = slither_task::RecordedTask::of(&policy.header.extra).unwrap();
+    let env = record.env().expect("the header records the task");
+    assert_eq!(env.observation, slither_task::ObservationLayout::Paper21Sectors8);
+}
+
+#[test]
 fn the_baseline_recipe_labels_every_decision_and_scores_twelve_gaits() {
     let (_, rows, policy) = tiny_run("configs/dagger-discrete.toml", 24);
     assert!(rows.iter().all(|r| r.labels == r.env_steps), "DAgger labels every decision: {rows:?}");
