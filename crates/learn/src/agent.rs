@@ -44,9 +44,13 @@ pub struct AgentConfig {
     pub critic_layer_norm: bool,
     /// The critic layer whose input the action joins: 0 = the first, with
     /// the observation; 1 = the DDPG paper's, after the first hidden layer.
+    /// Left out of written configs at 0, so headers read as they did.
+    #[serde(skip_serializing_if = "is_zero")]
     pub critic_action_layer: usize,
     /// L2 weight decay on the critics' weights, added to the loss as
-    /// this·½‖W‖² (the DDPG paper's 1e-2). 0 = none.
+    /// this·½‖W‖² (the DDPG paper's 1e-2). 0 = none, and then left out of
+    /// written configs.
+    #[serde(skip_serializing_if = "is_zero_f32")]
     pub critic_weight_decay: f32,
     /// Adam step size of the actor.
     pub actor_lr: f32,
@@ -76,6 +80,14 @@ pub struct AgentConfig {
     pub last_layer_scale: f32,
     /// Normalise observations by running mean and std.
     pub normalize_obs: bool,
+}
+
+fn is_zero(v: &usize) -> bool {
+    *v == 0
+}
+
+fn is_zero_f32(v: &f32) -> bool {
+    *v == 0.0
 }
 
 impl Default for AgentConfig {

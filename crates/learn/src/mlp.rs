@@ -48,7 +48,10 @@ pub struct Mlp {
     /// Output activation.
     pub output: Output,
     /// All parameters, layer by layer: `W` (in × out, row-major) then `b`
-    /// (out); then, with `layer_norm`, γ and β of each hidden layer.
+    /// (out); then, with `layer_norm`, γ and β of each hidden layer. With a
+    /// [`LateInput`], layer 0's `W` has only the early inputs' rows and the
+    /// joining layer's has the previous activations' rows, then the late
+    /// inputs'.
     pub params: Vec<f32>,
     /// Layer-normalise hidden layers.
     pub layer_norm: bool,
@@ -72,6 +75,9 @@ pub struct Cache {
     joined: Vec<f32>,
     /// … and the gradient w.r.t. it.
     joined_grad: Vec<f32>,
+    /// With a late input: the gradient w.r.t. the early inputs, kept so that
+    /// the input gradient's two buffers are reused, not reallocated.
+    early_grad: Vec<f32>,
     batch: usize,
 }
 
@@ -337,15 +343,21 @@ impl Mlp {
             }
         }
         if let Some(late) = self.late_input {
-            // Rows back in the input's layout, [early | late].
-            let mut whole = std::mem::take(&mut cache.grad[0]);
+            // Rows back in the input's layout, [early | late]; all zeros when
+            // the input gradient was skipped, as without a late input.
+            let mut whole = std::mem::take(&mut cache.early_grad);
             whole.clear();
-            let early = self.sizes[0] - late.width;
-            let joined_width = self.fan_in(late.layer);
-            for (e, j) in upstream.chunks_exact(early).zip(cache.joined_grad.chunks_exact(joined_width)) {
-                whole.extend_from_slice(e);
-                whole.extend_from_slice(&j[joined_width - late.width..]);
+            if input_grad {
+                let early = self.sizes[0] - late.width;
+                let joined_width = self.fan_in(late.layer);
+                for (e, j) in upstream.chunks_exact(early).zip(cache.joined_grad.chunks_exact(joined_width)) {
+                    whole.extend_from_slice(e);
+                    whole.extend_from_slice(&j[joined_width - late.width..]);
+                }
+            } else {
+                whole.resize(batch * self.sizes[0], 0.0);
             }
+            cache.early_grad = upstream;
             upstream = whole;
         }
         cache.grad[0] = upstream;

@@ -180,6 +180,48 @@ fn a_late_input_joins_after_the_first_layer() {
 }
 
 #[test]
+fn a_late_input_works_with_layer_norm() {
+    // [2 observations | 1 action] → 4 layer-normed hidden units → 1 output,
+    // the action joining after the hidden layer; γ, β moved off 1 and 0.
+    let mut rng = StdRng::seed_from_u64(8);
+    let mut net = Mlp::with_late_input(&[3, 4, 1], Some(LateInput { layer: 1, width: 1 }), Output::Linear, 0.5, &mut rng).with_layer_norm();
+    let linear = 2 * 4 + 4 + 5 + 1;
+    assert_eq!(net.params.len(), linear + 2 * 4);
+    for p in &mut net.params[linear..] {
+        *p += rng.random_range(-0.3..0.3);
+    }
+    let p = net.params.clone();
+    let (w0, b0, w1, b1, gain, shift) = (&p[0..8], &p[8..12], &p[12..17], p[17], &p[18..22], &p[22..26]);
+    let forward = |obs: [f32; 2], action: f32| {
+        let z: Vec<f32> = (0..4).map(|k| obs[0] * w0[k] + obs[1] * w0[4 + k] + b0[k]).collect();
+        let mean = z.iter().sum::<f32>() / 4.0;
+        let inv = 1.0 / (z.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / 4.0 + 1e-5).sqrt();
+        let h: Vec<f32> = (0..4).map(|k| (gain[k] * (z[k] - mean) * inv + shift[k]).max(0.0)).collect();
+        h.iter().zip(w1).map(|(h, w)| h * w).sum::<f32>() + action * w1[4] + b1
+    };
+    for (obs, action) in [([0.3f32, -0.8], 0.5f32), ([-1.0, 0.2], -0.9)] {
+        let (got, want) = (net.predict(&[obs[0], obs[1], action])[0], forward(obs, action));
+        assert!((got - want).abs() < 1e-5, "{got} against {want}");
+    }
+    // The gains' and shifts' gradients against central differences.
+    let input = [0.3f32, -0.8, 0.5, -1.0, 0.2, -0.9, 0.7, 0.1, 0.4];
+    let loss =
+        |n: &Mlp| -> f64 { n.predict(&input[..3])[0] as f64 - 2.0 * n.predict(&input[3..6])[0] as f64 + n.predict(&input[6..])[0] as f64 };
+    let mut cache = Cache::default();
+    net.forward(&input, 3, &mut cache);
+    let mut grad = vec![0.0f32; net.params.len()];
+    net.backward(&mut cache, &[1.0, -2.0, 1.0], Some(&mut grad));
+    let h = 1e-3;
+    for k in linear..net.params.len() {
+        let (mut plus, mut minus) = (net.clone(), net.clone());
+        plus.params[k] += h;
+        minus.params[k] -= h;
+        let fd = (loss(&plus) - loss(&minus)) / (2.0 * h as f64);
+        assert!((fd - grad[k] as f64).abs() < 1e-3 + 1e-2 * fd.abs(), "parameter {k}: finite difference {fd}, backprop {}", grad[k]);
+    }
+}
+
+#[test]
 fn weight_decay_pulls_every_weight_and_no_bias() {
     let mut rng = StdRng::seed_from_u64(7);
     let net = Mlp::with_late_input(&[5, 6, 4, 1], Some(LateInput { layer: 1, width: 2 }), Output::Linear, 0.5, &mut rng).with_layer_norm();

@@ -312,12 +312,10 @@ fn planning_failed(mut outcome: NavOutcome, e: PlanError, wall_clock: Instant) -
 /// the leg until no sphere touches a wall: a body spawned inside a wall is
 /// thrown out of it by the contact springs.
 fn spawn(robot: &mut Robot, cfg: &NavConfig, start: (f64, f64), lead: f64) -> Result<(), slither_sim::SimError> {
-    let model = &robot.sim.model().config.robot;
-    let half = 0.5 * model.n_links as f64 * model.link_length_m;
     let turns = [0.5, 0.375, 0.625, 0.25, 0.75, 0.125, 0.875, 0.0].map(|f| lead + f * std::f64::consts::PI);
     let mut placement = (f64::INFINITY, turns[0]);
     for heading in turns {
-        robot.sim.place_lying(start.0 + half * heading.cos(), start.1 + half * heading.sin(), heading);
+        robot.lay_centred(start.0, start.1, heading);
         let depth = robot.sim.wall_report().max_penetration_m;
         if depth < placement.0 {
             placement = (depth, heading);
@@ -326,8 +324,7 @@ fn spawn(robot: &mut Robot, cfg: &NavConfig, start: (f64, f64), lead: f64) -> Re
             break;
         }
     }
-    let heading = placement.1;
-    robot.sim.place_lying(start.0 + half * heading.cos(), start.1 + half * heading.sin(), heading);
+    robot.lay_centred(start.0, start.1, placement.1);
     robot.settle(cfg.local.settle_s)
 }
 

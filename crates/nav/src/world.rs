@@ -9,6 +9,7 @@ use slither_plan::{
     Cell, CellRegion, CostMap, FreeComponents, Maze, MazeConfig, MazeSize, OccupancyGrid, PlanConfig, inflate, plan_on, read_map,
 };
 use slither_sim::WallBox;
+pub use slither_task::maze_walls;
 
 /// The world's settings beside the navigator's: wall height, maze cell
 /// size and clutter (`--wall-height`, `--cell`, `--clutter`, `[world]` in
@@ -662,8 +663,6 @@ fn reach_of(grid: &OccupancyGrid, plan: &PlanConfig, centre: [f64; 2], radius: f
     let reach = slither_plan::planner::inflation_reach_cells(plan, grid.resolution_m);
     disc_cells(grid, centre, radius).grown(reach, grid.width, grid.height)
 }
-
-pub use slither_task::maze_walls;
 
 /// The obstacles (occupied and unknown cells) of a map as boxes: runs of
 /// cells along each row, merged with identical runs in the rows above, so

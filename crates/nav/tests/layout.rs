@@ -64,6 +64,15 @@ fn a_layout_this_build_lacks_or_a_width_that_does_not_match_is_refused_in_one_li
     let (policy, _) = load_policy_with_source(Some(&path)).unwrap();
     let cfg = slither_nav::nav_config_for(&policy).unwrap();
     assert_eq!(cfg.local.observation, ObservationLayout::Paper21Sectors8);
+    // A policy trained in maze episodes (`configs/end-to-end.toml`) navigates
+    // the world it is given: its training worlds are dropped like its randomisation.
+    let mut extra = shipped.header.extra.clone();
+    extra["config"]["env"]["observation"] = "paper-21+sectors-8".into();
+    extra["config"]["env"]["maze"] = serde_json::json!({ "sides": [4, 8], "cell_m": 3.0, "wall_height_m": 1.0 });
+    let trained_in_mazes = Policy::new(&wide, &Normalizer::new(29, false), extra);
+    let maze_cfg = slither_nav::nav_config_for(&trained_in_mazes).unwrap();
+    assert!(maze_cfg.local.maze.is_none());
+    assert_eq!(maze_cfg.local, cfg.local);
     let run = slither_nav::navigate(&cfg, &slither_nav::World::maze(3, 3, 1, 1.0), (1.5, 1.5), (7.5, 7.5), &policy).unwrap();
     assert!(!run.record.decisions.is_empty(), "{}", run.summary.detail);
     std::fs::remove_file(path).ok();

@@ -191,7 +191,8 @@ impl LocalNavConfig {
             if self.walls.is_some() {
                 return Err("env.walls and env.maze exclude each other: a maze episode has its own walls".into());
             }
-            m.validate()?;
+            let body = &self.sim.robot;
+            m.validate(body.n_links as f64 * body.link_length_m + 2.0 * body.link_radius_m)?;
         }
         self.realism.validate(self.decision_s)?;
         if let Some([_, most]) = self.randomize.latency_ms

@@ -11,7 +11,7 @@ use slither_sim::Vec3;
 
 use crate::TaskError;
 use crate::config::{ArenaWalls, LocalNavConfig};
-use crate::maze::maze_walls;
+use crate::maze::{MazeEpisodes, maze_walls};
 use crate::reward::RewardWeights;
 use crate::robot::{FrameKind, Robot, TickObserver, axis_angle, yaw_rotation};
 
@@ -172,10 +172,10 @@ pub struct LocalNavEnv {
     spawns: u64,
     /// Simulator divergences caught (each ends its episode).
     pub divergences: u64,
-    /// Decisions that ended with the body on top of an arena wall (each
-    /// ends its episode; see [`ArenaWalls`]).
+    /// Decisions that ended with the body on top of an arena's or a maze's
+    /// wall (each ends its episode; see [`ArenaWalls`]).
     pub over_walls: u64,
-    /// Centre of the arena, (x, y) m, when the task has walls.
+    /// Centre of the arena, (x, y) m, when the task has an arena.
     arena_centre: Option<[f64; 2]>,
     /// This episode's maze, when episodes are in mazes (`cfg.maze`).
     maze: Option<Maze>,
@@ -431,7 +431,7 @@ impl LocalNavEnv {
     /// and fresh bookkeeping; the goal is the caller's.
     fn start_episode(&mut self, seed: u64) {
         if let Some(episodes) = &self.cfg.maze {
-            self.start_in_maze(episodes.clone(), seed);
+            self.start_in_maze(*episodes, seed);
         } else if self.cfg.randomize.changes_the_robot() {
             // This episode's robot and ground, settled like the nominal one.
             let sim = self.cfg.randomize.draw(&self.cfg.sim, seed);
@@ -452,23 +452,25 @@ impl LocalNavEnv {
         self.spawns = 0;
     }
 
-    /// This episode's maze (of a side drawn from `episodes.sides`) and the
-    /// robot (randomised when training randomises) lying straight in a random
-    /// cell, centred on it, at a random heading, settled.
-    fn start_in_maze(&mut self, episodes: crate::maze::MazeEpisodes, seed: u64) {
+    /// This episode's maze ([`MazeEpisodes::draw`]) and the robot
+    /// (randomised when training randomises) lying straight in a random cell,
+    /// centred on it, at a random heading, settled. Everything comes from
+    /// `seed`: a randomised robot that fails to settle gives way to the
+    /// nominal one in the same maze.
+    fn start_in_maze(&mut self, episodes: MazeEpisodes, seed: u64) {
         let mut rng = StdRng::seed_from_u64(seed ^ 0x6D61_7A65); // "maze"
-        let side = rng.random_range(episodes.sides[0]..=episodes.sides[1]);
-        let maze = Maze::kruskal(side, side, seed, episodes.maze_config());
-        let sim = if self.cfg.randomize.changes_the_robot() { self.cfg.randomize.draw(&self.cfg.sim, seed) } else { self.cfg.sim.clone() };
-        if let Ok(mut robot) = Robot::new(&sim, &self.cfg.gait, maze_walls(&maze)) {
-            let (cx, cy) = maze.cell_centre(rng.random_range(0..side), rng.random_range(0..side));
-            let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-            let body = &sim.robot;
-            let half = 0.5 * body.n_links as f64 * body.link_length_m;
-            robot.sim.place_lying(cx + half * heading.cos(), cy + half * heading.sin(), heading);
-            if robot.settle(self.cfg.settle_s).is_ok() {
-                self.start = robot;
-                self.maze = Some(maze);
+        let maze = episodes.draw(&mut rng);
+        let (cx, cy) = maze.cell_centre(rng.random_range(0..maze.width), rng.random_range(0..maze.height));
+        let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let drawn = self.cfg.randomize.changes_the_robot().then(|| self.cfg.randomize.draw(&self.cfg.sim, seed));
+        for sim in drawn.iter().chain([&self.cfg.sim]) {
+            if let Ok(mut robot) = Robot::new(sim, &self.cfg.gait, maze_walls(&maze)) {
+                robot.lay_centred(cx, cy, heading);
+                if robot.settle(self.cfg.settle_s).is_ok() {
+                    self.start = robot;
+                    self.maze = Some(maze);
+                    return;
+                }
             }
         }
     }

@@ -90,6 +90,14 @@ impl Robot {
         self.sim.model().config.dt_s
     }
 
+    /// Lays the robot straight and at rest with the middle of its body at
+    /// (x, y), m, its head toward `heading_rad` (CCW from +x).
+    pub fn lay_centred(&mut self, x: f64, y: f64, heading_rad: f64) {
+        let body = &self.sim.model().config.robot;
+        let half = 0.5 * body.n_links as f64 * body.link_length_m;
+        self.sim.place_lying(x + half * heading_rad.cos(), y + half * heading_rad.sin(), heading_rad);
+    }
+
     /// Lets the robot lie for `seconds` with zero torque (gait at rest).
     pub fn settle(&mut self, seconds: f64) -> Result<(), SimError> {
         self.gait.set_params(CpgParams::REST);

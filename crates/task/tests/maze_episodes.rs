@@ -14,7 +14,7 @@ fn sidewind() -> Vec<f32> {
     CpgParams::SIDEWIND.to_action().iter().map(|&a| a as f32).collect()
 }
 
-/// The maze's extent, from its wall boxes: (side in cells, cell size).
+/// The maze's side in cells, from its wall boxes.
 fn extent_cells(env: &LocalNavEnv) -> f64 {
     let far = env.robot.sim.walls().iter().fold(0.0f64, |m, w| m.max(w.max[0]).max(w.max[1]));
     (far / MazeEpisodes::default().cell_m).round()
@@ -52,6 +52,15 @@ fn maze_episodes_repeat_for_a_seed_and_differ_between_seeds() {
     };
     assert_eq!(run(5), run(5));
     assert_ne!(run(5).1, run(6).1);
+    // An episode depends on its seed alone, not on the episodes before it.
+    let mut used = LocalNavEnv::new(in_mazes()).unwrap();
+    for seed in [9, 2, 31] {
+        used.reset(seed);
+        used.step(&sidewind());
+    }
+    let first = used.reset(5);
+    let step = used.step(&sidewind());
+    assert_eq!((used.robot.sim.walls().len(), first, step.obs, step.reward), run(5));
 }
 
 #[test]
@@ -66,12 +75,22 @@ fn range_features_see_the_maze_walls() {
 
 #[test]
 fn the_local_evaluation_stays_on_open_ground() {
-    // A policy that holds one gait scores the same with and without maze
-    // episodes in training: the evaluation drops them.
-    let hold = |_: &[f32]| sidewind();
-    let open = slither_task::local_eval(&LocalNavConfig::default(), &hold, 6, 11, 20.0).unwrap();
-    let maze = slither_task::local_eval(&in_mazes(), &hold, 6, 11, 20.0).unwrap();
-    assert_eq!((open.success_rate, open.median_time_s), (maze.success_rate, maze.median_time_s));
+    // A policy that reads its range features: in the local evaluation of a
+    // maze-trained task no sector ever sees a wall (1 = nothing within reach).
+    let cfg = LocalNavConfig { observation: ObservationLayout::Paper21Sectors8, ..in_mazes() };
+    let nearest = std::sync::Mutex::new(f32::INFINITY);
+    let look = |obs: &[f32]| {
+        let seen = obs[obs.len() - RANGE_SECTORS..].iter().copied().fold(f32::INFINITY, f32::min);
+        let mut n = nearest.lock().unwrap();
+        *n = n.min(seen);
+        sidewind()
+    };
+    slither_task::local_eval(&cfg, &look, 4, 11, 6.0).unwrap();
+    assert_eq!(*nearest.lock().unwrap(), 1.0, "a wall in the local evaluation");
+    // The same policy in the task's own episodes sees the maze.
+    let mut env = LocalNavEnv::new(cfg).unwrap();
+    look(&env.reset(11));
+    assert!(*nearest.lock().unwrap() < 1.0);
 }
 
 #[test]

@@ -242,6 +242,9 @@ impl<'a> Run<'a> {
     fn start(cfg: &'a TrainConfig, out: &Path, resume: bool) -> Result<Run<'a>, TrainError> {
         cfg.validate()?;
         crate::state::check_resume(out, resume)?;
+        if resume {
+            crate::state::check_same_run(out, cfg)?;
+        }
         std::fs::create_dir_all(out).map_err(|cause| TrainError::CreateDir { path: out.display().to_string(), cause })?;
         let effective = cfg.to_toml();
         slither_io::write_atomic(&out.join("config.toml"), effective.as_bytes())

@@ -40,6 +40,45 @@ pub(crate) struct Saved {
     pub(crate) prior: Option<Replay>,
 }
 
+/// Refuses to resume `out`'s run under a config that differs from the one it
+/// was started with (its `config.toml`) in anything but the schedule: the
+/// state's tensors have the same sizes under many configs (a critic's
+/// action layer, a learning rate), so a mismatch would load silently.
+/// Extending the schedule to run longer is what resuming is for.
+pub fn check_same_run(out: &Path, cfg: &crate::TrainConfig) -> Result<(), TrainError> {
+    let saved = out.join("config.toml");
+    let Ok(text) = std::fs::read_to_string(&saved) else {
+        return Ok(()); // a state without its config: nothing to compare
+    };
+    let before =
+        crate::TrainConfig::from_toml(&text).map_err(|cause| TrainError::ConfigFile { path: saved.display().to_string(), cause })?;
+    let unscheduled = |c: &crate::TrainConfig| toml::Value::try_from(crate::TrainConfig { schedule: Default::default(), ..c.clone() }).ok();
+    match first_difference(&unscheduled(&before), &unscheduled(cfg), String::new()) {
+        None => Ok(()),
+        Some(key) => Err(TrainError::Resume(format!(
+            "{} was started with another `{key}` than this config's; resume with the run's own config (leave out --config) \
+             or start a new run in another directory",
+            out.display()
+        ))),
+    }
+}
+
+/// The first dotted key at which two TOML values differ.
+fn first_difference(a: &Option<toml::Value>, b: &Option<toml::Value>, at: String) -> Option<String> {
+    use toml::Value;
+    match (a, b) {
+        (Some(Value::Table(x)), Some(Value::Table(y))) => {
+            let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+            keys.into_iter().find_map(|k| {
+                let path = if at.is_empty() { k.clone() } else { format!("{at}.{k}") };
+                first_difference(&x.get(k).cloned(), &y.get(k).cloned(), path)
+            })
+        }
+        (x, y) if x == y => None,
+        _ => Some(at),
+    }
+}
+
 /// Refuses `resume` into a folder without a training state, before anything
 /// is written into it.
 pub fn check_resume(out: &Path, resume: bool) -> Result<(), TrainError> {

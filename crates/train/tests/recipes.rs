@@ -72,6 +72,7 @@ fn the_end_to_end_recipe_trains_in_mazes_and_its_policy_observes_the_scan() {
     let record = slither_task::RecordedTask::of(&policy.header.extra).unwrap();
     let env = record.env().expect("the header records the task");
     assert_eq!(env.observation, slither_task::ObservationLayout::Paper21Sectors8);
+    assert_eq!(env.maze, cfg.env.maze, "the header keeps the training worlds");
 }
 
 #[test]

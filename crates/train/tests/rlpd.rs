@@ -21,5 +21,18 @@ fn rlpd_labels_only_its_prior_decisions_and_resumes_in_the_rl_phase() {
     assert_eq!(steps, vec![4, 8, 12, 16]);
     assert!(resumed.rows.iter().all(|r| r.labels == 4), "no labels after resuming");
     assert!(resumed.rows[3].updates > resumed.rows[1].updates, "RL went on updating");
+    // A config that differs in anything but the schedule is refused, by key:
+    // the critic's tensors have the same sizes with the action at its second
+    // layer, so loading them would go unnoticed.
+    for (changed, key) in [
+        (
+            TrainConfig { agent: slither_learn::AgentConfig { critic_action_layer: 1, ..cfg.agent.clone() }, ..cfg.clone() },
+            "agent.critic_action_layer",
+        ),
+        (TrainConfig { seed: 4, ..cfg.clone() }, "seed"),
+    ] {
+        let e = train(&changed, &dir, true, |_| {}).map(|_| ()).unwrap_err().to_string();
+        assert!(e.contains(&format!("another `{key}`")), "{e}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
