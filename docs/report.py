@@ -60,9 +60,10 @@ MACHINES = [
     ("docs/eval/gait12-*", "Intel Xeon"),
     ("docs/eval/*", "AMD EPYC"),  # rl-*.json and docs/eval/terrain/*
     ("docs/learning/rlpd-*", "AMD EPYC"),
+    ("docs/learning/rate-*", "AMD EPYC"),
     ("docs/compare/*", "AMD EPYC"),
     ("docs/suite/*", "AMD EPYC"),
-    ("docs/learning/ddpg-paper/*", "2 cores shared with evaluations and builds, CPU not recorded"),
+    ("docs/learning/ddpg-paper-nets/*", "2 cores shared with evaluations and builds, CPU not recorded"),
     ("*", "CPU not recorded"),
 ]
 
@@ -584,7 +585,7 @@ def block_readme_results() -> list[str]:
     ])
 
     # plain RL
-    td3, ddpg, paper = (f"docs/learning/{r}" for r in ("td3-1-update", "ddpg", "ddpg-paper"))
+    td3, ddpg, paper = (f"docs/learning/{r}" for r in ("td3-1-update", "ddpg", "ddpg-paper-nets"))
     t = metrics(f"{td3}/metrics.csv")
     t90 = first_at(t, "0.9")
     dd, pp = metrics(f"{ddpg}/metrics.csv"), metrics(f"{paper}/metrics.csv")
@@ -593,10 +594,10 @@ def block_readme_results() -> list[str]:
         f"TD3 (`configs/td3.toml`) {rate(t90['success_rate'])} local success after {decisions(t90['env_steps'])} "
         f"decisions ({minutes(t90['wall_s'])} min), its first ≥ 0.9; "
         f"DDPG (`configs/ddpg.toml`) at best {rate(max(r['success_rate'] for r in dd))} in "
-        f"{decisions(dd[-1]['env_steps'])} decisions; the paper's DDPG networks (`configs/ddpg-paper.toml`) at best "
+        f"{decisions(dd[-1]['env_steps'])} decisions; the paper's DDPG networks (`configs/ddpg-paper-nets.toml`) at best "
         f"{rate(max(r['success_rate'] for r in pp))} in {decisions(pp[-1]['env_steps'])} decisions "
         f"({minutes(pp[-1]['wall_s'])} min) — [methods figure](docs/learning/methods.png)",
-        "`train --config docs/learning/{td3-1-update,ddpg,ddpg-paper}/config.toml`",
+        "`train --config docs/learning/{td3-1-update,ddpg,ddpg-paper-nets}/config.toml`",
         measured_many([("TD3", f"{td3}/metrics.csv"), ("DDPG", f"{ddpg}/metrics.csv"),
                        ("paper DDPG", f"{paper}/metrics.csv")]),
     ])
@@ -866,7 +867,7 @@ METHODS = [  # (run folder, the committed config that pins it today)
     ("td3", None),
     ("td3-3-step", None),
     ("ddpg", "configs/ddpg.toml"),
-    ("ddpg-paper", "configs/ddpg-paper.toml"),
+    ("ddpg-paper-nets", "configs/ddpg-paper-nets.toml"),
 ]
 
 
@@ -1236,6 +1237,272 @@ def block_bench_terrain_frames() -> list[str]:
         f"{sig(frame_median_spm('robot', 'flat'))}): {verdict}.",
     ]
 
+# ---------------------------------------------------------------- the decision-rate ablation
+
+# DECISIONS, "The decision-rate ablation": the rates, the seeds, and where each run's files are.
+RATES_HZ = ["0.25", "0.5", "1", "2", "5"]
+PAPER_RATE_HZ = "0.5"
+RATE_SEEDS = (1, 2, 3)
+RATE_FIGURE = "docs/eval/rate/decision-rate.svg"
+
+
+def rate_files(hz: str, seed: int) -> tuple[str, str, str]:
+    """(training folder, local evaluation, maze evaluation) of one run."""
+    stem = f"rate-{hz}hz-seed{seed}"
+    return f"docs/learning/{stem}", f"docs/eval/rate/{stem}-local300.json", f"docs/eval/rate/{stem}-m4-8.json"
+
+
+def rate_arm(hz: str) -> dict:
+    """One rate's runs: pooled successes with their intervals, per-seed values and medians."""
+    arm = {"local": [], "maze": [], "spm": [], "local_s": [], "wall_s": [], "decisions": [], "files": []}
+    decision_s = None
+    for s in RATE_SEEDS:
+        folder, local, maze = rate_files(hz, s)
+        config = load_toml(f"{folder}/config.toml")
+        ds = dec(config["env"]["decision_s"])
+        if dec(1) / ds != dec(hz):
+            raise ReportError(f"{folder} decides every {ds} s, not at {hz} Hz")
+        decision_s = ds
+        last = metrics(f"{folder}/metrics.csv")[-1]
+        arm["wall_s"].append(last["wall_s"])
+        arm["decisions"].append(last["env_steps"])
+        for key, rel in (("local", local), ("maze", maze)):
+            d = load_json(rel)
+            arm[key].append((round(float(d["success_rate"]) * d["episodes"]), d["episodes"]))
+        arm["local_s"].append(dec(load_json(local)["median_time_s"]))
+        arm["spm"].append(dec(load_json(maze)["median_time_per_m"]))
+        arm["files"] += [f"{folder}/metrics.csv", local, maze]
+    for key in ("local", "maze"):
+        wins, n = sum(w for w, _ in arm[key]), sum(n for _, n in arm[key])
+        arm[f"{key}_pooled"] = (wins, n, wilson(wins, n))
+    arm["spm_median"] = statistics.median(arm["spm"])
+    arm["simulated_s"] = arm["decisions"][0] * decision_s
+    return arm
+
+
+def rate_verdict(arm: dict, paper: dict) -> str:
+    """better / worse / alike than 0.5 Hz, by the rule in DECISIONS."""
+    below = any(arm[f"{k}_pooled"][2][1] < paper[f"{k}_pooled"][2][0] for k in ("local", "maze"))
+    if below or arm["spm_median"] >= dec("1.1") * paper["spm_median"]:
+        return "worse"
+    if arm["spm_median"] <= dec("0.9") * paper["spm_median"]:
+        return "better"
+    return "alike"
+
+
+def pooled_cell(pooled: tuple, per_seed: list[tuple[int, int]]) -> str:
+    wins, n, (lo, hi) = pooled
+    return f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}] ({' / '.join(rate(w / m) for w, m in per_seed)})"
+
+
+def measured_summary(files: list[str]) -> str:
+    """'dates · commits · machines' of many files, each part its distinct values in order."""
+    parts = [measured(f).split(" · ") for f in files]
+    return " · ".join(", ".join(sorted(set(column))) for column in zip(*parts))
+
+
+def rate_suite_file(hz: str) -> str:
+    return f"docs/suite/rate-{hz}hz-seed1.json"
+
+
+def rate_suite_test(hz: str) -> str:
+    """The suite test of DECISIONS for seed 1 of `hz`, in words (or that it has not run)."""
+    rel = rate_suite_file(hz)
+    if not (DATA / rel).is_file():
+        return f"Its seed 1 has not run the suite yet (`{rel}`)."
+    shipped = {r["case"]: r for r in load_json("docs/suite/shipped.json")["reports"][0]["rows"]}
+    rows = load_json(rel)["reports"][0]["rows"]
+    below = [r["case"] for r in rows if r["success_ci95"][1] < shipped[r["case"]]["success_ci95"][0]]
+    above = [r["case"] for r in rows if r["success_ci95"][0] > shipped[r["case"]]["success_ci95"][1]]
+    ratios = [dec(r["median_time_per_m"]) / dec(shipped[r["case"]]["median_time_per_m"]) for r in rows
+              if r["median_time_per_m"] is not None and shipped[r["case"]]["median_time_per_m"] is not None]
+    ratio = statistics.median(ratios)
+    passes = not below and ratio <= dec("0.9")
+    return (f"Its seed 1 on the suite (`suite --json --policy P`, `{rel}`; {measured(rel)}): the median time per "
+            f"metre over the {len(ratios)} cases is {fixed(ratio, 2)}× the shipped policy's; success below it beyond "
+            f"the intervals in {', '.join(below) if below else 'no case'}, above it in "
+            f"{', '.join(above) if above else 'no case'}: it {'passes' if passes else 'fails'} the suite test.")
+
+
+def block_bench_decision_rate() -> list[str]:
+    arms = {hz: rate_arm(hz) for hz in RATES_HZ}
+    paper = arms[PAPER_RATE_HZ]
+    rows, files = [], []
+    for hz, arm in arms.items():
+        label = f"**{hz} Hz** (the paper's, shipped)" if hz == PAPER_RATE_HZ else f"{hz} Hz"
+        verdict = "—" if hz == PAPER_RATE_HZ else rate_verdict(arm, paper)
+        rows.append([label, decisions(arm["decisions"][0]), " / ".join(minutes(w) for w in arm["wall_s"]),
+                     pooled_cell(arm["local_pooled"], arm["local"]) + f"; {sig(statistics.median(arm['local_s']))} s",
+                     pooled_cell(arm["maze_pooled"], arm["maze"]),
+                     f"{sig(arm['spm_median'])} ({' / '.join(sig(v) for v in arm['spm'])})", verdict])
+        files += arm["files"]
+    sims = {fixed(a["simulated_s"], 0) for a in arms.values()}
+    if len(sims) != 1:
+        raise ReportError(f"the rates' runs simulate different times: {sims}")
+    local_cmd = {eval_args(f) for f in files if f.endswith("-local300.json")}
+    maze_cmd = {eval_args(f) for f in files if f.endswith("-m4-8.json")}
+    if len(local_cmd) != 1 or len(maze_cmd) != 1:
+        raise ReportError(f"the rates' evaluations differ in more than the policy: {local_cmd}, {maze_cmd}")
+    better = sorted((h for h in RATES_HZ if h != PAPER_RATE_HZ and rate_verdict(arms[h], paper) == "better"),
+                    key=lambda h: arms[h]["spm_median"])
+    where = (f"0.5 Hz is where it should be: no rate is better" if not better else
+             f"{better[0]} Hz is where it should be: better than 0.5 Hz and the fastest of the better rates "
+             f"({', '.join(f'{h} Hz' for h in better)})")
+    suite_test = f" {rate_suite_test(better[0])}" if better else ""
+    lines = table(["decision rate, seeds 1–3", f"decisions in {sims.pop()} s simulated", "wall min (per seed)",
+                   "local, 300 goals: pooled [95 %] (per seed); median s", "mazes 4–8, 50: pooled [95 %] (per seed)",
+                   "maze s/m, median (per seed)", "against 0.5 Hz"], rows)
+    return lines + [
+        "",
+        f"Each run's policy is its best local evaluation after the prior phase (the shipped rule), evaluated by "
+        f"`{local_cmd.pop()} --policy P` and `{maze_cmd.pop()} --policy P` (`docs/eval/rate/`); training "
+        f"`train --config configs/decision-rate-<R>hz.toml --seed S` (0.5 Hz: `policies/local-nav.toml`; "
+        f"`docs/learning/rate-<R>hz-seed<S>/`); "
+        f"training {measured_summary([f for f in files if f.endswith('.csv')])}; evaluations "
+        f"{measured_summary([f for f in files if f.endswith('.json')])}. "
+        f"By the rule fixed before seeds 2 and 3 (DECISIONS, \"The decision-rate ablation\"): {where}.{suite_test} "
+        f"Figure: [`{RATE_FIGURE}`]({Path(RATE_FIGURE).relative_to('docs')}).",
+    ]
+
+
+# ---------------------------------------------------------------- figures (SVG, drawn from the committed data)
+
+
+def svg_number(x: float) -> str:
+    return f"{x:.1f}"
+
+
+PANEL_W, PANEL_H, PANEL_LEFT, PANEL_BOTTOM, PANEL_TOP, PANEL_RIGHT = 260.0, 190.0, 48.0, 34.0, 22.0, 12.0
+
+
+def svg_axes(x0: float, y0: float, title: str, x_label: str, y_label: str, x_range: tuple[float, float],
+             y_range: tuple[float, float], x_ticks: list[tuple[float, str]], y_ticks: list[tuple[float, str]],
+             x_scale=lambda v: v) -> tuple:
+    """A panel's frame, title, grid and tick labels at (x0, y0): (elements, x_of, y_of), the maps from data
+    to drawing coordinates (`x_scale` first, e.g. log2)."""
+    (xlo, xhi), (ylo, yhi) = (x_scale(x_range[0]), x_scale(x_range[1])), y_range
+    px0, px1 = x0 + PANEL_LEFT, x0 + PANEL_W - PANEL_RIGHT
+    py0, py1 = y0 + PANEL_H - PANEL_BOTTOM, y0 + PANEL_TOP
+    x_of = lambda v: px0 + (x_scale(v) - xlo) / (xhi - xlo) * (px1 - px0)  # noqa: E731
+    y_of = lambda v: py0 - (v - ylo) / (yhi - ylo) * (py0 - py1)  # noqa: E731
+    n = svg_number
+    out = [f'<text x="{n(x0 + PANEL_W / 2)}" y="{n(y0 + 12)}" text-anchor="middle" font-weight="bold">{title}</text>',
+           f'<rect x="{n(px0)}" y="{n(py1)}" width="{n(px1 - px0)}" height="{n(py0 - py1)}" fill="none" stroke="#888"/>']
+    for v, label in y_ticks:
+        out.append(f'<line x1="{n(px0)}" y1="{n(y_of(v))}" x2="{n(px1)}" y2="{n(y_of(v))}" stroke="#eee"/>')
+        out.append(f'<text x="{n(px0 - 4)}" y="{n(y_of(v) + 4)}" text-anchor="end">{label}</text>')
+    for v, label in x_ticks:
+        out.append(f'<text x="{n(x_of(v))}" y="{n(py0 + 14)}" text-anchor="middle">{label}</text>')
+    out.append(f'<text x="{n((px0 + px1) / 2)}" y="{n(py0 + 28)}" text-anchor="middle">{x_label}</text>')
+    out.append(f'<text transform="translate({n(x0 + 12)},{n((py0 + py1) / 2)}) rotate(-90)" '
+               f'text-anchor="middle">{y_label}</text>')
+    return out, x_of, y_of
+
+
+def svg_document(width: int, height: int, source: str, body: list[str], caption: str) -> str:
+    return "\n".join([
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" '
+        'font-family="DejaVu Sans, Arial, sans-serif" font-size="11">',
+        f"<!-- generated by docs/report.py from {source}; do not edit -->",
+        f'<rect width="{width}" height="{height}" fill="white"/>', *body,
+        f'<text x="{width // 2}" y="{height - 8}" text-anchor="middle" fill="#555">{caption}</text>', "</svg>", ""])
+
+
+def svg_panel(x0: float, title: str, y_label: str, y_range: tuple[float, float], y_ticks: list[tuple[float, str]],
+              series: list[tuple[float, list[float], float, tuple[float, float] | None]]) -> list[str]:
+    """One panel over the decision rates (log axis): per-seed dots, the arm's value joined by a line, its interval."""
+    rates = [float(r) for r in RATES_HZ]
+    out, x_of, y_of = svg_axes(x0, 0, title, "decisions per second (Hz)", y_label, (rates[0], rates[-1]), y_range,
+                               [(float(r), r) for r in RATES_HZ], y_ticks, math.log2)
+    n = svg_number
+    px = x_of(float(PAPER_RATE_HZ))
+    out.append(f'<line x1="{n(px)}" y1="{n(y_of(y_range[0]))}" x2="{n(px)}" y2="{n(y_of(y_range[1]))}" '
+               'stroke="#c33" stroke-dasharray="4 3"/>')
+    line = " ".join(f"{n(x_of(x))},{n(y_of(c))}" for x, _, c, _ in series)
+    out.append(f'<polyline points="{line}" fill="none" stroke="#1f5fa8" stroke-width="2"/>')
+    for x, per_seed, centre, interval in series:
+        cx = x_of(x)
+        if interval:
+            out.append(f'<line x1="{n(cx)}" y1="{n(y_of(interval[0]))}" x2="{n(cx)}" y2="{n(y_of(interval[1]))}" '
+                       'stroke="#1f5fa8"/>')
+        for i, v in enumerate(per_seed):
+            out.append(f'<circle cx="{n(cx + (i - 1) * 5)}" cy="{n(y_of(v))}" r="2.5" fill="#999"/>')
+        out.append(f'<circle cx="{n(cx)}" cy="{n(y_of(centre))}" r="4" fill="#1f5fa8"/>')
+    return out
+
+
+def figure_decision_rate() -> str:
+    arms = {hz: rate_arm(hz) for hz in RATES_HZ}
+
+    def success(key):
+        return [(float(h), [w / n for w, n in a[key]], a[f"{key}_pooled"][0] / a[f"{key}_pooled"][1],
+                 a[f"{key}_pooled"][2]) for h, a in arms.items()]
+
+    spm = [(float(h), [float(v) for v in a["spm"]], float(a["spm_median"]), None) for h, a in arms.items()]
+    cost = [(float(h), [float(w) / 60 for w in a["wall_s"]], statistics.median(float(w) / 60 for w in a["wall_s"]), None)
+            for h, a in arms.items()]
+    floor = min(0.8, min(min(min(s[1]), s[3][0]) for s in success("local") + success("maze")))
+    floor = math.floor(floor * 20) / 20
+    success_ticks = [(round(floor + 0.05 * i, 2), f"{floor + 0.05 * i:.2f}") for i in range(round((1.0 - floor) / 0.05) + 1)]
+    top_spm = math.ceil(max(max(s[1]) for s in spm))
+    top_cost = 5 * math.ceil(max(max(s[1]) for s in cost) / 5)
+    body = (svg_panel(0, "local success, 300 goals", "success (pooled, 95 %)", (floor, 1.0), success_ticks, success("local"))
+            + svg_panel(270, "maze success, mazes 4–8", "success (pooled, 95 %)", (floor, 1.0), success_ticks,
+                        success("maze"))
+            + svg_panel(540, "maze time per metre", "s/m (median of seeds)", (0.0, float(top_spm)),
+                        [(float(t), str(t)) for t in range(0, top_spm + 1)], spm)
+            + svg_panel(810, "training cost", "wall minutes, 2 cores", (0.0, float(top_cost)),
+                        [(float(t), str(t)) for t in range(0, top_cost + 1, 5)], cost))
+    return svg_document(1080, 220, "the decision-rate ablation's committed data", body,
+                        "big dots: the 3 seeds pooled (success) or their median; small dots: each seed; "
+                        "bars: 95 % Wilson intervals; dashed: the paper's 0.5 Hz.")
+
+
+# Fig. 22's comparison, TD3 for both agents, one `slither compare` run per seed (`--seed S`).
+FIG22_RUNS = [(1, "docs/compare/compare.csv")]
+FIG22_FIGURE = "docs/compare/fig22.svg"
+FIG22_AGENTS = [("rl-cpg", "RL-CPG", "#1f5fa8"), ("joint-space", "joint space", "#d9822b")]
+
+
+def figure_fig22() -> str:
+    runs = [(seed, load_csv(rel)) for seed, rel in FIG22_RUNS]
+    hours = {a: [PAPER_STEPS / (float(rows_of[-1]["env_steps"]) / float(rows_of[-1]["wall_s"])) / 3600
+                 for rows_of in ([r for r in rows if r["agent"] == a] for _, rows in runs)] for a, _, _ in FIG22_AGENTS}
+    top = math.ceil(max(max(v) for v in hours.values()))
+    n = svg_number
+    left, x_of, y_of = svg_axes(0, 0, "the paper's protocol: 3M steps", "", "hours (extrapolated)",
+                                (0.0, 2.0), (0.0, float(top)), [(k + 0.5, label) for k, (_, label, _) in enumerate(FIG22_AGENTS)],
+                                [(float(t), str(t)) for t in range(0, top + 1)])
+    for k, (agent, label, colour) in enumerate(FIG22_AGENTS):
+        mean = statistics.mean(hours[agent])
+        x = x_of(k + 0.25)
+        left.append(f'<rect x="{n(x)}" y="{n(y_of(mean))}" width="{n(x_of(k + 0.75) - x)}" '
+                    f'height="{n(y_of(0.0) - y_of(mean))}" fill="{colour}" opacity="0.8"/>')
+        left.append(f'<text x="{n(x_of(k + 0.5))}" y="{n(y_of(mean) - 4)}" text-anchor="middle">{mean:.1f} h</text>')
+        for i, h in enumerate(hours[agent]):
+            left.append(f'<circle cx="{n(x_of(k + 0.5) + (i - 1) * 6)}" cy="{n(y_of(h))}" r="2.5" fill="#333"/>')
+    budget = max(float(r["wall_s"]) for _, rows in runs for r in rows) / 60
+    right, x_of, y_of = svg_axes(290, 0, "ours: equal wall time", "wall minutes (evaluations not counted)",
+                                 "local success, 50 goals", (0.0, 5 * math.ceil(budget / 5)), (0.0, 1.0),
+                                 [(float(t), str(t)) for t in range(0, 5 * math.ceil(budget / 5) + 1, 5)],
+                                 [(t / 5, f"{t / 5:.1f}") for t in range(6)])
+    for agent, label, colour in FIG22_AGENTS:
+        for seed, rows in runs:
+            points = " ".join(f"{n(x_of(float(r['wall_s']) / 60))},{n(y_of(float(r['success_rate'])))}"
+                              for r in rows if r["agent"] == agent)
+            right.append(f'<polyline points="{points}" fill="none" stroke="{colour}" stroke-width="1.5"/>')
+    for k, (_, label, colour) in enumerate(FIG22_AGENTS):
+        right.append(f'<rect x="{n(x_of(1.0))}" y="{n(y_of(0.93 - 0.08 * k) - 8)}" width="10" height="10" fill="{colour}"/>')
+        right.append(f'<text x="{n(x_of(1.0) + 14)}" y="{n(y_of(0.93 - 0.08 * k) + 1)}">{label}</text>')
+    seeds = ", ".join(str(seed) for seed, _ in runs)
+    return svg_document(560, 220, "docs/compare/ (TD3 for both agents)", left + right,
+                        f"TD3 for both, 30 min each, seed{'s' if len(runs) > 1 else ''} {seeds}; "
+                        f"left: 3M steps at each run's rate (dots: seeds).")
+
+
+FIGURES = {RATE_FIGURE: figure_decision_rate, FIG22_FIGURE: figure_fig22}
+
+
 KNOWLEDGE_ROWS = [
     ("knowledge-none-4-8", "mazes 4×4–8×8, 50"),
     ("knowledge-none-12-20", "mazes 12×12–20×20, 20"),
@@ -1374,8 +1641,9 @@ def block_bench_suite() -> list[str]:
 
 # The paper's claims (quoted from its text) beside what slither measured.
 GOAL_ONLY = "docs/eval/goal-only-m4-8.json"  # the shipped actor without A* waypoints, NAV's m4-8 episodes
+END_TO_END = "docs/eval/end-to-end/e2e-seed{s}-m4-8.json"  # configs/end-to-end.toml's policies, the same episodes
 COMPARE_TD3 = "docs/compare/compare.csv"
-DDPG_PAPER = "docs/learning/ddpg-paper/metrics.csv"
+DDPG_PAPER = "docs/learning/ddpg-paper-nets/metrics.csv"
 PAPER_STEPS = 3_000_000  # Fig. 22's "3M running steps"
 
 
@@ -1420,16 +1688,45 @@ def block_readme_claims() -> list[str]:
     why = ", ".join(f"{n} `{r}`" for r, n in sorted(reasons.items()))
     direct_speed = "" if direct["median_time_per_m"] is None else f", {sig(direct['median_time_per_m'])} s/m"
     holds = dec(direct["success_rate"]) < dec(planned["success_rate"])
+    e2e = [f for f in (END_TO_END.format(s=seed) for seed in RATE_SEEDS) if (DATA / f).is_file()]
+    e2e_text = ""
+    if e2e:
+        wins = sum(round(float(load_json(f)["success_rate"]) * load_json(f)["episodes"]) for f in e2e)
+        n = sum(load_json(f)["episodes"] for f in e2e)
+        lo, hi = wilson(wins, n)
+        speeds = [load_json(f)["median_time_per_m"] for f in e2e if load_json(f)["median_time_per_m"] is not None]
+        e2e_text = (f"; an end-to-end policy trained on whole mazes with the scan's sector minima "
+                    f"(`configs/end-to-end.toml`, seed{'s' if len(e2e) > 1 else ''} "
+                    f"{', '.join(str(RATE_SEEDS[k]) for k in range(len(e2e)))}, the same goal alone) "
+                    f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}]"
+                    + (f", {sig(statistics.median(speeds))} s/m" if speeds else ""))
+        holds = holds and hi < dec(planned["success_rate"])
     rows.append(["\"the global planning module decomposes complex navigation problems into reusable simple local "
                  "navigation problems\"",
                  f"mazes {maze_span(GOAL_ONLY)}, {direct['episodes']} episodes: with A* waypoints {nav_result(NAV[1][1])}; "
                  f"the same policy steering for the goal alone {rate(direct['success_rate'])}{direct_speed}"
-                 + (f" ({why})" if why else ""),
+                 + (f" ({why})" if why else "") + e2e_text,
                  code(eval_args(GOAL_ONLY)), "holds" if holds else "does not hold here"])
     # 0.5 Hz.
+    arms = {hz: rate_arm(hz) for hz in RATES_HZ}
+    paper = arms[PAPER_RATE_HZ]
+    better = sorted((h for h in RATES_HZ if h != PAPER_RATE_HZ and rate_verdict(arms[h], paper) == "better"),
+                    key=lambda h: arms[h]["spm_median"])
+    wall = {h: statistics.median(a["wall_s"]) for h, a in arms.items()}
+    per_rate = "; ".join(
+        f"{h} Hz {rate(a['local_pooled'][0] / a['local_pooled'][1])} / {rate(a['maze_pooled'][0] / a['maze_pooled'][1])}"
+        f" / {sig(a['spm_median'])} s/m / {minutes(wall[h])} min" for h, a in arms.items())
+    if better:
+        best = better[0]
+        verdict = (f"does not hold here: {best} Hz learns as well in {fixed(wall[best] / wall[PAPER_RATE_HZ], 2)}× the "
+                   f"wall time and navigates mazes {fixed(paper['spm_median'] / arms[best]['spm_median'], 1)}× faster")
+    else:
+        verdict = "holds: no other rate does better"
     rows.append(["\"we let RL algorithm learn at a frequency of 0.5Hz … this design enables the RL algorithm to run "
                  "more efficiently by reducing the rolling out length\"",
-                 "not measured: no run varies the decision rate yet", "—", "not measured yet"])
+                 f"the shipped recipe at 0.25–5 Hz, the same per simulated second, seeds 1–3 (local success / maze "
+                 f"success / maze s/m / median training minutes): {per_rate} — [figure]({RATE_FIGURE})",
+                 code("train --config configs/decision-rate-<R>hz.toml --seed S"), verdict])
     # Fig. 22.
     curves = load_csv(COMPARE_TD3)
     rate_of = {}
@@ -1448,7 +1745,7 @@ def block_readme_claims() -> list[str]:
                  f"3M steps, extrapolated from the rates of a {minutes(rate_of['rl-cpg'][1])}-min run each: RL-CPG "
                  f"{hours['rl-cpg']} h (a step is a 2 s decision), joint space {hours['joint-space']} h (a step is 20 ms): "
                  f"per step the {cheaper} agent is the cheaper; at equal wall time {reached}, joint space never passes "
-                 f"{fixed(joint_best, 2)}",
+                 f"{fixed(joint_best, 2)} — [figure]({FIG22_FIGURE})",
                  code("compare --budget-minutes 30 --n-step 3 --evaluations 20 --cpg-agent td3"),
                  ("holds in kind: less time to learn the task, not less time per step" if cheaper == "joint-space" else "holds")
                  if cpg_first and dec(joint_best) < dec("0.9") else "does not hold here"])
@@ -1460,7 +1757,7 @@ def block_readme_claims() -> list[str]:
                  f"DDPG with the paper's network widths: best local success {fixed(best, 2)} in "
                  f"{decisions(ddpg[-1]['env_steps'])} decisions ({minutes(ddpg[-1]['wall_s'])} min), when it was "
                  f"stopped: {fixed(dec(ddpg[-1]['env_steps']) / dec(40_000 * 80) * 100, 1)} % of 40k episodes of 80 decisions",
-                 code("train --config configs/ddpg-paper.toml"),
+                 code("train --config configs/ddpg-paper-nets.toml"),
                  "not shown here: the run stopped early" if best < dec("0.9") else "holds"])
     # Ego-centric sensing.
     t3 = suite_row("clutter 4 + realistic")
@@ -1471,7 +1768,8 @@ def block_readme_claims() -> list[str]:
                  code(f"eval {t3['eval_args']}"), "holds" if dec(t3["success_rate"]) >= dec("0.9") else "does not hold here"])
     lines = table(["the paper says", "measured here", "command (`slither …`)", "verdict"], rows)
     sources = [("training", "docs/learning/rlpd-seed1/metrics.csv"), ("suite", "docs/suite/shipped.json"),
-               ("goal only", GOAL_ONLY), ("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER)]
+               ("goal only", GOAL_ONLY)] + [("end to end", f) for f in e2e[:1]] + [
+               ("decision rate", rate_files("2", 1)[2]), ("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER)]
     return lines + ["", f"Measured {measured_many(sources)}."]
 
 
@@ -1495,6 +1793,7 @@ BLOCKS = {
         "bench-terrain-slopes": block_bench_terrain_slopes,
         "bench-terrain-mazes": block_bench_terrain_mazes,
         "bench-terrain-frames": block_bench_terrain_frames,
+        "bench-decision-rate": block_bench_decision_rate,
         "bench-knowledge": block_bench_knowledge,
         "bench-suite": block_bench_suite,
     },
@@ -1559,6 +1858,10 @@ def main(argv: list[str] | None = None) -> int:
             old = target.read_text(encoding="utf-8")
             new, problems = regenerate(old, blocks, rel)
             results.append((rel, target, old, new, problems))
+        for rel, draw in FIGURES.items():
+            target = args.root / rel
+            old = target.read_text(encoding="utf-8") if target.is_file() else ""
+            results.append((rel, target, old, draw(), []))
     except ReportError as e:
         print(f"docs/report.py: {e}", file=sys.stderr)
         return 2
@@ -1568,12 +1871,16 @@ def main(argv: list[str] | None = None) -> int:
             stale = True
         if new == old:
             continue
-        if args.check:
+        if args.check and rel in FIGURES:
+            stale = True
+            print(f"docs/report.py: the figure {rel} differs from the one the data draw", file=sys.stderr)
+        elif args.check:
             stale = True
             sys.stdout.writelines(difflib.unified_diff(
                 old.splitlines(keepends=True), new.splitlines(keepends=True),
                 fromfile=f"{rel} (committed)", tofile=f"{rel} (generated from the data)"))
         else:
+            target.parent.mkdir(parents=True, exist_ok=True)
             target.write_text(new, encoding="utf-8")
             print(f"docs/report.py: rewrote {rel}", file=sys.stderr)
     if stale and args.check:

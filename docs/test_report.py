@@ -6,6 +6,7 @@
 Standard library only besides pytest, which is optional.
 """
 
+import json
 import re
 import shutil
 import subprocess
@@ -16,6 +17,8 @@ from pathlib import Path
 DOCS = Path(__file__).resolve().parent
 REPO = DOCS.parent
 REPORT = DOCS / "report.py"
+sys.path.insert(0, str(DOCS))
+FIGURES = list(__import__("report").FIGURES)  # the generated figures, relative to the repository
 BLOCK = re.compile(r"<!-- report:begin readme-results -->\n(.*?)<!-- report:end readme-results -->", re.S)
 
 
@@ -24,10 +27,13 @@ def report(*args: str) -> subprocess.CompletedProcess:
 
 
 def copy_docs(root: Path) -> None:
-    """README.md and docs/BENCHMARKS.md of the repository, under `root`."""
+    """README.md, docs/BENCHMARKS.md and the generated figures of the repository, under `root`."""
     (root / "docs").mkdir()
     shutil.copy(REPO / "README.md", root / "README.md")
     shutil.copy(DOCS / "BENCHMARKS.md", root / "docs" / "BENCHMARKS.md")
+    for rel in FIGURES:
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(REPO / rel, root / rel)
 
 
 def test_committed_blocks_are_up_to_date():
@@ -80,6 +86,25 @@ def test_check_fails_on_an_altered_number_and_the_rewrite_restores_it():
         assert report("--check", "--root", str(root)).returncode == 0
 
 
+def test_check_fails_on_an_altered_figure_and_the_rewrite_restores_it():
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        copy_docs(root)
+        figure = root / FIGURES[0]
+        text = figure.read_text(encoding="utf-8")
+        dot = re.search(r'<circle cx="([0-9.]+)"', text)
+        assert dot, "no dot in the figure"
+        altered = text[:dot.start(1)] + str(float(dot.group(1)) + 1.0) + text[dot.end(1):]
+        figure.write_text(altered, encoding="utf-8")
+        r = report("--check", "--root", str(root))
+        assert r.returncode == 1 and FIGURES[0] in r.stderr, r.stderr
+        assert figure.read_text(encoding="utf-8") == altered, "--check must not write"
+        r = report("--root", str(root))
+        assert r.returncode == 0, r.stderr
+        assert figure.read_text(encoding="utf-8") == text
+        assert report("--check", "--root", str(root)).returncode == 0
+
+
 def test_check_fails_when_a_block_is_missing():
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
@@ -91,6 +116,53 @@ def test_check_fails_when_a_block_is_missing():
         r = report("--check", "--root", str(root))
         assert r.returncode == 1
         assert "bench-navigation" in r.stderr
+
+
+def remeasure(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(DOCS / "remeasure.py"), *args], capture_output=True, text=True, cwd=REPO)
+
+
+def test_remeasure_lists_every_committed_evaluation_of_the_shipped_policy():
+    import hashlib
+    shipped = hashlib.sha256((REPO / "policies/local-nav.safetensors").read_bytes()).hexdigest()
+    expected = set()
+    for f in (REPO / "docs").rglob("*.json"):
+        d = json.loads(f.read_text(encoding="utf-8"))
+        p = d.get("provenance") if isinstance(d, dict) else None
+        rel = str(f.relative_to(REPO))
+        if isinstance(p, dict) and (p.get("policy") or {}).get("sha256") == shipped and not rel.startswith(
+                ("docs/eval/rate/", "docs/eval/terrain/frame-")):
+            expected.add(rel)
+    r = remeasure()
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    listed = {line.rsplit(" > ", 1)[1] for line in lines}
+    assert listed == expected | {"docs/suite/shipped.json"}, listed ^ (expected | {"docs/suite/shipped.json"})
+    for line in lines:
+        assert re.match(r"slither (eval|navigate|suite) ", line), line
+        assert " --policy policies/local-nav.safetensors" in line and " --json" in line, line
+    # The local evaluation's command is the one BENCHMARKS prints for it.
+    assert "slither eval --local --episodes 300 --seed 7 --policy policies/local-nav.safetensors --json > " \
+           "docs/eval/rl-local300.json" in lines
+
+
+def test_remeasure_writes_what_the_binary_prints_and_keeps_a_file_whose_run_failed():
+    with tempfile.TemporaryDirectory() as tmp:
+        fake = Path(tmp) / "slither"
+        # Prints its arguments as JSON, and fails without output for the local evaluation.
+        fake.write_text("#!/usr/bin/env python3\nimport json, sys\n"
+                        "if '--local' in sys.argv: sys.exit(2)\n"
+                        "print('progress for people'); print(json.dumps({'args': sys.argv[1:]}))\n", encoding="utf-8")
+        fake.chmod(0o755)
+        out = Path(tmp) / "out"
+        r = remeasure("--run", str(fake), "--policy", "other.safetensors", "--out", str(out),
+                      "--only", "docs/eval/rl-m4-8.json", "--only", "docs/eval/rl-local300.json")
+        assert r.returncode == 1 and "rl-local300.json: exit 2" in r.stderr, r.stderr
+        written = json.loads((out / "docs/eval/rl-m4-8.json").read_text(encoding="utf-8"))
+        assert written["args"][-3:] == ["--policy", "other.safetensors", "--json"], written
+        assert not (out / "docs/eval/rl-local300.json").exists()
+    r = remeasure("--policy", "other.safetensors")
+    assert r.returncode == 2 and "--policy needs --out" in r.stderr
 
 
 if __name__ == "__main__":
