@@ -65,6 +65,21 @@ def commands(policy: str | None) -> list[tuple[str, list[str]]]:
     return jobs
 
 
+def same_measurement(committed: dict, fresh: dict) -> str | None:
+    """What differs between a committed evaluation and its rerun beyond the policy and the binary (None: nothing)."""
+    if "reports" in committed:  # a suite: the same cases with the same arguments
+
+        def cases(d: dict) -> list | None:
+            return [(r["tier"], r["case"], r["eval_args"]) for r in d["reports"][0]["rows"]] if d.get("reports") else None
+
+        return None if cases(committed) == cases(fresh) else "set of cases"
+    a, b = committed.get("provenance", {}), fresh.get("provenance", {})
+    for key in ("world", "seed"):
+        if a.get(key) != b.get(key):
+            return key
+    return None if committed.get("episodes") == fresh.get("episodes") else "number of episodes"
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--run", metavar="BINARY", help="the slither binary to run them with (default: only list them)")
@@ -75,6 +90,10 @@ def main(argv: list[str] | None = None) -> int:
     report.DATA = REPO
     if args.policy and args.out is None:
         ap.error("--policy needs --out: the committed files are the shipped policy's")
+    if args.policy:
+        args.policy = str(Path(args.policy).resolve())  # the runs start in the repository
+    if args.run and not Path(args.run).is_file():
+        ap.error(f"--run {args.run}: no such binary (build it with `cargo build --release`)")
     try:
         jobs = commands(args.policy)
     except report.ReportError as e:
@@ -93,15 +112,20 @@ def main(argv: list[str] | None = None) -> int:
         # `navigate` exits 1 when the robot does not arrive; its JSON is still the measurement.
         last = done.stdout.strip().splitlines()[-1:] or [""]
         try:
-            json.loads(last[0])
+            fresh = json.loads(last[0])
         except json.JSONDecodeError:
-            failed.append((rel, done.returncode, done.stderr.strip().splitlines()[-1:] or [""]))
+            why = (done.stderr.strip().splitlines()[-1:] or [""])[0]
+            failed.append(f"{rel}: exit {done.returncode}, no JSON: {why}")
+            continue
+        moved = same_measurement(report.load_json(rel), fresh)
+        if moved:
+            failed.append(f"{rel}: the rerun measured another {moved}; not written")
             continue
         target = (args.out or REPO) / rel
         target.parent.mkdir(parents=True, exist_ok=True)
         target.write_text(last[0] + "\n", encoding="utf-8")
-    for rel, code, err in failed:
-        print(f"docs/remeasure.py: {rel}: exit {code}, no JSON: {err[0]}", file=sys.stderr)
+    for line in failed:
+        print(f"docs/remeasure.py: {line}", file=sys.stderr)
     return 1 if failed else 0
 
 

@@ -1266,9 +1266,13 @@ def rate_arm(hz: str) -> dict:
         last = metrics(f"{folder}/metrics.csv")[-1]
         arm["wall_s"].append(last["wall_s"])
         arm["decisions"].append(last["env_steps"])
+        if provenance(local)["policy"]["sha256"] != provenance(maze)["policy"]["sha256"]:
+            raise ReportError(f"{local} and {maze} evaluate different policies")
         for key, rel in (("local", local), ("maze", maze)):
             d = load_json(rel)
             arm[key].append((round(float(d["success_rate"]) * d["episodes"]), d["episodes"]))
+        if load_json(local)["median_time_s"] is None or load_json(maze)["median_time_per_m"] is None:
+            raise ReportError(f"{local} or {maze} reached no goal: the table needs a median")
         arm["local_s"].append(dec(load_json(local)["median_time_s"]))
         arm["spm"].append(dec(load_json(maze)["median_time_per_m"]))
         arm["files"] += [f"{folder}/metrics.csv", local, maze]
@@ -1276,8 +1280,17 @@ def rate_arm(hz: str) -> dict:
         wins, n = sum(w for w, _ in arm[key]), sum(n for _, n in arm[key])
         arm[f"{key}_pooled"] = (wins, n, wilson(wins, n))
     arm["spm_median"] = statistics.median(arm["spm"])
+    if len(set(arm["decisions"])) != 1:
+        raise ReportError(f"the {hz} Hz runs stopped at different decisions: {arm['decisions']}")
     arm["simulated_s"] = arm["decisions"][0] * decision_s
     return arm
+
+
+def better_rates(arms: dict) -> list[str]:
+    """The rates better than the paper's, fastest in mazes first."""
+    paper = arms[PAPER_RATE_HZ]
+    return sorted((h for h in RATES_HZ if h != PAPER_RATE_HZ and rate_verdict(arms[h], paper) == "better"),
+                  key=lambda h: arms[h]["spm_median"])
 
 
 def rate_verdict(arm: dict, paper: dict) -> str:
@@ -1310,12 +1323,24 @@ def rate_suite_test(hz: str) -> str:
     rel = rate_suite_file(hz)
     if not (DATA / rel).is_file():
         return f"Its seed 1 has not run the suite yet (`{rel}`)."
-    shipped = {r["case"]: r for r in load_json("docs/suite/shipped.json")["reports"][0]["rows"]}
-    rows = load_json(rel)["reports"][0]["rows"]
-    below = [r["case"] for r in rows if r["success_ci95"][1] < shipped[r["case"]]["success_ci95"][0]]
-    above = [r["case"] for r in rows if r["success_ci95"][0] > shipped[r["case"]]["success_ci95"][1]]
-    ratios = [dec(r["median_time_per_m"]) / dec(shipped[r["case"]]["median_time_per_m"]) for r in rows
-              if r["median_time_per_m"] is not None and shipped[r["case"]]["median_time_per_m"] is not None]
+    (_, _, _, shipped_report), = [r for r in suite_reports() if r[0] == "docs/suite/shipped.json"]
+    candidate = load_json(rel)["reports"]
+    if len(candidate) != 1:
+        raise ReportError(f"{rel} holds {len(candidate)} reports; the suite test takes one policy")
+    candidate = candidate[0]
+    if candidate["policy"]["sha256"] != provenance(rate_files(hz, 1)[1])["policy"]["sha256"]:
+        raise ReportError(f"{rel} ran another policy than {hz} Hz seed 1's evaluations")
+    key = lambda r: (r["tier"], r["case"], r["eval_args"])  # noqa: E731
+    shipped = {key(r): r for r in shipped_report["rows"]}
+    rows = candidate["rows"]
+    if candidate["suite_version"] != shipped_report["suite_version"] or sorted(map(key, rows)) != sorted(shipped):
+        raise ReportError(f"{rel} and docs/suite/shipped.json are not the same suite: rerun one of them")
+    below = [r["case"] for r in rows if r["success_ci95"][1] < shipped[key(r)]["success_ci95"][0]]
+    above = [r["case"] for r in rows if r["success_ci95"][0] > shipped[key(r)]["success_ci95"][1]]
+    ratios = [dec(r["median_time_per_m"]) / dec(shipped[key(r)]["median_time_per_m"]) for r in rows
+              if r["median_time_per_m"] is not None and shipped[key(r)]["median_time_per_m"] is not None]
+    if not ratios:
+        raise ReportError(f"{rel}: no case has a time per metre on both policies")
     ratio = statistics.median(ratios)
     passes = not below and ratio <= dec("0.9")
     return (f"Its seed 1 on the suite (`suite --json --policy P`, `{rel}`; {measured(rel)}): the median time per "
@@ -1343,8 +1368,7 @@ def block_bench_decision_rate() -> list[str]:
     maze_cmd = {eval_args(f) for f in files if f.endswith("-m4-8.json")}
     if len(local_cmd) != 1 or len(maze_cmd) != 1:
         raise ReportError(f"the rates' evaluations differ in more than the policy: {local_cmd}, {maze_cmd}")
-    better = sorted((h for h in RATES_HZ if h != PAPER_RATE_HZ and rate_verdict(arms[h], paper) == "better"),
-                    key=lambda h: arms[h]["spm_median"])
+    better = better_rates(arms)
     where = (f"0.5 Hz is where it should be: no rate is better" if not better else
              f"{better[0]} Hz is where it should be: better than 0.5 Hz and the fastest of the better rates "
              f"({', '.join(f'{h} Hz' for h in better)})")
@@ -1642,6 +1666,7 @@ def block_bench_suite() -> list[str]:
 # The paper's claims (quoted from its text) beside what slither measured.
 GOAL_ONLY = "docs/eval/goal-only-m4-8.json"  # the shipped actor without A* waypoints, NAV's m4-8 episodes
 END_TO_END = "docs/eval/end-to-end/e2e-seed{s}-m4-8.json"  # configs/end-to-end.toml's policies, the same episodes
+E2E_SEEDS = (1, 2, 3)
 COMPARE_TD3 = "docs/compare/compare.csv"
 DDPG_PAPER = "docs/learning/ddpg-paper-nets/metrics.csv"
 PAPER_STEPS = 3_000_000  # Fig. 22's "3M running steps"
@@ -1687,20 +1712,23 @@ def block_readme_claims() -> list[str]:
         reasons[f["reason"]] = reasons.get(f["reason"], 0) + 1
     why = ", ".join(f"{n} `{r}`" for r, n in sorted(reasons.items()))
     direct_speed = "" if direct["median_time_per_m"] is None else f", {sig(direct['median_time_per_m'])} s/m"
-    holds = dec(direct["success_rate"]) < dec(planned["success_rate"])
-    e2e = [f for f in (END_TO_END.format(s=seed) for seed in RATE_SEEDS) if (DATA / f).is_file()]
+    # The rule (DECISIONS, "The planner's value"): it holds when each arm
+    # without a plan is below the hierarchy beyond the 95 % intervals.
+    planned_lo = wilson(round(float(planned["success_rate"]) * planned["episodes"]), planned["episodes"])[0]
+    holds = wilson(round(float(direct["success_rate"]) * direct["episodes"]), direct["episodes"])[1] < planned_lo
+    e2e = [(seed, END_TO_END.format(s=seed)) for seed in E2E_SEEDS if (DATA / END_TO_END.format(s=seed)).is_file()]
     e2e_text = ""
     if e2e:
-        wins = sum(round(float(load_json(f)["success_rate"]) * load_json(f)["episodes"]) for f in e2e)
-        n = sum(load_json(f)["episodes"] for f in e2e)
+        wins = sum(round(float(load_json(f)["success_rate"]) * load_json(f)["episodes"]) for _, f in e2e)
+        n = sum(load_json(f)["episodes"] for _, f in e2e)
         lo, hi = wilson(wins, n)
-        speeds = [load_json(f)["median_time_per_m"] for f in e2e if load_json(f)["median_time_per_m"] is not None]
+        speeds = [load_json(f)["median_time_per_m"] for _, f in e2e if load_json(f)["median_time_per_m"] is not None]
         e2e_text = (f"; an end-to-end policy trained on whole mazes with the scan's sector minima "
                     f"(`configs/end-to-end.toml`, seed{'s' if len(e2e) > 1 else ''} "
-                    f"{', '.join(str(RATE_SEEDS[k]) for k in range(len(e2e)))}, the same goal alone) "
+                    f"{', '.join(str(seed) for seed, _ in e2e)}, the same goal alone) "
                     f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}]"
                     + (f", {sig(statistics.median(speeds))} s/m" if speeds else ""))
-        holds = holds and hi < dec(planned["success_rate"])
+        holds = holds and hi < planned_lo
     rows.append(["\"the global planning module decomposes complex navigation problems into reusable simple local "
                  "navigation problems\"",
                  f"mazes {maze_span(GOAL_ONLY)}, {direct['episodes']} episodes: with A* waypoints {nav_result(NAV[1][1])}; "
@@ -1710,16 +1738,16 @@ def block_readme_claims() -> list[str]:
     # 0.5 Hz.
     arms = {hz: rate_arm(hz) for hz in RATES_HZ}
     paper = arms[PAPER_RATE_HZ]
-    better = sorted((h for h in RATES_HZ if h != PAPER_RATE_HZ and rate_verdict(arms[h], paper) == "better"),
-                    key=lambda h: arms[h]["spm_median"])
+    better = better_rates(arms)
     wall = {h: statistics.median(a["wall_s"]) for h, a in arms.items()}
     per_rate = "; ".join(
         f"{h} Hz {rate(a['local_pooled'][0] / a['local_pooled'][1])} / {rate(a['maze_pooled'][0] / a['maze_pooled'][1])}"
         f" / {sig(a['spm_median'])} s/m / {minutes(wall[h])} min" for h, a in arms.items())
     if better:
         best = better[0]
-        verdict = (f"does not hold here: {best} Hz learns as well in {fixed(wall[best] / wall[PAPER_RATE_HZ], 2)}× the "
-                   f"wall time and navigates mazes {fixed(paper['spm_median'] / arms[best]['spm_median'], 1)}× faster")
+        verdict = (f"does not hold here: the cost is per simulated second ({span(list(wall.values()), minutes)} min at "
+                   f"every rate), and {best} Hz learns as well and navigates mazes "
+                   f"{fixed(paper['spm_median'] / arms[best]['spm_median'], 1)}× faster")
     else:
         verdict = "holds: no other rate does better"
     rows.append(["\"we let RL algorithm learn at a frequency of 0.5Hz … this design enables the RL algorithm to run "
@@ -1768,9 +1796,12 @@ def block_readme_claims() -> list[str]:
                  code(f"eval {t3['eval_args']}"), "holds" if dec(t3["success_rate"]) >= dec("0.9") else "does not hold here"])
     lines = table(["the paper says", "measured here", "command (`slither …`)", "verdict"], rows)
     sources = [("training", "docs/learning/rlpd-seed1/metrics.csv"), ("suite", "docs/suite/shipped.json"),
-               ("goal only", GOAL_ONLY)] + [("end to end", f) for f in e2e[:1]] + [
-               ("decision rate", rate_files("2", 1)[2]), ("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER)]
-    return lines + ["", f"Measured {measured_many(sources)}."]
+               ("goal only", GOAL_ONLY)]
+    rate_evals = [f for a in arms.values() for f in a["files"] if f.endswith(".json")]
+    summaries = {"decision rate": measured_summary(rate_evals)} | ({"end to end": measured_summary([f for _, f in e2e])} if e2e else {})
+    sources += [("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER)]
+    extra = "; ".join(f"{what}: {src}" for what, src in summaries.items())
+    return lines + ["", f"Measured {measured_many(sources)}; {extra}."]
 
 
 # ---------------------------------------------------------------- blocks and files

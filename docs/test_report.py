@@ -118,6 +118,31 @@ def test_check_fails_when_a_block_is_missing():
         assert "bench-navigation" in r.stderr
 
 
+def test_benchmarks_stays_within_400_lines():
+    lines = (DOCS / "BENCHMARKS.md").read_text(encoding="utf-8").count("\n")
+    assert lines <= 400, f"docs/BENCHMARKS.md has {lines} lines; merge or move text to keep it a reference of 400"
+
+
+def test_the_decision_rate_verdict_is_the_rule_in_decisions():
+    import report as generator
+    from decimal import Decimal
+
+    def arm(local: tuple, maze: tuple, spm: str) -> dict:
+        return {"local_pooled": (0, 1, local), "maze_pooled": (0, 1, maze), "spm_median": Decimal(spm)}
+
+    paper = arm((0.95, 1.0), (0.93, 1.0), "4.0")
+    same = ((0.95, 1.0), (0.93, 1.0))
+    # Time per metre: at most 0.9× is better, at least 1.1× worse, between alike (bounds included).
+    assert generator.rate_verdict(arm(*same, "3.6"), paper) == "better"
+    assert generator.rate_verdict(arm(*same, "3.61"), paper) == "alike"
+    assert generator.rate_verdict(arm(*same, "4.39"), paper) == "alike"
+    assert generator.rate_verdict(arm(*same, "4.4"), paper) == "worse"
+    # A pooled success below beyond the intervals is worse however fast; touching intervals are not below.
+    assert generator.rate_verdict(arm((0.80, 0.949), (0.93, 1.0), "1.0"), paper) == "worse"
+    assert generator.rate_verdict(arm((0.95, 1.0), (0.80, 0.929), "1.0"), paper) == "worse"
+    assert generator.rate_verdict(arm((0.80, 0.95), (0.80, 0.93), "1.0"), paper) == "better"
+
+
 def remeasure(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, str(DOCS / "remeasure.py"), *args], capture_output=True, text=True, cwd=REPO)
 
@@ -136,6 +161,9 @@ def test_remeasure_lists_every_committed_evaluation_of_the_shipped_policy():
     r = remeasure()
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
+    # The ablation arms that measured the shipped policy as one arm keep it.
+    for kept in ("docs/eval/rate/rate-0.5hz-seed1-m4-8.json", "docs/eval/terrain/frame-robot-s1-flat.json"):
+        assert (REPO / kept).is_file() and not any(line.endswith(f"> {kept}") for line in lines), kept
     listed = {line.rsplit(" > ", 1)[1] for line in lines}
     assert listed == expected | {"docs/suite/shipped.json"}, listed ^ (expected | {"docs/suite/shipped.json"})
     for line in lines:
@@ -149,18 +177,22 @@ def test_remeasure_lists_every_committed_evaluation_of_the_shipped_policy():
 def test_remeasure_writes_what_the_binary_prints_and_keeps_a_file_whose_run_failed():
     with tempfile.TemporaryDirectory() as tmp:
         fake = Path(tmp) / "slither"
-        # Prints its arguments as JSON, and fails without output for the local evaluation.
+        # Prints the committed mazes 4-8 evaluation with its arguments added (for any mazes call, so the
+        # 12-20 one comes back with another world), and fails without output for the local evaluation.
         fake.write_text("#!/usr/bin/env python3\nimport json, sys\n"
                         "if '--local' in sys.argv: sys.exit(2)\n"
-                        "print('progress for people'); print(json.dumps({'args': sys.argv[1:]}))\n", encoding="utf-8")
+                        "d = json.load(open('docs/eval/rl-m4-8.json')); d['args'] = sys.argv[1:]\n"
+                        "print('progress for people'); print(json.dumps(d))\n", encoding="utf-8")
         fake.chmod(0o755)
         out = Path(tmp) / "out"
         r = remeasure("--run", str(fake), "--policy", "other.safetensors", "--out", str(out),
-                      "--only", "docs/eval/rl-m4-8.json", "--only", "docs/eval/rl-local300.json")
+                      "--only", "docs/eval/rl-m4-8.json", "--only", "docs/eval/rl-local300.json",
+                      "--only", "docs/eval/rl-m12-20.json")
         assert r.returncode == 1 and "rl-local300.json: exit 2" in r.stderr, r.stderr
+        assert "rl-m12-20.json: the rerun measured another world; not written" in r.stderr, r.stderr
         written = json.loads((out / "docs/eval/rl-m4-8.json").read_text(encoding="utf-8"))
-        assert written["args"][-3:] == ["--policy", "other.safetensors", "--json"], written
-        assert not (out / "docs/eval/rl-local300.json").exists()
+        assert written["args"][-3:] == ["--policy", str(REPO / "other.safetensors"), "--json"], written["args"]
+        assert not (out / "docs/eval/rl-local300.json").exists() and not (out / "docs/eval/rl-m12-20.json").exists()
     r = remeasure("--policy", "other.safetensors")
     assert r.returncode == 2 and "--policy needs --out" in r.stderr
 
