@@ -64,6 +64,7 @@ MACHINES = [
     ("docs/compare/*", "AMD EPYC"),
     ("docs/suite/*", "AMD EPYC"),
     ("docs/learning/ddpg-paper-nets/*", "2 cores shared with evaluations and builds, CPU not recorded"),
+    ("docs/learning/ddpg-paper-lillicrap/*", "AMD EPYC, 2 cores shared with other runs at low priority"),
     ("*", "CPU not recorded"),
 ]
 
@@ -868,6 +869,7 @@ METHODS = [  # (run folder, the committed config that pins it today)
     ("td3-3-step", None),
     ("ddpg", "configs/ddpg.toml"),
     ("ddpg-paper-nets", "configs/ddpg-paper-nets.toml"),
+    ("ddpg-paper-lillicrap", "configs/ddpg-paper-lillicrap.toml"),
 ]
 
 
@@ -882,6 +884,10 @@ def method_label(run: str, pinned: str | None) -> str:
     noise = rollout["noise"]
     if noise["kind"] == "ou":
         parts.append(f"OU noise σ {noise['sigma']} θ {noise['theta']}")
+    if agent.get("critic_action_layer") or agent.get("critic_weight_decay"):
+        parts.append(f"the DDPG paper's settings (learning rates {agent['actor_lr']}/{agent['critic_lr']}, "
+                     f"τ {agent['tau']}, batch {agent['batch_size']}, critic L2 {agent['critic_weight_decay']}, "
+                     f"the action into the critic's layer {int(agent['critic_action_layer']) + 1})")
     widths = lambda k: "-".join(str(x) for x in agent[k])  # noqa: E731
     if agent["actor_hidden"] != [128, 128] or agent["critic_hidden"] != [128, 128]:
         parts.append(f"actor {widths('actor_hidden')}, critic {widths('critic_hidden')}")
@@ -1669,6 +1675,7 @@ END_TO_END = "docs/eval/end-to-end/e2e-seed{s}-m4-8.json"  # configs/end-to-end.
 E2E_SEEDS = (1, 2, 3)
 COMPARE_TD3 = "docs/compare/compare.csv"
 DDPG_PAPER = "docs/learning/ddpg-paper-nets/metrics.csv"
+DDPG_LILLICRAP = "docs/learning/ddpg-paper-lillicrap/metrics.csv"
 PAPER_STEPS = 3_000_000  # Fig. 22's "3M running steps"
 
 
@@ -1777,16 +1784,24 @@ def block_readme_claims() -> list[str]:
                  code("compare --budget-minutes 30 --n-step 3 --evaluations 20 --cpg-agent td3"),
                  ("holds in kind: less time to learn the task, not less time per step" if cheaper == "joint-space" else "holds")
                  if cpg_first and dec(joint_best) < dec("0.9") else "does not hold here"])
-    # DDPG.
+    # DDPG: the paper's networks with slither's settings, and with the DDPG paper's.
     ddpg = metrics(DDPG_PAPER)
     best = max(r["success_rate"] for r in ddpg)
+    lillicrap = metrics(DDPG_LILLICRAP)
+    l50, l90 = first_at(lillicrap, "0.5"), first_at(lillicrap, "0.9")
+    reached = (f"0.5 local success after {decisions(l50['env_steps'])} decisions ({minutes(l50['wall_s'])} min)"
+               if l50 else "never 0.5")
+    reached += (f", 0.9 after {decisions(l90['env_steps'])} ({minutes(l90['wall_s'])} min, "
+                f"{fixed(dec(l90['env_steps']) / dec(40_000 * 80) * 100, 1)} % of 40k episodes of 80 decisions)"
+                if l90 else f", at best {fixed(max(r['success_rate'] for r in lillicrap), 2)}")
     rows.append(["\"The total number of episodes is 40k that can be trained in a few hours. DDPG algorithm is "
                  "adopted\"",
-                 f"DDPG with the paper's network widths: best local success {fixed(best, 2)} in "
-                 f"{decisions(ddpg[-1]['env_steps'])} decisions ({minutes(ddpg[-1]['wall_s'])} min), when it was "
-                 f"stopped: {fixed(dec(ddpg[-1]['env_steps']) / dec(40_000 * 80) * 100, 1)} % of 40k episodes of 80 decisions",
-                 code("train --config configs/ddpg-paper-nets.toml"),
-                 "not shown here: the run stopped early" if best < dec("0.9") else "holds"])
+                 f"DDPG on the paper's networks with the DDPG paper's settings: {reached}; with slither's settings "
+                 f"(`configs/ddpg-paper-nets.toml`) at best {fixed(best, 2)} in {decisions(ddpg[-1]['env_steps'])} "
+                 f"decisions ({minutes(ddpg[-1]['wall_s'])} min)",
+                 code("train --config configs/ddpg-paper-lillicrap.toml"),
+                 "holds, in minutes" if l90 and dec(l90["wall_s"]) < 3600 else "holds" if l90 else
+                 "not shown here: the runs stopped early"])
     # Ego-centric sensing.
     t3 = suite_row("clutter 4 + realistic")
     rows.append(["\"the robot uses ego-centric perception in training, which can be collected directly from on-body "
@@ -1799,7 +1814,7 @@ def block_readme_claims() -> list[str]:
                ("goal only", GOAL_ONLY)]
     rate_evals = [f for a in arms.values() for f in a["files"] if f.endswith(".json")]
     summaries = {"decision rate": measured_summary(rate_evals)} | ({"end to end": measured_summary([f for _, f in e2e])} if e2e else {})
-    sources += [("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER)]
+    sources += [("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER), ("DDPG, the DDPG paper's settings", DDPG_LILLICRAP)]
     extra = "; ".join(f"{what}: {src}" for what, src in summaries.items())
     return lines + ["", f"Measured {measured_many(sources)}; {extra}."]
 
