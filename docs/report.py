@@ -1174,6 +1174,11 @@ def wilson(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+def successes(d: dict) -> tuple[int, int]:
+    """(successes, episodes) of an evaluation JSON."""
+    return round(float(d["success_rate"]) * d["episodes"]), d["episodes"]
+
+
 def frame_pool(arm: str, terrains: list[str]) -> tuple[int, int, list[str]]:
     """Successes and episodes pooled over the seeds and `terrains`, and the files read."""
     wins = n = 0
@@ -1184,8 +1189,8 @@ def frame_pool(arm: str, terrains: list[str]) -> tuple[int, int, list[str]]:
             d = load_json(rel)
             if terrain_of(provenance(rel)) != t:
                 raise ReportError(f"{rel} was run on {terrain_of(provenance(rel))}, not {t}")
-            wins += round(float(d["success_rate"]) * d["episodes"])
-            n += d["episodes"]
+            won, episodes = successes(d)
+            wins, n = wins + won, n + episodes
             files.append(rel)
     return wins, n, files
 
@@ -1276,7 +1281,7 @@ def rate_arm(hz: str) -> dict:
             raise ReportError(f"{local} and {maze} evaluate different policies")
         for key, rel in (("local", local), ("maze", maze)):
             d = load_json(rel)
-            arm[key].append((round(float(d["success_rate"]) * d["episodes"]), d["episodes"]))
+            arm[key].append(successes(d))
         if load_json(local)["median_time_s"] is None or load_json(maze)["median_time_per_m"] is None:
             raise ReportError(f"{local} or {maze} reached no goal: the table needs a median")
         arm["local_s"].append(dec(load_json(local)["median_time_s"]))
@@ -1721,13 +1726,12 @@ def block_readme_claims() -> list[str]:
     direct_speed = "" if direct["median_time_per_m"] is None else f", {sig(direct['median_time_per_m'])} s/m"
     # The rule (DECISIONS, "The planner's value"): it holds when each arm
     # without a plan is below the hierarchy beyond the 95 % intervals.
-    planned_lo = wilson(round(float(planned["success_rate"]) * planned["episodes"]), planned["episodes"])[0]
-    holds = wilson(round(float(direct["success_rate"]) * direct["episodes"]), direct["episodes"])[1] < planned_lo
+    planned_lo = wilson(*successes(planned))[0]
+    holds = wilson(*successes(direct))[1] < planned_lo
     e2e = [(seed, END_TO_END.format(s=seed)) for seed in E2E_SEEDS if (DATA / END_TO_END.format(s=seed)).is_file()]
     e2e_text = ""
     if e2e:
-        wins = sum(round(float(load_json(f)["success_rate"]) * load_json(f)["episodes"]) for _, f in e2e)
-        n = sum(load_json(f)["episodes"] for _, f in e2e)
+        wins, n = map(sum, zip(*(successes(load_json(f)) for _, f in e2e)))
         lo, hi = wilson(wins, n)
         speeds = [load_json(f)["median_time_per_m"] for _, f in e2e if load_json(f)["median_time_per_m"] is not None]
         e2e_text = (f"; an end-to-end policy trained on whole mazes with the scan's sector minima "
