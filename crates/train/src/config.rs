@@ -5,7 +5,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use slither_learn::{AgentConfig, LoopConfig};
-use slither_task::{DomainRandomization, LocalNavConfig};
+use slither_task::{LocalNavConfig, RewardWeights};
 
 use crate::error::{ConfigError, TrainError};
 use crate::method::Method;
@@ -18,7 +18,7 @@ use crate::sections::{PriorConfig, ScheduleConfig, TeacherConfig};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrainConfig {
-    /// The file format (2; files marked `version = 1` are migrated).
+    /// The file format (3; files marked `version = 1` or `2` are migrated).
     pub version: u32,
     /// Training method.
     pub method: Method,
@@ -47,28 +47,36 @@ pub struct TrainConfig {
 
 impl Default for TrainConfig {
     fn default() -> Self {
-        // The shipped recipe (docs/BENCHMARKS.md, "Learning").
+        // The shipped recipe (docs/BENCHMARKS.md, "Learning"): the
+        // 0.5 Hz recipe of version 2 files deciding at 5 Hz, everything
+        // measured in time kept per simulated second and everything the
+        // teacher does kept per label. The decision-rate ablation
+        // (docs/BENCHMARKS.md, "Decision rate") found 1–5 Hz better than
+        // 0.5 Hz on mazes, and the 5 Hz policy passed the suite's test for
+        // a faster rate (docs/DECISIONS.md).
+        let v2 = crate::migrate::v2_recipe();
+        // Decisions of 0.2 s, episodes of 160 s as before.
+        let env = LocalNavConfig {
+            decision_s: 0.2,
+            episode_decisions: 800,
+            // Proximity and smoothness are paid per decision: a tenth each.
+            reward: RewardWeights { proximity: 0.01, smoothness: 0.002, ..v2.env.reward },
+            ..v2.env
+        };
         TrainConfig {
-            version: CONFIG_VERSION,
-            method: Method::Rlpd,
-            seed: 1,
-            // Each training episode draws its robot and ground (SPEC §8:
-            // on in the shipped recipe; evaluations stay nominal).
-            env: LocalNavConfig { randomize: DomainRandomization::shipped(), ..LocalNavConfig::default() },
-            // Layer norm in the critics: without it the critic, fitted on
-            // the teacher's few gaits, extrapolated to the actor's actions
-            // and fine-tuning fell to 0.8–0.9 (with the Q-filter, to 0).
-            // TD3+BC's α 2.5 (Fujimoto & Gu's) on the prior half of each batch.
-            agent: AgentConfig { critic_layer_norm: true, bc_alpha: 2.5, ..AgentConfig::default() },
-            // 2 learner updates per decision (4 was no better per decision);
-            // the student explores with N(0, 0.1) while DAgger labels it.
-            rollout: LoopConfig { updates_per_step: 2.0, student_noise: 0.1, ..LoopConfig::default() },
-            // Bounded by decisions (reproducible): 11 min on this 2-core VM; the
-            // wall budget only stops a machine more than about 2× slower.
-            schedule: ScheduleConfig { max_minutes: 30.0, max_decisions: 40_000, eval_every: 2000, ..ScheduleConfig::default() },
-            prior: PriorConfig::default(),
-            teacher: TeacherConfig::default(),
-            discrete_head: false,
+            env,
+            // 0.95 per 2 s simulated.
+            agent: AgentConfig { gamma: 0.994_884, ..v2.agent },
+            // 2 updates per 2 s simulated; the buffer holds the same
+            // 80,000 s simulated as before.
+            rollout: LoopConfig { updates_per_step: 0.2, buffer_size: 400_000, ..v2.rollout },
+            // 80,000 s simulated, as before, evaluated every 4,000 s: 7–9
+            // min on this 2-core VM; the wall budget only stops a machine
+            // more than about 6× slower.
+            schedule: ScheduleConfig { max_minutes: 60.0, max_decisions: 400_000, eval_every: 20_000, ..v2.schedule },
+            // Each label looks 2 s ahead, as one 0.5 Hz decision did.
+            teacher: TeacherConfig { horizon: 10, ..v2.teacher },
+            ..v2
         }
     }
 }
@@ -142,7 +150,7 @@ impl TrainConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let bad = |section: &str, e: String| ConfigError(format!("{section}: {e}"));
         if self.version != CONFIG_VERSION {
-            return Err(bad("version", format!("this build reads versions 1 and {CONFIG_VERSION}, got {}", self.version)));
+            return Err(bad("version", format!("this build reads versions 1 to {CONFIG_VERSION}, got {}", self.version)));
         }
         self.env.validate().map_err(|e| bad("env", e))?;
         self.agent.validate().map_err(|e| bad("agent", e))?;

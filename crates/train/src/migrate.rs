@@ -9,27 +9,35 @@
 //! `prior.bc_alpha`, `dagger-td3bc` fine-tuned with α 2.5 where `agent`
 //! said 0, and `discrete_head` was on by default though only `bc` and
 //! `dagger` used it. The migration writes all of that out explicitly in
-//! version 2, where a key left out means the shipped recipe's value.
+//! version 2.
+//!
+//! In version 2 (0.2.0 to 2026-12-24) a key left out meant the recipe of
+//! that time, which decided at 0.5 Hz ([`v2_recipe`]). The migration writes
+//! every key of it out, so such a file keeps its meaning in version 3, where
+//! a key left out means the 5 Hz recipe shipped since.
 
 use serde::Serialize;
 use slither_learn::{AgentConfig, LoopConfig};
-use slither_task::LocalNavConfig;
+use slither_task::{DomainRandomization, LocalNavConfig};
 use toml::{Table, Value};
 
+use crate::TrainConfig;
 use crate::error::ConfigError;
-use crate::sections::{PriorConfig, ScheduleConfig};
+use crate::method::Method;
+use crate::sections::{PriorConfig, ScheduleConfig, TeacherConfig};
 
 /// The config format this build writes; older ones read through
 /// this module.
-pub const CONFIG_VERSION: u32 = 2;
+pub const CONFIG_VERSION: u32 = 3;
 
 /// A file's table in the current version.
 pub(crate) fn to_current(mut file: Table) -> Result<Table, ConfigError> {
     match file.remove("version") {
         None => Ok(file),
         Some(Value::Integer(v)) if v == CONFIG_VERSION as i64 => Ok(file),
-        Some(Value::Integer(1)) => from_v1(file),
-        Some(other) => Err(ConfigError(format!("version: this build reads versions 1 and {CONFIG_VERSION}, got {other}"))),
+        Some(Value::Integer(2)) => Ok(from_v2(file)),
+        Some(Value::Integer(1)) => Ok(from_v2(from_v1(file)?)),
+        Some(other) => Err(ConfigError(format!("version: this build reads versions 1 to {CONFIG_VERSION}, got {other}"))),
     }
 }
 
@@ -47,6 +55,40 @@ pub(crate) fn refuse_overwritten(file: &Table) -> Result<(), ConfigError> {
         ))),
         _ => Ok(()),
     }
+}
+
+/// The recipe a version 2 file is laid over: the shipped recipe until
+/// 2026-12-24, deciding at 0.5 Hz (`configs/decision-rate-0.5hz.toml`).
+pub(crate) fn v2_recipe() -> TrainConfig {
+    TrainConfig {
+        version: CONFIG_VERSION,
+        method: Method::Rlpd,
+        seed: 1,
+        // Each training episode draws its robot and ground (SPEC §8:
+        // on in the shipped recipe; evaluations stay nominal).
+        env: LocalNavConfig { randomize: DomainRandomization::shipped(), ..LocalNavConfig::default() },
+        // Layer norm in the critics: without it the critic, fitted on
+        // the teacher's few gaits, extrapolated to the actor's actions
+        // and fine-tuning fell to 0.8–0.9 (with the Q-filter, to 0).
+        // TD3+BC's α 2.5 (Fujimoto & Gu's) on the prior half of each batch.
+        agent: AgentConfig { critic_layer_norm: true, bc_alpha: 2.5, ..AgentConfig::default() },
+        // 2 learner updates per decision (4 was no better per decision);
+        // the student explores with N(0, 0.1) while DAgger labels it.
+        rollout: LoopConfig { updates_per_step: 2.0, student_noise: 0.1, ..LoopConfig::default() },
+        // Bounded by decisions (reproducible): 6.5–7.4 min on this 2-core
+        // VM; the wall budget only stops a machine more than about 4× slower.
+        schedule: ScheduleConfig { max_minutes: 30.0, max_decisions: 40_000, eval_every: 2000, ..ScheduleConfig::default() },
+        prior: PriorConfig::default(),
+        teacher: TeacherConfig::default(),
+        discrete_head: false,
+    }
+}
+
+/// A version-2 file with every key written, so it keeps its meaning.
+fn from_v2(file: Table) -> Table {
+    let mut table = table_of(v2_recipe());
+    slither_io::merge_toml(&mut table, &file);
+    table
 }
 
 fn table_of(value: impl Serialize) -> Table {

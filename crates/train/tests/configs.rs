@@ -66,7 +66,7 @@ fn fixture(name: &str) -> String {
 fn a_key_left_out_is_the_shipped_recipes_at_any_depth() {
     assert_eq!(TrainConfig::from_toml("").unwrap(), TrainConfig::default());
     // A section given keeps the default's other keys (layer-normed critics, randomisation).
-    let cfg = TrainConfig::from_toml("[agent]\nbatch_size = 128\n[env]\ndecision_s = 2.0\n").unwrap();
+    let cfg = TrainConfig::from_toml("[agent]\nbatch_size = 128\n[env]\ndecision_s = 0.2\n").unwrap();
     assert_eq!(cfg.agent.batch_size, 128);
     assert!(cfg.agent.critic_layer_norm && !cfg.env.randomize.is_off());
     assert_eq!(TrainConfig { agent: TrainConfig::default().agent, ..cfg.clone() }, TrainConfig::default());
@@ -92,13 +92,45 @@ fn committed_configs_mean_what_they_meant_before_versions() {
         ("ddpg-paper", "configs/ddpg-paper-nets.toml"),
         ("dagger-discrete", "configs/dagger-discrete.toml"),
         ("terrain-dr", "configs/terrain-dr.toml"),
-        ("local-nav", "policies/local-nav.toml"),
+        ("local-nav", "configs/decision-rate-0.5hz.toml"),
     ] {
         let v1 = TrainConfig::from_toml(&fixture(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(v1, load(path), "{path} against its version-1 text");
         // What a run records as config.toml reads back as itself.
         assert_eq!(TrainConfig::from_toml(&v1.to_toml()).unwrap(), v1, "{name}");
     }
+}
+
+#[test]
+fn a_version_2_file_keeps_the_05_hz_recipe_it_was_laid_over() {
+    // Version 2's left-out keys meant the 0.5 Hz recipe; version 3's mean
+    // the 5 Hz one, which is the ablation's 5 Hz config written out.
+    let v2_empty = TrainConfig::from_toml("version = 2").unwrap();
+    assert_eq!(v2_empty, load("configs/decision-rate-0.5hz.toml"));
+    assert_eq!((v2_empty.env.decision_s, v2_empty.schedule.max_decisions), (2.0, 40_000));
+    assert_eq!(load("configs/decision-rate-5hz.toml"), TrainConfig::default());
+    assert_eq!(TrainConfig::default().env.decision_s, 0.2);
+    // A version-2 file's own keys still win over the 0.5 Hz recipe.
+    let given = TrainConfig::from_toml("version = 2\n[env]\ndecision_s = 1.0\n[schedule]\nmax_decisions = 7").unwrap();
+    assert_eq!((given.env.decision_s, given.env.episode_decisions, given.schedule.max_decisions), (1.0, 80, 7));
+    // Every run committed under docs/learning recorded its full config in
+    // version 2, and reads back as the run it was.
+    let dir = format!("{}/../../docs/learning", env!("CARGO_MANIFEST_DIR"));
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path().join("config.toml");
+        let Ok(text) = std::fs::read_to_string(&path) else { continue };
+        if text.starts_with("version = 2") {
+            let cfg = TrainConfig::from_toml(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let written: toml::Table = toml::from_str(&text).unwrap();
+            let as_v3: toml::Table = toml::from_str(&cfg.to_toml()).unwrap();
+            for (key, value) in written.iter().filter(|(k, _)| *k != "version") {
+                assert_eq!(Some(value), as_v3.get(key), "{}: [{key}]", path.display());
+            }
+            n += 1;
+        }
+    }
+    assert!(n >= 20, "found {n} recorded runs in {dir}");
 }
 
 #[test]
@@ -110,7 +142,7 @@ fn a_setting_another_one_would_overwrite_is_refused() {
         ("method = \"bc\"\n[rollout]\nteacher_steps = 300", "acts throughout"),
         ("method = \"td3\"\ndiscrete_head = true", "bc and dagger only"),
         ("method = \"dagger-td3bc\"\n[agent]\nbc_alpha = 0.0", "bc_alpha must be > 0"),
-        ("version = 3", "versions 1 and 2"),
+        ("version = 4", "versions 1 to 3"),
     ] {
         let e = TrainConfig::from_toml(text).map(|_| ()).unwrap_err().to_string();
         assert!(e.contains(names) && e.lines().count() == 1, "{text}: {e}");
@@ -168,8 +200,9 @@ fn every_committed_training_config_loads() {
 }
 
 #[test]
-fn the_decision_rate_configs_are_the_shipped_recipe_per_simulated_second() {
-    let shipped = load("policies/local-nav.toml");
+fn the_decision_rate_configs_are_the_05_hz_recipe_per_simulated_second() {
+    // The ablation's base: the recipe shipped until 2026-12-24.
+    let shipped = load("configs/decision-rate-0.5hz.toml");
     let per_second = |c: &TrainConfig| {
         let d = c.env.decision_s;
         [
@@ -242,8 +275,9 @@ fn the_lillicrap_config_is_the_ddpg_papers_settings_on_the_papers_networks() {
 }
 
 #[test]
-fn the_end_to_end_config_is_the_shipped_recipe_in_whole_mazes_with_range_features() {
-    let shipped = load("policies/local-nav.toml");
+fn the_end_to_end_config_is_the_05_hz_recipe_in_whole_mazes_with_range_features() {
+    // Its runs used the recipe shipped until 2026-12-24.
+    let shipped = load("configs/decision-rate-0.5hz.toml");
     let e2e = load("configs/end-to-end.toml");
     assert_eq!(e2e.env.observation, slither_task::ObservationLayout::Paper21Sectors8);
     assert_eq!(e2e.env.maze, Some(slither_task::MazeEpisodes { sides: [4, 8], cell_m: 3.0, wall_height_m: 1.0 }));

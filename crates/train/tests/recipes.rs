@@ -89,7 +89,12 @@ fn the_shipped_and_terrain_recipes_label_only_their_prior_phase() {
     for path in ["policies/local-nav.toml", "configs/terrain-dr.toml"] {
         let (cfg, rows, policy) = tiny_run(path, 24);
         assert!(rows.iter().all(|r| r.labels == cfg.prior.decisions), "{path}: labels only in the prior phase: {rows:?}");
-        assert_eq!(update_ratio(&rows), 2.0, "{path}: two learner updates per decision");
+        // The shipped recipe's 0.2 updates per 0.2 s decision (2 per 2 s),
+        // the terrain recipe's 2 per 2 s decision: within one update of it.
+        let (first, last) = (&rows[0], &rows[rows.len() - 1]);
+        let want = cfg.rollout.updates_per_step as f64 * (last.env_steps - first.env_steps) as f64;
+        let got = (last.updates - first.updates) as f64;
+        assert!((got - want).abs() < 1.0, "{path}: {got} learner updates, want {want}");
         assert!(!cfg.env.randomize.is_off(), "{path}: randomised episodes");
         assert_eq!(policy.header.kind(), PolicyKind::Continuous, "{path}");
     }
@@ -98,7 +103,7 @@ fn the_shipped_and_terrain_recipes_label_only_their_prior_phase() {
 #[test]
 fn a_recipe_with_range_features_trains_an_actor_as_wide_as_its_layout_and_records_it() {
     let mut text = std::fs::read_to_string(format!("{}/../../policies/local-nav.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    text = text.replace("[env.randomize]", "[env]\nobservation = \"paper-21+sectors-8\"\n\n[env.randomize]");
+    text = text.replace("[env]\n", "[env]\nobservation = \"paper-21+sectors-8\"\n");
     let dir = std::env::temp_dir().join(format!("slither-recipe-sectors-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("sectors.toml");
