@@ -75,9 +75,13 @@ MACHINES = [
 CPG_DECISION_S = Decimal("2.0")
 JOINT_SPACE_STEP_S = Decimal("0.02")
 
-# The seed of the shipped recipe that ran alone on its machine; the other two
-# shared it (docs/BENCHMARKS.md, "The shipped recipe").
-QUIET_SEED = 1
+# The shipped recipe's three seeds: the decision-rate ablation's 5 Hz runs,
+# each alone on its machine; seed 1's run is the one the shipped policy came
+# from (rerun by `train --config policies/local-nav.toml`: equal in every value
+# but wall time).
+SHIPPED_RUNS = [f"docs/learning/rate-5hz-seed{s}" for s in (1, 2, 3)]
+# The recipe shipped until 2026-12-24, deciding at 0.5 Hz, and its policy.
+PREVIOUS_POLICY = "policies/local-nav-0.5hz.safetensors"
 
 SHIPPED_POLICY = "policies/local-nav.safetensors"
 BASELINE_POLICY = "policies/dagger-discrete.safetensors"
@@ -260,7 +264,7 @@ def policy_names() -> dict[str, str]:
         blob = subprocess.run(["git", "-C", str(DATA), "show", f"{h}:{SHIPPED_POLICY}"], capture_output=True)
         if blob.returncode == 0:
             names.setdefault(hashlib.sha256(blob.stdout).hexdigest(), f"{SHIPPED_POLICY} of {h[:7]}")
-    for rel in (SHIPPED_POLICY, BASELINE_POLICY):
+    for rel in (SHIPPED_POLICY, BASELINE_POLICY, PREVIOUS_POLICY):
         names[hashlib.sha256(path(rel).read_bytes()).hexdigest()] = rel
     return names
 
@@ -486,7 +490,8 @@ SPEC_GAIT = (1.0, 0.5, 1.0, 1.0)  # SPEC §4's teacher shape (R_yaw, R_pitch, θ
 
 def shipped_gaits() -> list[tuple]:
     """The shipped teacher's gait shapes, from the shipped policy's header."""
-    gaits = load_json("policies/local-nav.json")["extra"]["config"]["teacher_gaits"]
+    config = load_json("policies/local-nav.json")["extra"]["config"]
+    gaits = config["teacher"]["gaits"] if "teacher" in config else config["teacher_gaits"]
     return [tuple(float(x) for x in g) for g in gaits]
 
 
@@ -516,29 +521,29 @@ def block_readme_results() -> list[str]:
     )
 
     # training cost
-    seeds = [f"docs/learning/rlpd-seed{s}" for s in (1, 2, 3)]
-    firsts, after, quiet, shared, seed_nums = [], [], [], [], []
+    seeds = SHIPPED_RUNS
+    firsts, after, whole, seed_nums = [], [], [], []
     for folder in seeds:
         rows_ = metrics(f"{folder}/metrics.csv")
-        seed = int(load_toml(f"{folder}/config.toml")["seed"])
-        seed_nums.append(seed)
+        seed_nums.append(int(load_toml(f"{folder}/config.toml")["seed"]))
         f = first_at(rows_, "0.95")
-        if f is None or f["labels"] != f["env_steps"]:
-            raise ReportError(f"{folder}: no teacher-labelled evaluation at >= 0.95")
+        if f is None:
+            raise ReportError(f"{folder}: no evaluation at >= 0.95")
         firsts.append(f)
         prior = prior_decisions(f"{folder}/config.toml")
         after += [r["success_rate"] for r in rows_ if r["env_steps"] > prior]
-        (quiet if seed == QUIET_SEED else shared).append(f["wall_s"])
+        whole.append(rows_[-1])
         used.append(f"{folder}/metrics.csv")
     at = {decisions(f["env_steps"]) for f in firsts}
     at_text = f"after {at.pop()} decisions in all three" if len(at) == 1 else \
         "after " + " / ".join(decisions(f["env_steps"]) for f in firsts) + " decisions"
-    others = ", ".join(str(s) for s in seed_nums if s != QUIET_SEED)
+    labels = {decisions(f["labels"]) for f in firsts}
     rows.append([
-        f"training cost ({len(seeds)} seeds)",
-        f"local success ≥ 0.95 {at_text} ({span([f['success_rate'] for f in firsts], rate)}), "
-        f"every decision teacher-labelled: {span(quiet, minutes)} min for seed {QUIET_SEED}, alone on its machine "
-        f"({span(shared, minutes)} min for seeds {others}, sharing one); RL then holds {span(after, rate)}",
+        f"training cost ({len(seeds)} seeds, each alone on its machine)",
+        f"local success ≥ 0.95 {at_text} ({span([f['success_rate'] for f in firsts], rate)}; "
+        f"{span([f['wall_s'] for f in firsts], minutes)} min, {' / '.join(sorted(labels))} of them teacher-labelled); "
+        f"the whole run, {decisions(whole[0]['env_steps'])} decisions, {span([r['wall_s'] for r in whole], minutes)} min; "
+        f"RL holds {span(after, rate)}",
         code("train --config policies/local-nav.toml --seed S") + f", S = {', '.join(map(str, seed_nums))}",
         measured_many([(f"seed {s}", f"{folder}/metrics.csv") for s, folder in zip(seed_nums, seeds)],
                       {f"{seeds[0]}/metrics.csv": shipped_machine(seeds[0])}),
@@ -699,11 +704,16 @@ def policy_group(rel: str) -> str:
     return f"`{Path(rel).stem}`"
 
 
+def without_wall_time(rows: tuple) -> list[dict]:
+    return [{k: v for k, v in r.items() if k != "wall_s"} for r in rows]
+
+
 def is_shipped_run(folder: str) -> bool:
-    """Whether `folder` holds the training run the shipped policy came from."""
+    """Whether `folder` holds the training run the shipped policy came from: the same seed and every
+    evaluation equal but its wall time (the shipped file may come from a rerun of the same config)."""
     header = load_json("policies/local-nav.json")["extra"]
-    return load_csv(f"{folder}/metrics.csv") == load_csv("policies/local-nav-metrics.csv") and \
-        int(load_toml(f"{folder}/config.toml")["seed"]) == int(header["seed"])
+    return without_wall_time(load_csv(f"{folder}/metrics.csv")) == without_wall_time(load_csv("policies/local-nav-metrics.csv")) \
+        and int(load_toml(f"{folder}/config.toml")["seed"]) == int(header["seed"])
 
 
 def shipped_machine(folder: str) -> str | None:
@@ -738,7 +748,9 @@ def compare(folder: str) -> dict:
     if int(j["n_step"]) != 1:
         args.append(f"--n-step {j['n_step']}")
     args.append(f"--evaluations {len(joint_rows)}")
-    args.append(f"--cpg-agent {'shipped' if shipped else 'td3'}")
+    # A shipped-recipe run made before 2026-12-25 trained the 0.5 Hz recipe, `shipped-0.5hz` since.
+    at_paper_rate = shipped and dec(load_toml(f"{folder}/rl-cpg-train/config.toml")["env"]["decision_s"]) == CPG_DECISION_S
+    args.append(f"--cpg-agent {('shipped-0.5hz' if at_paper_rate else 'shipped') if shipped else 'td3'}")
     if int(j["seed"]) != 1:
         args.append(f"--seed {j['seed']}")
     args.append(f"--out {folder}")
@@ -813,7 +825,7 @@ def learning_row(label: str, folder: str, metrics_rel: str, kept: int | None, co
             first += (f"; {rate(rows[0]['success_rate'])} at its first evaluation, {decisions(rows[0]['env_steps'])} "
                       f"decisions, {minutes(rows[0]['wall_s'])} min")
             # where the shipped recipe has its first evaluation, for comparison
-            mark = prior_decisions("docs/learning/rlpd-seed1/config.toml")
+            mark = prior_decisions(f"{SHIPPED_RUNS[0]}/config.toml")
             at = next((r for r in rows if r["env_steps"] == mark), None)
             if at is not None and at is not rows[0] and at is not f:
                 first += f"; {rate(at['success_rate'])} at {decisions(mark)}, {minutes(at['wall_s'])} min"
@@ -827,7 +839,7 @@ def learning_row(label: str, folder: str, metrics_rel: str, kept: int | None, co
     if kept is not None:
         if int(b["env_steps"]) != kept:
             raise ReportError(f"{metrics_rel}: the kept policy ({kept} decisions) is not the best evaluation")
-        best += " (**shipped**)" if folder.startswith("docs/learning/rlpd") else " (kept: the baseline's policy)"
+        best += " (**shipped**)" if folder in SHIPPED_RUNS else " (kept: the baseline's policy)"
     last = rows[-1]
     later = [r["success_rate"] for r in rows if r["env_steps"] > prior] if prior else []
     last_text = rate(last["success_rate"]) + (f" ({span(later, rate)} after the prior phase)" if later else "")
@@ -843,8 +855,7 @@ LEARNING_HEADER = ["run", "first ≥ 0.95", "best (after the prior phase, if any
 def block_bench_learning_shipped() -> list[str]:
     header = load_json("policies/local-nav.json")["extra"]
     rows = []
-    for s in (1, 2, 3):
-        folder = f"docs/learning/rlpd-seed{s}"
+    for folder in SHIPPED_RUNS:
         seed = int(load_toml(f"{folder}/config.toml")["seed"])
         kept = int(header["decisions"]) if is_shipped_run(folder) else None
         rows.append(learning_row(f"seed {seed}", folder, f"{folder}/metrics.csv", kept,
@@ -968,7 +979,7 @@ def block_bench_compare_shipped() -> list[str]:
     if not isinstance(cpg["time_to_50"], str) and first["wall_s"] == dec(cpg["time_to_50"]):
         note50 = f" ({rate(first['success_rate'])} at {decisions(first['env_steps'])} decisions)"
     rows = [
-        ["RL-CPG, shipped recipe", f"{decisions(cpg['env_steps'])} decisions ({decisions(train[-1]['labels'])} labelled)",
+        ["RL-CPG, the 0.5 Hz recipe (shipped until 2026-12-24)", f"{decisions(cpg['env_steps'])} decisions ({decisions(train[-1]['labels'])} labelled)",
          decisions(cpg["updates"]), f"**{to_time(cpg['time_to_50'])}**{note50}", f"**{to_time(cpg['time_to_90'])}**",
          f"**{rate(cpg['final_success'])}** ({span(cs, rate)} at every evaluation)", code(c["command"]), src],
         ["joint space, TD3",
@@ -1107,7 +1118,7 @@ TERRAIN_ROWS = ["shipped", "dr8-prior", "dr8-last", "flat-fast", "flat-trained",
 def terrain_label(name: str) -> str:
     if name == "shipped":
         h = load_json("policies/local-nav.json")["extra"]
-        return f"**shipped** (`shipped`; `rlpd-seed1`, best after RL at {decisions(h['decisions'])} decisions)"
+        return f"**shipped** (`shipped`; `{Path(SHIPPED_RUNS[0]).name}`, best after RL at {decisions(h['decisions'])} decisions)"
     if name == "dr8-prior":
         return (f"the same run's prior-phase clone, {decisions(prior_decisions('docs/learning/terrain-dr8/config.toml'))}"
                 " decisions (`dr8-prior`; `terrain-dr8`)")
@@ -1161,7 +1172,7 @@ def block_bench_terrain_mazes() -> list[str]:
 
 # The observation-frame comparison (DECISIONS, "Deviations from the paper": the rule fixed before the runs).
 FRAME_TERRAINS = ["flat", "slope:10", "rough:0.05"]
-FRAME_ARMS = [("robot", "the robot frame (`policies/local-nav.toml`)", "docs/learning/rlpd-seed{s}"),
+FRAME_ARMS = [("robot", "the robot frame (`configs/decision-rate-0.5hz.toml`)", "docs/learning/rlpd-seed{s}"),
               ("head", "the head frame (`configs/head-frame.toml`)", "docs/learning/headframe-seed{s}")]
 FRAME_SEEDS = (1, 2, 3)
 
@@ -1253,6 +1264,7 @@ def block_bench_terrain_frames() -> list[str]:
 # DECISIONS, "The decision-rate ablation": the rates, the seeds, and where each run's files are.
 RATES_HZ = ["0.25", "0.5", "1", "2", "5"]
 PAPER_RATE_HZ = "0.5"
+SHIPPED_RATE_HZ = "5"
 RATE_SEEDS = (1, 2, 3)
 RATE_FIGURE = "docs/eval/rate/decision-rate.svg"
 
@@ -1334,7 +1346,8 @@ def rate_suite_test(hz: str) -> str:
     rel = rate_suite_file(hz)
     if not (DATA / rel).is_file():
         return f"Its seed 1 has not run the suite yet (`{rel}`)."
-    (_, _, _, shipped_report), = [r for r in suite_reports() if r[0] == "docs/suite/shipped.json"]
+    # Against the policy it would replace: the 0.5 Hz one, shipped until 2026-12-24.
+    (_, _, _, shipped_report), = [r for r in suite_reports() if r[0] == PREVIOUS_SUITE]
     candidate = load_json(rel)["reports"]
     if len(candidate) != 1:
         raise ReportError(f"{rel} holds {len(candidate)} reports; the suite test takes one policy")
@@ -1345,7 +1358,7 @@ def rate_suite_test(hz: str) -> str:
     shipped = {key(r): r for r in shipped_report["rows"]}
     rows = candidate["rows"]
     if candidate["suite_version"] != shipped_report["suite_version"] or sorted(map(key, rows)) != sorted(shipped):
-        raise ReportError(f"{rel} and docs/suite/shipped.json are not the same suite: rerun one of them")
+        raise ReportError(f"{rel} and {PREVIOUS_SUITE} are not the same suite: rerun one of them")
     below = [r["case"] for r in rows if r["success_ci95"][1] < shipped[key(r)]["success_ci95"][0]]
     above = [r["case"] for r in rows if r["success_ci95"][0] > shipped[key(r)]["success_ci95"][1]]
     ratios = [dec(r["median_time_per_m"]) / dec(shipped[key(r)]["median_time_per_m"]) for r in rows
@@ -1355,7 +1368,7 @@ def rate_suite_test(hz: str) -> str:
     ratio = statistics.median(ratios)
     passes = not below and ratio <= dec("0.9")
     return (f"Its seed 1 on the suite (`suite --json --policy P`, `{rel}`; {measured(rel)}): the median time per "
-            f"metre over the {len(ratios)} cases is {fixed(ratio, 2)}× the shipped policy's; success below it beyond "
+            f"metre over the {len(ratios)} cases is {fixed(ratio, 2)}× the 0.5 Hz policy's (`{PREVIOUS_SUITE}`); success below it beyond "
             f"the intervals in {', '.join(below) if below else 'no case'}, above it in "
             f"{', '.join(above) if above else 'no case'}: it {'passes' if passes else 'fails'} the suite test.")
 
@@ -1365,7 +1378,8 @@ def block_bench_decision_rate() -> list[str]:
     paper = arms[PAPER_RATE_HZ]
     rows, files = [], []
     for hz, arm in arms.items():
-        label = f"**{hz} Hz** (the paper's, shipped)" if hz == PAPER_RATE_HZ else f"{hz} Hz"
+        label = {PAPER_RATE_HZ: f"**{hz} Hz** (the paper's, shipped until 2026-12-24)",
+                 SHIPPED_RATE_HZ: f"**{hz} Hz** (shipped)"}.get(hz, f"{hz} Hz")
         verdict = "—" if hz == PAPER_RATE_HZ else rate_verdict(arm, paper)
         rows.append([label, decisions(arm["decisions"][0]), " / ".join(minutes(w) for w in arm["wall_s"]),
                      pooled_cell(arm["local_pooled"], arm["local"]) + f"; {sig(statistics.median(arm['local_s']))} s",
@@ -1391,7 +1405,7 @@ def block_bench_decision_rate() -> list[str]:
         "",
         f"Each run's policy is its best local evaluation after the prior phase (the shipped rule), evaluated by "
         f"`{local_cmd.pop()} --policy P` and `{maze_cmd.pop()} --policy P` (`docs/eval/rate/`); training "
-        f"`train --config configs/decision-rate-<R>hz.toml --seed S` (0.5 Hz: `policies/local-nav.toml`; "
+        f"`train --config configs/decision-rate-<R>hz.toml --seed S` (5 Hz: `policies/local-nav.toml` as well; "
         f"`docs/learning/rate-<R>hz-seed<S>/`); "
         f"training {measured_summary([f for f in files if f.endswith('.csv')])}; evaluations "
         f"{measured_summary([f for f in files if f.endswith('.json')])}. "
@@ -1599,9 +1613,11 @@ def block_bench_knowledge() -> list[str]:
 
 # SPEC §10's suite, one committed `slither suite --json` per policy: (file, name in the tables,
 # the `--policy` argument that reran it, "" for the shipped policy).
+PREVIOUS_SUITE = "docs/suite/local-nav-0.5hz.json"
 SUITE = [("docs/suite/shipped.json", "shipped RL actor", ""),
          ("docs/suite/gait12.json", "12-gait baseline", "policies/dagger-discrete.safetensors"),
-         ("docs/suite/td3.json", "plain TD3", "policies/td3.safetensors")]
+         ("docs/suite/td3.json", "plain TD3", "policies/td3.safetensors"),
+         (PREVIOUS_SUITE, "0.5 Hz RL actor", PREVIOUS_POLICY)]
 
 
 def suite_reports() -> list[tuple[str, str, str, dict]]:
@@ -1693,10 +1709,10 @@ def suite_row(case: str) -> dict:
 def block_readme_claims() -> list[str]:
     rows = []
     # Training time.
-    seed1 = metrics("docs/learning/rlpd-seed1/metrics.csv")
+    seed1 = metrics(f"{SHIPPED_RUNS[0]}/metrics.csv")
     first = first_at(seed1, "0.95")
     if first is None:
-        raise ReportError("docs/learning/rlpd-seed1/metrics.csv never reaches 0.95: the training row needs rewriting")
+        raise ReportError(f"{SHIPPED_RUNS[0]}/metrics.csv never reaches 0.95: the training row needs rewriting")
     t0 = [r for r in load_json("docs/suite/shipped.json")["reports"][0]["rows"] if r["tier"] == "T0"]
     within_hour = dec(first["wall_s"]) < 3600
     rows.append(["\"our method learns to navigate in complex mazes within hours\"",
@@ -1763,7 +1779,7 @@ def block_readme_claims() -> list[str]:
         verdict = "holds: no other rate does better"
     rows.append(["\"we let RL algorithm learn at a frequency of 0.5Hz … this design enables the RL algorithm to run "
                  "more efficiently by reducing the rolling out length\"",
-                 f"the shipped recipe at 0.25–5 Hz, the same per simulated second, seeds 1–3 (local success / maze "
+                 f"the 0.5 Hz recipe at 0.25–5 Hz, the same per simulated second, seeds 1–3 (local success / maze "
                  f"success / maze s/m / median training minutes): {per_rate} — [figure]({RATE_FIGURE})",
                  code("train --config configs/decision-rate-<R>hz.toml --seed S"), verdict])
     # Fig. 22.
@@ -1814,7 +1830,7 @@ def block_readme_claims() -> list[str]:
                  f"{rate(t3['success_rate'])} [{fixed(t3['success_ci95'][0], 2)}, {fixed(t3['success_ci95'][1], 2)}] (T3)",
                  code(f"eval {t3['eval_args']}"), "holds" if dec(t3["success_rate"]) >= dec("0.9") else "does not hold here"])
     lines = table(["the paper says", "measured here", "command (`slither …`)", "verdict"], rows)
-    sources = [("training", "docs/learning/rlpd-seed1/metrics.csv"), ("suite", "docs/suite/shipped.json"),
+    sources = [("training", f"{SHIPPED_RUNS[0]}/metrics.csv"), ("suite", "docs/suite/shipped.json"),
                ("goal only", GOAL_ONLY)]
     rate_evals = [f for a in arms.values() for f in a["files"] if f.endswith(".json")]
     summaries = {"decision rate": measured_summary(rate_evals)} | ({"end to end": measured_summary([f for _, f in e2e])} if e2e else {})

@@ -108,21 +108,20 @@ pub fn compare(
     evaluations: usize,
     eval_episodes: usize,
     n_step: usize,
-    shipped_cpg_agent: bool,
+    cpg_recipe: Option<TrainConfig>,
 ) -> Result<()> {
     use slither_train::{CompareConfig, CompareRow};
     let mut cfg = CompareConfig { budget_minutes, seed, evaluations, eval_episodes, ..CompareConfig::default() };
     cfg.rollout.n_step = n_step;
     cfg.validate()?;
     crate::commands::create_dir(out)?;
-    if shipped_cpg_agent {
-        // Its evaluations come every 2,000 decisions (the recipe's), not `evaluations` times.
-        cfg.cpg_recipe = Some((TrainConfig::default(), out.join("rl-cpg-train")));
-    }
+    let shipped_cpg_agent = cpg_recipe.is_some();
+    // A recipe's evaluations come at its own `eval_every`, not `evaluations` times.
+    cfg.cpg_recipe = cpg_recipe.map(|recipe| (recipe, out.join("rl-cpg-train")));
     // The agents train one after the other (RL-CPG first), each for the budget: the bar counts seconds.
     let budget_s = (budget_minutes * 60.0) as u64;
     let bar = crate::Progress::new(2 * budget_s, "{elapsed_precise} [{bar:30}] {msg}");
-    let cpg = if shipped_cpg_agent { "the shipped recipe (its evaluations counted)" } else { "TD3 as well" };
+    let cpg = if shipped_cpg_agent { "its recipe (rlpd, its evaluations counted)" } else { "TD3 as well" };
     eprintln!(
         "training the joint-space agent with TD3 ({n_step}-step returns, evaluations not counted) and the CPG agent with {cpg}, {budget_minutes} min each"
     );

@@ -218,8 +218,10 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         n_step: usize,
         /// The CPG agent: `shipped` (the shipped recipe, `slither train`'s
-        /// default; its budget includes its own evaluations) or `td3` (the same
-        /// TD3 as the joint-space agent: the paper's same-algorithm comparison).
+        /// default; its budget includes its own evaluations), `shipped-0.5hz`
+        /// (the recipe shipped until 2026-12-24, at the paper's 0.5 Hz) or `td3`
+        /// (the same TD3 as the joint-space agent: the paper's same-algorithm
+        /// comparison).
         #[arg(long, default_value = "shipped")]
         cpg_agent: CpgAgent,
     },
@@ -422,6 +424,9 @@ impl Target {
 enum CpgAgent {
     /// The shipped recipe (rlpd).
     Shipped,
+    /// The recipe shipped until 2026-12-24 (rlpd at 0.5 Hz).
+    #[value(name = "shipped-0.5hz")]
+    ShippedPaperRate,
     /// TD3, as the joint-space agent.
     Td3,
 }
@@ -609,7 +614,12 @@ fn main() {
             navigation::suite_cmd(&policy, tiers.as_ref().map_or(&slither_nav::suite::Tier::ALL[..], |t| &t.0), json)
         }
         Command::Compare { budget_minutes, seed, out, evaluations, eval_episodes, n_step, cpg_agent } => {
-            learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step, cpg_agent == CpgAgent::Shipped)
+            let recipe = match cpg_agent {
+                CpgAgent::Shipped => Some(slither_train::TrainConfig::default()),
+                CpgAgent::ShippedPaperRate => Some(slither_train::TrainConfig::recipe_at_paper_rate()),
+                CpgAgent::Td3 => None,
+            };
+            learning::compare(budget_minutes, seed, &out, evaluations, eval_episodes, n_step, recipe)
         }
         Command::Figures { out, policy, compare, seed } => figures::figures(&out, policy.as_deref(), &compare, seed),
         Command::Export { format, out, policy } => {

@@ -3,7 +3,7 @@
 //! The hierarchical navigator of SPEC §6 and the worlds it drives through:
 //! - [`world`]: mazes and map files as one [`World`] (planner grid +
 //!   simulator walls), and the start/goal rule every command shares;
-//! - [`navigator`]: plan → waypoints → the local policy at 0.5 Hz → CPG →
+//! - [`navigator`]: plan → waypoints → the local policy at its rate → CPG →
 //!   PID → physics, with waypoint switching, replanning, recovery and a
 //!   reason for every failure; [`outcome`]: what a run reports and records;
 //! - [`eval`]: zero-shot evaluation over random mazes or map endpoints;

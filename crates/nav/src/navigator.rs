@@ -1,5 +1,5 @@
 //! The hierarchical navigator (SPEC §6): global plan → waypoints → the local
-//! policy at 0.5 Hz per waypoint → CPG → PID → physics, with waypoint
+//! policy at its decision rate per waypoint → CPG → PID → physics, with waypoint
 //! switching, progress monitoring, replanning, a bounded recovery sequence
 //! and an outcome that says why a run failed.
 

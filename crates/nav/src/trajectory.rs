@@ -5,7 +5,7 @@
 //! bound, then an evenly spaced subset. So a run's memory does not grow
 //! with its length, apart from the CoM's (x, y) at every sample (16 bytes,
 //! kept whole for the path length and its efficiency), a decision's 7
-//! parameters every 2 s, each plan and replan, and each change of a
+//! parameters at every decision, each plan and replan, and each change of a
 //! built map's cells.
 
 use std::io::Write as _;

@@ -97,8 +97,14 @@ impl CompareRow {
 
 /// `compare.json`: the run's settings and each agent's summary.
 pub fn compare_json(cfg: &CompareConfig, summaries: &[AgentSummary]) -> serde_json::Value {
-    let cpg_agent =
-        if cfg.cpg_recipe.is_some() { "shipped recipe (rlpd, slither train's default)" } else { "td3, as the joint-space agent" };
+    let cpg_agent = match &cfg.cpg_recipe {
+        None => "td3, as the joint-space agent",
+        Some((recipe, _)) if *recipe == crate::TrainConfig::default() => "shipped recipe (rlpd, slither train's default)",
+        Some((recipe, _)) if *recipe == crate::TrainConfig::recipe_at_paper_rate() => {
+            "shipped recipe of 2026-12-24 (rlpd at 0.5 Hz, configs/decision-rate-0.5hz.toml)"
+        }
+        Some(_) => "rlpd, a recipe of its own",
+    };
     serde_json::json!({"budget_minutes": cfg.budget_minutes, "seed": cfg.seed, "algorithm": "td3", "n_step": cfg.rollout.n_step,
         "cpg_agent": cpg_agent, "agents": summaries})
 }

@@ -82,6 +82,13 @@ impl Default for TrainConfig {
 }
 
 impl TrainConfig {
+    /// The recipe shipped until 2026-12-24, deciding at the paper's 0.5 Hz
+    /// (`configs/decision-rate-0.5hz.toml`; what a version 2 file's
+    /// left-out keys mean).
+    pub fn recipe_at_paper_rate() -> TrainConfig {
+        crate::migrate::v2_recipe()
+    }
+
     /// The config of a `slither train` run into `out`: the file at `path`
     /// (the defaults for `None`; a resumed run keeps `out/config.toml`
     /// unless given one), then `method`, `seed` and `minutes` where given.

@@ -13,7 +13,7 @@
 //! - [`error`]: [`TrainError`], what can go wrong in either.
 //!
 //! ```no_run
-//! // The shipped recipe, seed 1: about 11 minutes on 2 cores.
+//! // The shipped recipe, seed 1: 7–9 minutes on 2 cores.
 //! let cfg = slither_train::TrainConfig::default();
 //! let outcome = slither_train::train(&cfg, std::path::Path::new("slither-out/train"), false, |rows| {
 //!     println!("{}", rows.last().unwrap().progress_line());

@@ -18,7 +18,7 @@ pub struct SchemeLayer {
     pub home: String,
     /// One line of detail ("A* on the inflated occupancy grid").
     pub detail: String,
-    /// How often it acts ("per replan", "0.5 Hz").
+    /// How often it acts ("per replan", "5 Hz").
     pub rate: String,
     /// What the arrow to the next layer carries (unused for the last).
     pub hands_down: String,
@@ -47,7 +47,7 @@ impl SchemeLayer {
                 "Local navigation (RL)",
                 "crates/task + crates/learn",
                 "actor 21 → 7 CPG parameters (TD3 with prior data; DDPG preset)",
-                "0.5 Hz: one decision per 2 s",
+                "5 Hz: a decision per 0.2 s (the paper: 2 s)",
                 "R, ω, θ, δ for yaw and pitch",
             ),
             layer(
