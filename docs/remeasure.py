@@ -74,9 +74,13 @@ def same_measurement(committed: dict, fresh: dict) -> str | None:
 
         return None if cases(committed) == cases(fresh) else "set of cases"
     a, b = committed.get("provenance", {}), fresh.get("provenance", {})
-    for key in ("world", "seed"):
-        if a.get(key) != b.get(key):
-            return key
+    if a.get("seed") != b.get("seed"):
+        return "seed"
+    # A newer binary may record more of the world (`cell_m` since it became an option); every key the committed
+    # file records must be the same.
+    world_a, world_b = a.get("world") or {}, b.get("world") or {}
+    if any(world_b.get(key) != value for key, value in world_a.items()):
+        return "world"
     return None if committed.get("episodes") == fresh.get("episodes") else "number of episodes"
 
 

@@ -197,6 +197,18 @@ def test_remeasure_writes_what_the_binary_prints_and_keeps_a_file_whose_run_fail
     assert r.returncode == 2 and "--policy needs --out" in r.stderr
 
 
+def test_remeasure_takes_a_world_the_newer_binary_records_more_of_as_the_same():
+    sys.path.insert(0, str(DOCS))
+    import remeasure as rm
+    old = {"episodes": 20, "provenance": {"seed": 0, "world": {"kind": "mazes", "sides": [12, 20]}}}
+    more = {"episodes": 20, "provenance": {"seed": 0, "world": {"kind": "mazes", "sides": [12, 20], "cell_m": 3.0}}}
+    assert rm.same_measurement(old, more) is None
+    other = {"episodes": 20, "provenance": {"seed": 0, "world": {"kind": "mazes", "sides": [4, 8], "cell_m": 3.0}}}
+    assert rm.same_measurement(old, other) == "world"
+    assert rm.same_measurement(old, {**more, "episodes": 50}) == "number of episodes"
+    assert rm.same_measurement(old, {**more, "provenance": {**more["provenance"], "seed": 1}}) == "seed"
+
+
 if __name__ == "__main__":
     tests = [(name, f) for name, f in sorted(globals().items()) if name.startswith("test_") and callable(f)]
     failed = 0
