@@ -286,6 +286,13 @@ def terrain_of(p: dict) -> str:
     return p.get("params", {}).get("local", {}).get("sim", {}).get("terrain") or "flat"
 
 
+def same_terrain(a: str, b: str) -> bool:
+    """Whether two terrain specs name the same ground (`patches:0.3-1.0` is `patches:0.3-1`)."""
+    def canonical(t: str) -> str:
+        return re.sub(r"\d+(\.\d+)?", lambda m: format(Decimal(m.group()).normalize(), "f"), t)
+    return canonical(a) == canonical(b)
+
+
 def eval_args(rel: str) -> str:
     """The `slither` command line (without `--json` and `--policy`) rebuilt from a JSON's provenance."""
     d = load_json(rel)
@@ -621,7 +628,7 @@ def block_readme_results() -> list[str]:
     ])
     s = compare("docs/compare/shipped")
     rows.append([
-        "the same with the shipped recipe for the CPG agent",
+        "the same with the 0.5 Hz recipe (shipped until 2026-12-24) for the CPG agent",
         f"{fixed(s['budget'], 0)} min each: RL-CPG {rate(s['cpg_rows'][0]['success_rate'])} at its first evaluation "
         f"({minutes(s['cpg_rows'][0]['wall_s'])} min), {span([r['success_rate'] for r in s['cpg_rows']], rate)} "
         f"throughout; joint-space TD3 never above {rate(s['joint_max'])}"
@@ -770,12 +777,18 @@ def readme_terrain() -> tuple[list[str], list[str]]:
     parts = [f"flat {rate(flat['success_rate'])} ({sig(flat['median_time_per_m'])} s/m)"]
     parts += [f"`{t}` {rate(load_json(shipped[t])['success_rate'])}" for t in TERRAINS[1:] if t not in hard]
     parts += [f"`{t}` {rate(load_json(shipped[t])['success_rate'])}" for t in hard]
-    limits = {failures(shipped[t], "time_limit") for t in hard}
-    limit_text = f" ({limits.pop()} `time_limit` each)" if len(limits) == 1 else ""
+    failed = []
+    for t in hard:
+        reasons = sorted({f["reason"] for f in load_json(shipped[t]).get("failures", [])})
+        failed += [f"`{t}` {', '.join(f'{failures(shipped[t], r)} `{r}`' for r in reasons)}"] if reasons else []
+    limit_text = f" ({'; '.join(failed)})" if failed else ""
     prev = [terrain_file("flat-trained", t) for t in hard]
     base = [terrain_file("gait12", t) for t in hard]
     fast = [terrain_file("flat-fast", t) for t in hard]
-    used += prev + base + fast + [terrain_file("flat-fast", "flat")]
+    # The randomisation's cost, measured at 0.5 Hz: the same recipe with and without it.
+    half = [terrain_file("local-nav-0.5hz", t) for t in hard]
+    half_flat = load_json(terrain_file("local-nav-0.5hz", "flat"))
+    used += prev + base + fast + half + [terrain_file("flat-fast", "flat"), terrain_file("local-nav-0.5hz", "flat")]
     slash = lambda files: " / ".join(rate(load_json(f)["success_rate"]) for f in files)  # noqa: E731
     sweep = load_json(f"{TERRAIN_DIR}/gait_sweep.json")
     rough = sweep["speed_mps"]["rough:0.05"]
@@ -783,7 +796,7 @@ def readme_terrain() -> tuple[list[str], list[str]]:
     slopes = load_json(f"{TERRAIN_DIR}/slopes.json")
     climbs = all(slopes[f"teacher {gait_key(g)}"]["10 up"][2] > 0 for g in shipped_gaits())
     ff = load_json(terrain_file("flat-fast", "flat"))
-    faster = (1 - dec(ff["median_time_per_m"]) / dec(flat["median_time_per_m"])) * 100
+    faster = (1 - dec(ff["median_time_per_m"]) / dec(half_flat["median_time_per_m"])) * 100
     used += [f"{TERRAIN_DIR}/gait_sweep.json", f"{TERRAIN_DIR}/slopes.json"]
     episodes = {load_json(f)["episodes"] for f in shipped.values()}
     sides = maze_span(shipped["flat"])
@@ -791,10 +804,10 @@ def readme_terrain() -> tuple[list[str], list[str]]:
         ", ".join(parts) + limit_text +
         f"; the previous actor (SPEC §4's teacher shape, trained on flat ground) {slash(prev)} and the 12-gait "
         f"{slash(base)} on the last two. What made the difference: teacher gaits with the pitch lag half the yaw "
-        f"lag, up to {fixed(gain, 1)}× faster on rough ground{' and able to climb 10°' if climbs else ''}; the same "
-        f"recipe trained on flat ground does as well there ({slash(fast)}) and is {fixed(faster, 0)} % faster on "
-        f"flat, so the randomisation costs on flat ground and bought nothing measurable in {episodes.pop()} "
-        "episodes — [terrain](docs/BENCHMARKS.md)"
+        f"lag, up to {fixed(gain, 1)}× faster on rough ground{' and able to climb 10°' if climbs else ''}. At 0.5 Hz "
+        f"the recipe trained on flat ground did as well there ({slash(fast)}; randomised {slash(half)}) and was "
+        f"{fixed(faster, 0)} % faster on flat, so the randomisation costs on flat ground and bought nothing "
+        f"measurable in {episodes.pop()} episodes — [terrain](docs/BENCHMARKS.md)"
     )
     return [
         f"terrain (mazes {sides}, {load_json(shipped['flat'])['episodes']} episodes each; the shipped policy, "
@@ -802,7 +815,7 @@ def readme_terrain() -> tuple[list[str], list[str]]:
         text,
         code(eval_args(shipped["rough:0.05"]).replace("rough:0.05", "T")),
         measured_many([("shipped", shipped["flat"]), ("previous actor", prev[0]), ("12-gait", base[0]),
-                       ("flat-ground recipe", fast[0])]),
+                       ("flat-ground recipe", fast[0]), ("0.5 Hz", half[0])]),
     ], used
 
 
@@ -1112,13 +1125,17 @@ def block_bench_terrain_slopes() -> list[str]:
                  rows)
 
 
-TERRAIN_ROWS = ["shipped", "dr8-prior", "dr8-last", "flat-fast", "flat-trained", "gait12"]
+TERRAIN_ROWS = ["shipped", "local-nav-0.5hz", "dr8-prior", "dr8-last", "flat-fast", "flat-trained", "gait12"]
 
 
 def terrain_label(name: str) -> str:
     if name == "shipped":
         h = load_json("policies/local-nav.json")["extra"]
         return f"**shipped** (`shipped`; `{Path(SHIPPED_RUNS[0]).name}`, best after RL at {decisions(h['decisions'])} decisions)"
+    if name == "local-nav-0.5hz":
+        h = load_json("policies/local-nav-0.5hz.json")["extra"]
+        return (f"the 0.5 Hz recipe, shipped until 2026-12-24 (`local-nav-0.5hz`; `rlpd-seed1`, best after RL at "
+                f"{decisions(h['decisions'])} decisions)")
     if name == "dr8-prior":
         return (f"the same run's prior-phase clone, {decisions(prior_decisions('docs/learning/terrain-dr8/config.toml'))}"
                 " decisions (`dr8-prior`; `terrain-dr8`)")
@@ -1129,7 +1146,7 @@ def terrain_label(name: str) -> str:
         folder = "docs/learning/rlpd-flat-fast"
         b = best_after(metrics(f"{folder}/metrics.csv"), prior_decisions(f"{folder}/config.toml"))
         loc = load_json(f"{TERRAIN_DIR}/flat-fast-local300.json")
-        return (f"the shipped recipe on flat ground only (`flat-fast`; `rlpd-flat-fast`, best at "
+        return (f"the 0.5 Hz recipe on flat ground only (`flat-fast`; `rlpd-flat-fast`, best at "
                 f"{decisions(b['env_steps'])}; local {rate(loc['success_rate'])}, median {sig(loc['median_time_s'])} s)")
     if name == "flat-trained":
         return "the previous actor: SPEC §4's teacher shape, flat ground (`flat-trained`; `rlpd-flat-seed1`)"
@@ -1158,9 +1175,9 @@ def block_bench_terrain_mazes() -> list[str]:
             cells.append(terrain_cell(rel, name == "shipped"))
             files.append(rel)
             p = provenance(rel)
-            if terrain_of(p) != t:
+            if not same_terrain(terrain_of(p), t):
                 raise ReportError(f"{rel} was run on {terrain_of(p)}, not {t}")
-            commands.add(with_policy(eval_args(rel).replace(f" --terrain {t}", "") + " --terrain T", rel))
+            commands.add(with_policy(eval_args(rel).replace(f" --terrain {terrain_of(p)}", "") + " --terrain T", rel))
         if len(commands) != 1:
             raise ReportError(f"terrain row {name}: the runs differ in more than the terrain: {commands}")
         sources = measured_many([(f"`{Path(f).stem}`", f) for f in files])
@@ -1198,7 +1215,7 @@ def frame_pool(arm: str, terrains: list[str]) -> tuple[int, int, list[str]]:
         for t in terrains:
             rel = terrain_file(f"frame-{arm}-s{s}", t)
             d = load_json(rel)
-            if terrain_of(provenance(rel)) != t:
+            if not same_terrain(terrain_of(provenance(rel)), t):
                 raise ReportError(f"{rel} was run on {terrain_of(provenance(rel))}, not {t}")
             won, episodes = successes(d)
             wins, n = wins + won, n + episodes
@@ -1573,7 +1590,7 @@ def readme_knowledge() -> tuple[list[str], list[str]]:
         parts.setdefault(d["knowledge"], []).append(f"{worlds.split(',')[0]} {rate(d['success_rate'])}{times}")
         used.append(rel)
     accuracy = min(load_json(r)["min_map_accuracy"] for r in used)
-    p99 = max(load_json(r)["replan_ms_p99"] for r in used)
+    p99 = max(p for r in used if (p := load_json(r)["replan_ms_p99"]) is not None)  # None: a run without replans
     measured_text = "; ".join(f"`{k}`: " + ", ".join(v) for k, v in parts.items())
     full = {rate(load_json(r)["full_success_rate"]) for r in used}
     full_text = "all succeed" if full == {"1.00"} else f"succeed {span(sorted(full), str)}"
@@ -1603,7 +1620,7 @@ def block_bench_knowledge() -> list[str]:
             rate(d["full_success_rate"]),
             "—" if ratio is None else f"{fixed(ratio, 2)}×",
             fixed(d["min_map_accuracy"], 3),
-            f"{sig(d['replan_ms_median'])} / {sig(d['replan_ms_p99'])}",
+            "no replans" if d["replan_ms_median"] is None else f"{sig(d['replan_ms_median'])} / {sig(d['replan_ms_p99'])}",
             measured(rel),
         ])
     return table(["knowledge", "episodes", "command (`slither …`)", "success", "with the true map",
@@ -1751,7 +1768,7 @@ def block_readme_claims() -> list[str]:
         lo, hi = wilson(wins, n)
         speeds = [load_json(f)["median_time_per_m"] for _, f in e2e if load_json(f)["median_time_per_m"] is not None]
         e2e_text = (f"; an end-to-end policy trained on whole mazes with the scan's sector minima "
-                    f"(`configs/end-to-end.toml`, seed{'s' if len(e2e) > 1 else ''} "
+                    f"(`configs/end-to-end.toml`, the 0.5 Hz recipe, seed{'s' if len(e2e) > 1 else ''} "
                     f"{', '.join(str(seed) for seed, _ in e2e)}, the same goal alone) "
                     f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}]"
                     + (f", {sig(statistics.median(speeds))} s/m" if speeds else ""))
