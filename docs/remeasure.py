@@ -74,13 +74,13 @@ def same_measurement(committed: dict, fresh: dict) -> str | None:
 
         return None if cases(committed) == cases(fresh) else "set of cases"
     a, b = committed.get("provenance", {}), fresh.get("provenance", {})
-    if a.get("seed") != b.get("seed"):
-        return "seed"
     # A newer binary may record more of the world (`cell_m` since it became an option); every key the committed
     # file records must be the same.
     world_a, world_b = a.get("world") or {}, b.get("world") or {}
     if any(world_b.get(key) != value for key, value in world_a.items()):
         return "world"
+    if a.get("seed") != b.get("seed"):
+        return "seed"
     return None if committed.get("episodes") == fresh.get("episodes") else "number of episodes"
 
 
