@@ -37,6 +37,8 @@ SUITE = "docs/suite/shipped.json"
 # Arms of an ablation whose seed 1 is the shipped recipe's: they measure that policy as an arm, so they keep it
 # when another policy ships.
 ABLATION_ARMS = ["docs/eval/rate/*", "docs/eval/terrain/frame-*"]
+# World keys that older binaries did not record, with the value they implied (SPEC §5's 3 m cells).
+IMPLIED_WORLD = {"cell_m": 3.0}
 
 
 def measured_files(policy_sha: str) -> list[str]:
@@ -74,10 +76,12 @@ def same_measurement(committed: dict, fresh: dict) -> str | None:
 
         return None if cases(committed) == cases(fresh) else "set of cases"
     a, b = committed.get("provenance", {}), fresh.get("provenance", {})
-    # A newer binary may record more of the world (`cell_m` since it became an option); every key the committed
-    # file records must be the same.
+    # A newer binary may record more of the world (`cell_m` since it became an option): every key the committed
+    # file records must be the same, and a key it lacks must hold the value that was then implied.
     world_a, world_b = a.get("world") or {}, b.get("world") or {}
     if any(world_b.get(key) != value for key, value in world_a.items()):
+        return "world"
+    if any(key not in world_a and IMPLIED_WORLD.get(key, object()) != value for key, value in world_b.items()):
         return "world"
     if a.get("seed") != b.get("seed"):
         return "seed"

@@ -628,12 +628,12 @@ def block_readme_results() -> list[str]:
     ])
     s = compare("docs/compare/shipped")
     rows.append([
-        "the same with the 0.5 Hz recipe (shipped until 2026-12-24) for the CPG agent",
+        "the same with the default recipe of its binary for the CPG agent (0.5 Hz)",
         f"{fixed(s['budget'], 0)} min each: RL-CPG {rate(s['cpg_rows'][0]['success_rate'])} at its first evaluation "
         f"({minutes(s['cpg_rows'][0]['wall_s'])} min), {span([r['success_rate'] for r in s['cpg_rows']], rate)} "
         f"throughout; joint-space TD3 never above {rate(s['joint_max'])}"
         " — [figure](docs/compare/shipped/compare.png)",
-        code(s["command"]),
+        code(s["command"]) + (" by that binary" if s["then"] else ""),
         measured("docs/compare/shipped/compare.json"),
     ])
     used += ["docs/compare/compare.json", "docs/compare/shipped/compare.json"]
@@ -755,9 +755,7 @@ def compare(folder: str) -> dict:
     if int(j["n_step"]) != 1:
         args.append(f"--n-step {j['n_step']}")
     args.append(f"--evaluations {len(joint_rows)}")
-    # A shipped-recipe run made before 2026-12-25 trained the 0.5 Hz recipe, `shipped-0.5hz` since.
-    at_paper_rate = shipped and dec(load_toml(f"{folder}/rl-cpg-train/config.toml")["env"]["decision_s"]) == CPG_DECISION_S
-    args.append(f"--cpg-agent {('shipped-0.5hz' if at_paper_rate else 'shipped') if shipped else 'td3'}")
+    args.append(f"--cpg-agent {'shipped' if shipped else 'td3'}")
     if int(j["seed"]) != 1:
         args.append(f"--seed {j['seed']}")
     args.append(f"--out {folder}")
@@ -766,6 +764,8 @@ def compare(folder: str) -> dict:
         "cpg": agents["rl-cpg"], "joint": agents["joint-space"], "shipped": shipped,
         "budget": dec(j["budget_minutes"]), "joint_max": max(r["success_rate"] for r in joint_rows),
         "command": " ".join(args),
+        # A shipped-recipe run trains the default recipe of its binary, which decided at 0.5 Hz until 2026-12-24.
+        "then": shipped and dec(load_toml(f"{folder}/rl-cpg-train/config.toml")["env"]["decision_s"]) == CPG_DECISION_S,
     }
 
 
@@ -991,14 +991,16 @@ def block_bench_compare_shipped() -> list[str]:
     note50 = ""
     if not isinstance(cpg["time_to_50"], str) and first["wall_s"] == dec(cpg["time_to_50"]):
         note50 = f" ({rate(first['success_rate'])} at {decisions(first['env_steps'])} decisions)"
+    command = code(c["command"]) + (f" by that binary, whose default recipe it trained (`{folder}/rl-cpg-train/config.toml`)"
+                                    if c["then"] else "")
     rows = [
-        ["RL-CPG, the 0.5 Hz recipe (shipped until 2026-12-24)", f"{decisions(cpg['env_steps'])} decisions ({decisions(train[-1]['labels'])} labelled)",
+        ["RL-CPG, the default recipe of its binary (0.5 Hz)", f"{decisions(cpg['env_steps'])} decisions ({decisions(train[-1]['labels'])} labelled)",
          decisions(cpg["updates"]), f"**{to_time(cpg['time_to_50'])}**{note50}", f"**{to_time(cpg['time_to_90'])}**",
-         f"**{rate(cpg['final_success'])}** ({span(cs, rate)} at every evaluation)", code(c["command"]), src],
+         f"**{rate(cpg['final_success'])}** ({span(cs, rate)} at every evaluation)", command, src],
         ["joint space, TD3",
          f"{decisions(joint['env_steps'])} steps ({fixed(dec(joint['env_steps']) * JOINT_SPACE_STEP_S / 60, 0)} min "
          "simulated)", decisions(joint["updates"]), to_time(joint["time_to_50"]), to_time(joint["time_to_90"]),
-         f"{rate(joint['final_success'])} (never above {rate(max(jr))})", code(c["command"]), src],
+         f"{rate(joint['final_success'])} (never above {rate(max(jr))})", command, src],
     ]
     return table([f"agent", f"env steps in {fixed(c['budget'], 0)} min", "updates", "first ≥ 50 %", "first ≥ 90 %",
                   "final success", "command (`slither …`)", "date · commit · machine"], rows)

@@ -205,6 +205,8 @@ def test_remeasure_takes_a_world_the_newer_binary_records_more_of_as_the_same():
     assert rm.same_measurement(old, more) is None
     other = {"episodes": 20, "provenance": {"seed": 0, "world": {"kind": "mazes", "sides": [4, 8], "cell_m": 3.0}}}
     assert rm.same_measurement(old, other) == "world"
+    smaller = {"episodes": 20, "provenance": {"seed": 0, "world": {"kind": "mazes", "sides": [12, 20], "cell_m": 2.0}}}
+    assert rm.same_measurement(old, smaller) == "world", "a key the old file lacks must hold its implied value"
     assert rm.same_measurement(old, {**more, "episodes": 50}) == "number of episodes"
     assert rm.same_measurement(old, {**more, "provenance": {**more["provenance"], "seed": 1}}) == "seed"
 

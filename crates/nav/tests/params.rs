@@ -31,7 +31,7 @@ fn a_params_file_sets_planner_navigator_and_world() {
 fn a_params_file_that_contradicts_the_policy_or_misspells_a_key_is_refused() {
     let policy = load_policy(None).unwrap();
     for (name, text, expect) in [
-        ("local", "[local]\ndecision_s = 1.0\n", "the policy was trained with 2.0"),
+        ("local", "[local]\ndecision_s = 1.0\n", "the policy was trained with 0.2"),
         ("typo", "swich_m = 0.6\n", "unknown field `swich_m`"),
         ("world", "[world]\nheight = 1.0\n", "unknown key world.height"),
         ("negative", "stall_s = -1.0\n", "stall_s must be a finite number > 0"),
@@ -42,7 +42,7 @@ fn a_params_file_that_contradicts_the_policy_or_misspells_a_key_is_refused() {
         assert_eq!(e.lines().count(), 1, "{name}: {e}");
     }
     // Restating the policy's own value is no contradiction.
-    load_params(Some(&file("same", "[local]\ndecision_s = 2.0\n")), &policy, &WorldFlags::default()).unwrap();
+    load_params(Some(&file("same", "[local]\ndecision_s = 0.2\n")), &policy, &WorldFlags::default()).unwrap();
 }
 
 #[test]

@@ -283,22 +283,31 @@ def test_rgb_array_render_draws_the_robot_and_record_video_writes_a_file(tmp_pat
 
 def test_a_policy_given_as_a_python_callable_drives_the_same_run_as_the_file():
     # A callable obs -> action (how an SB3 or RLlib model plugs in) runs the
-    # whole navigator; the shipped policy wrapped as a Python callable takes
-    # exactly the run the navigator takes with the file itself.
+    # whole navigator on the default task (0.5 Hz); a policy file of that
+    # task wrapped as a Python callable takes exactly the run the navigator
+    # takes with the file itself.
     maze = slither.Maze(4, 4, seed=2)
-    shipped = slither.Policy()
+    paper_rate = str(Path(__file__).parents[3] / "policies" / "local-nav-0.5hz.safetensors")
+    wrapped = slither.Policy(paper_rate)
     seen = []
 
     def external(obs):
         seen.append(obs)
         assert obs.shape == (slither.OBS_DIM,) and obs.dtype == np.float32
-        return shipped(obs)
+        return wrapped(obs)
 
     by_callable = slither.navigate(maze, policy=external)
-    by_file = slither.navigate(maze)
+    by_file = slither.navigate(maze, policy=paper_rate)
     assert by_callable["reached"] and len(seen) > 5
     for key in ("reached", "reason", "sim_time_s", "travelled_m", "waypoints", "replans"):
         assert by_callable[key] == by_file[key], key
+    assert by_callable["provenance"]["policy"]["path"] == "python callable"
+    # A `Policy` itself runs as its file, on the task its header records:
+    # the shipped one at 5 Hz, exactly as `navigate` with no policy.
+    by_policy, shipped = slither.navigate(maze, policy=slither.Policy()), slither.navigate(maze)
+    for key in ("reached", "reason", "sim_time_s", "travelled_m", "waypoints", "replans"):
+        assert by_policy[key] == shipped[key], key
+    assert by_policy["sim_time_s"] != by_file["sim_time_s"], "the two policies decide at different rates"
 
     def broken(obs):
         raise RuntimeError("model exploded")

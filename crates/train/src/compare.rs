@@ -62,7 +62,8 @@ impl Default for CompareConfig {
 pub struct CompareRow {
     /// "rl-cpg" or "joint-space".
     pub agent: String,
-    /// Env steps so far (2 s decisions for rl-cpg, 20 ms steps for joint-space).
+    /// Env steps so far (decisions of the CPG agent's task for rl-cpg, 20
+    /// ms steps for joint-space).
     pub env_steps: u64,
     /// Learner updates so far.
     pub updates: u64,

@@ -12,9 +12,10 @@ use crate::method::Method;
 use crate::migrate::CONFIG_VERSION;
 use crate::sections::{PriorConfig, ScheduleConfig, TeacherConfig};
 
-/// Everything `slither train` needs, loadable from TOML. A key a file
-/// leaves out takes its value in [`TrainConfig::default`] (the shipped
-/// recipe), at any depth: an empty file is the shipped recipe.
+/// Everything `slither train` needs, loadable from TOML. A key a version 3
+/// file (or one without `version`) leaves out takes its value in
+/// [`TrainConfig::default`] (the shipped recipe), at any depth: an empty
+/// file is the shipped recipe. Older versions migrate first.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrainConfig {

@@ -75,7 +75,7 @@ pub(crate) fn v2_recipe() -> TrainConfig {
         // 2 learner updates per decision (4 was no better per decision);
         // the student explores with N(0, 0.1) while DAgger labels it.
         rollout: LoopConfig { updates_per_step: 2.0, student_noise: 0.1, ..LoopConfig::default() },
-        // Bounded by decisions (reproducible): 6.5–7.4 min on this 2-core
+        // Bounded by decisions (reproducible): 6.8–7.4 min on this 2-core
         // VM; the wall budget only stops a machine more than about 4× slower.
         schedule: ScheduleConfig { max_minutes: 30.0, max_decisions: 40_000, eval_every: 2000, ..ScheduleConfig::default() },
         prior: PriorConfig::default(),

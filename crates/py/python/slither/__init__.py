@@ -312,16 +312,23 @@ def grid_cells(grid):
 
 class Policy:
     """A policy file from `slither train` (default: the shipped policy) as a
-    callable: `Policy()(obs)` is the action the navigator would take."""
+    callable: `Policy()(obs)` is the action the navigator would take. Given
+    as `policy=` to `navigate` or `evaluate` it runs as its file, on the task
+    its header records (the shipped policy decides at 5 Hz); any other
+    callable runs on the default task (SPEC §4: 0.5 Hz)."""
 
     def __init__(self, path=None):
-        self._policy = _core.PolicyFile(None if path is None else str(path))
+        self.path = None if path is None else str(path)
+        self._policy = _core.PolicyFile(self.path)
 
     def __call__(self, obs):
         return np.asarray(self._policy(np.asarray(obs, dtype=np.float32).reshape(-1).tolist()), dtype=np.float32)
 
 
 def _optional_path(path):
+    """A file argument as the core takes it: None, a path, or a `Policy`'s file."""
+    if isinstance(path, Policy):
+        return path.path
     return None if path is None else str(path)
 
 
@@ -330,7 +337,12 @@ def _optional_terrain(terrain):
 
 
 def _policy_and_actor(policy, actor):
-    """(policy file or None, callable actor or None): a callable `policy` is the actor."""
+    """(policy file or None, callable actor or None): a `Policy` is its file, any other callable
+    `policy` is the actor."""
+    if isinstance(policy, Policy):
+        if actor is not None:
+            raise ValueError("give a policy or an actor, not both")
+        return policy.path, None
     if callable(policy):
         if actor is not None:
             raise ValueError("give a callable as policy or as actor, not both")
