@@ -1688,6 +1688,33 @@ def block_readme_suite() -> list[str]:
     return lines
 
 
+CONFINED_SUITE = "docs/suite/confined-seed1.json"  # configs/confined.toml, seed 1 (DECISIONS, "A policy for confined spaces")
+
+
+def confined_suite_test() -> str:
+    """The confined-space candidate's suite against the shipped policy's, by the rule in DECISIONS, in words."""
+    if not (DATA / CONFINED_SUITE).is_file():
+        return ""
+    (_, _, _, shipped), = [r for r in suite_reports() if r[0] == "docs/suite/shipped.json"]
+    candidate, = load_json(CONFINED_SUITE)["reports"]
+    key = lambda r: (r["tier"], r["case"], r["eval_args"])  # noqa: E731
+    base = {key(r): r for r in shipped["rows"]}
+    if candidate["suite_version"] != shipped["suite_version"] or sorted(map(key, candidate["rows"])) != sorted(base):
+        raise ReportError(f"{CONFINED_SUITE} and docs/suite/shipped.json are not the same suite: rerun one of them")
+    rows = candidate["rows"]
+    below = [r["case"] for r in rows if r["success_ci95"][1] < base[key(r)]["success_ci95"][0]]
+    above = [r["case"] for r in rows if r["success_ci95"][0] > base[key(r)]["success_ci95"][1]]
+    ratio = statistics.median(dec(r["median_time_per_m"]) / dec(base[key(r)]["median_time_per_m"]) for r in rows
+                              if r["median_time_per_m"] is not None and base[key(r)]["median_time_per_m"] is not None)
+    replaces = not below and (ratio <= dec("0.9") or bool(above))
+    weakest = min(rows, key=lambda r: dec(r["success_rate"]))
+    return (f" The confined-space candidate (`configs/confined.toml`, seed 1, `{CONFINED_SUITE}`; {measured(CONFINED_SUITE)}): "
+            f"its median time per metre is {fixed(ratio, 2)}× the shipped policy's; success below it beyond the intervals "
+            f"in {', '.join(below) if below else 'no case'}, above in {', '.join(above) if above else 'no case'}; its "
+            f"weakest case {weakest['tier']} {weakest['case']} {rate(weakest['success_rate'])}: by the rule in DECISIONS it "
+            f"{'replaces' if replaces else 'does not replace'} the shipped policy.")
+
+
 def block_bench_suite() -> list[str]:
     reports = suite_reports()
     rows = []
@@ -1705,7 +1732,7 @@ def block_bench_suite() -> list[str]:
     wall += " (builds or tests ran beside each run, so these are bounds, not benchmarks)"
     lines = table(["case", "alone (`slither …`)"] + names, rows)
     lines += ["", f"Commands: {commands} (one file each in docs/suite/). Wall time of the whole suite: {wall}. "
-              f"Measured {measured_many([(n, rel) for rel, n, _, _ in reports])}."]
+              f"Measured {measured_many([(n, rel) for rel, n, _, _ in reports])}.{confined_suite_test()}"]
     return lines
 
 

@@ -16,7 +16,8 @@ fn file(name: &str, text: &str) -> std::path::PathBuf {
 fn a_params_file_sets_planner_navigator_and_world() {
     let policy = load_policy(None).unwrap();
     let (cfg, h) = load_params(None, &policy, &WorldFlags::default()).unwrap();
-    assert_eq!((cfg, h.wall_height_m, h.cell_m), (NavConfig::default(), 1.0, 3.0), "no file: the defaults and SPEC §5's walls");
+    let trained = slither_nav::nav_config_for(&policy).unwrap();
+    assert_eq!((cfg, h.wall_height_m, h.cell_m), (trained, 1.0, 3.0), "no file: the policy's task and SPEC §5's walls");
     let p = file("ok", "switch_m = 0.6\nmax_replans = 8\n[plan]\nmargin_m = 0.25\n[world]\nwall_height_m = 0.8\ncell_m = 2.0\n");
     let (cfg, h) = load_params(Some(&p), &policy, &WorldFlags::default()).unwrap();
     assert_eq!((cfg.switch_m, cfg.max_replans, cfg.plan.margin_m, h.wall_height_m, h.cell_m), (0.6, 8, 0.25, 0.8, 2.0));
