@@ -150,7 +150,8 @@ fn navigation_runs_the_task_the_policy_was_trained_on() {
     assert_eq!((cfg.local.decision_s, cfg.local.episode_decisions), (0.2, 800));
     assert_eq!(NavConfig { local: NavConfig::default().local, ..cfg.clone() }, NavConfig::default(), "only the task differs");
     // The 0.5 Hz policy was trained on the default task.
-    let previous = Policy::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../policies/local-nav-0.5hz.safetensors"))).unwrap();
+    let previous =
+        Policy::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../policies/local-nav-0.5hz.safetensors"))).unwrap();
     assert_eq!(slither_nav::nav_config_for(&previous).unwrap(), NavConfig::default(), "trained on the defaults");
     // A policy whose header records a 1 s decision period navigates with it.
     let mut changed: Policy = shipped.clone();
