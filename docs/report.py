@@ -1360,34 +1360,40 @@ def rate_suite_file(hz: str) -> str:
     return f"docs/suite/rate-{hz}hz-seed1.json"
 
 
+def suite_against(rel: str, base_rel: str) -> tuple[Decimal, int, list[str], list[str], dict]:
+    """A one-policy suite file against another's, as the suite tests of DECISIONS read it: the median over the
+    cases of its time per metre over the base's, how many cases have both, the cases whose success is below and
+    above the base's beyond the 95 % intervals, and its report."""
+    reports = load_json(rel)["reports"]
+    if len(reports) != 1:
+        raise ReportError(f"{rel} holds {len(reports)} reports; the suite test takes one policy")
+    candidate, (base_report,) = reports[0], load_json(base_rel)["reports"]
+    key = lambda r: (r["tier"], r["case"], r["eval_args"])  # noqa: E731
+    base = {key(r): r for r in base_report["rows"]}
+    rows = candidate["rows"]
+    if candidate["suite_version"] != base_report["suite_version"] or sorted(map(key, rows)) != sorted(base):
+        raise ReportError(f"{rel} and {base_rel} are not the same suite: rerun one of them")
+    below = [r["case"] for r in rows if r["success_ci95"][1] < base[key(r)]["success_ci95"][0]]
+    above = [r["case"] for r in rows if r["success_ci95"][0] > base[key(r)]["success_ci95"][1]]
+    ratios = [dec(r["median_time_per_m"]) / dec(base[key(r)]["median_time_per_m"]) for r in rows
+              if r["median_time_per_m"] is not None and base[key(r)]["median_time_per_m"] is not None]
+    if not ratios:
+        raise ReportError(f"{rel}: no case has a time per metre on both policies")
+    return statistics.median(ratios), len(ratios), below, above, candidate
+
+
 def rate_suite_test(hz: str) -> str:
     """The suite test of DECISIONS for seed 1 of `hz`, in words (or that it has not run)."""
     rel = rate_suite_file(hz)
     if not (DATA / rel).is_file():
         return f"Its seed 1 has not run the suite yet (`{rel}`)."
     # Against the policy it would replace: the 0.5 Hz one, shipped until 2026-12-24.
-    (_, _, _, shipped_report), = [r for r in suite_reports() if r[0] == PREVIOUS_SUITE]
-    candidate = load_json(rel)["reports"]
-    if len(candidate) != 1:
-        raise ReportError(f"{rel} holds {len(candidate)} reports; the suite test takes one policy")
-    candidate = candidate[0]
+    ratio, cases, below, above, candidate = suite_against(rel, PREVIOUS_SUITE)
     if candidate["policy"]["sha256"] != provenance(rate_files(hz, 1)[1])["policy"]["sha256"]:
         raise ReportError(f"{rel} ran another policy than {hz} Hz seed 1's evaluations")
-    key = lambda r: (r["tier"], r["case"], r["eval_args"])  # noqa: E731
-    shipped = {key(r): r for r in shipped_report["rows"]}
-    rows = candidate["rows"]
-    if candidate["suite_version"] != shipped_report["suite_version"] or sorted(map(key, rows)) != sorted(shipped):
-        raise ReportError(f"{rel} and {PREVIOUS_SUITE} are not the same suite: rerun one of them")
-    below = [r["case"] for r in rows if r["success_ci95"][1] < shipped[key(r)]["success_ci95"][0]]
-    above = [r["case"] for r in rows if r["success_ci95"][0] > shipped[key(r)]["success_ci95"][1]]
-    ratios = [dec(r["median_time_per_m"]) / dec(shipped[key(r)]["median_time_per_m"]) for r in rows
-              if r["median_time_per_m"] is not None and shipped[key(r)]["median_time_per_m"] is not None]
-    if not ratios:
-        raise ReportError(f"{rel}: no case has a time per metre on both policies")
-    ratio = statistics.median(ratios)
     passes = not below and ratio <= dec("0.9")
     return (f"Its seed 1 on the suite (`suite --json --policy P`, `{rel}`; {measured(rel)}): the median time per "
-            f"metre over the {len(ratios)} cases is {fixed(ratio, 2)}× the 0.5 Hz policy's (`{PREVIOUS_SUITE}`); success below it beyond "
+            f"metre over the {cases} cases is {fixed(ratio, 2)}× the 0.5 Hz policy's (`{PREVIOUS_SUITE}`); success below it beyond "
             f"the intervals in {', '.join(below) if below else 'no case'}, above it in "
             f"{', '.join(above) if above else 'no case'}: it {'passes' if passes else 'fails'} the suite test.")
 
@@ -1695,19 +1701,9 @@ def confined_suite_test() -> str:
     """The confined-space candidate's suite against the shipped policy's, by the rule in DECISIONS, in words."""
     if not (DATA / CONFINED_SUITE).is_file():
         return ""
-    (_, _, _, shipped), = [r for r in suite_reports() if r[0] == "docs/suite/shipped.json"]
-    candidate, = load_json(CONFINED_SUITE)["reports"]
-    key = lambda r: (r["tier"], r["case"], r["eval_args"])  # noqa: E731
-    base = {key(r): r for r in shipped["rows"]}
-    if candidate["suite_version"] != shipped["suite_version"] or sorted(map(key, candidate["rows"])) != sorted(base):
-        raise ReportError(f"{CONFINED_SUITE} and docs/suite/shipped.json are not the same suite: rerun one of them")
-    rows = candidate["rows"]
-    below = [r["case"] for r in rows if r["success_ci95"][1] < base[key(r)]["success_ci95"][0]]
-    above = [r["case"] for r in rows if r["success_ci95"][0] > base[key(r)]["success_ci95"][1]]
-    ratio = statistics.median(dec(r["median_time_per_m"]) / dec(base[key(r)]["median_time_per_m"]) for r in rows
-                              if r["median_time_per_m"] is not None and base[key(r)]["median_time_per_m"] is not None)
+    ratio, _, below, above, candidate = suite_against(CONFINED_SUITE, "docs/suite/shipped.json")
     replaces = not below and (ratio <= dec("0.9") or bool(above))
-    weakest = min(rows, key=lambda r: dec(r["success_rate"]))
+    weakest = min(candidate["rows"], key=lambda r: dec(r["success_rate"]))
     return (f" The confined-space candidate (`configs/confined.toml`, seed 1, `{CONFINED_SUITE}`; {measured(CONFINED_SUITE)}): "
             f"its median time per metre is {fixed(ratio, 2)}× the shipped policy's; success below it beyond the intervals "
             f"in {', '.join(below) if below else 'no case'}, above in {', '.join(above) if above else 'no case'}; its "
