@@ -1793,7 +1793,7 @@ def block_readme_claims() -> list[str]:
         lo, hi = wilson(wins, n)
         speeds = [load_json(f)["median_time_per_m"] for _, f in e2e if load_json(f)["median_time_per_m"] is not None]
         e2e_text = (f"; an end-to-end policy trained on whole mazes with the scan's sector minima "
-                    f"(`configs/end-to-end.toml`, the 0.5 Hz recipe, seed{'s' if len(e2e) > 1 else ''} "
+                    f"(`configs/end-to-end-0.5hz.toml`, the 0.5 Hz recipe, seed{'s' if len(e2e) > 1 else ''} "
                     f"{', '.join(str(seed) for seed, _ in e2e)}, the same goal alone) "
                     f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}]"
                     + (f", {sig(statistics.median(speeds))} s/m" if speeds else ""))

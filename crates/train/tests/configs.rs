@@ -275,16 +275,20 @@ fn the_lillicrap_config_is_the_ddpg_papers_settings_on_the_papers_networks() {
 }
 
 #[test]
-fn the_end_to_end_config_is_the_05_hz_recipe_in_whole_mazes_with_range_features() {
-    // Its runs used the recipe shipped until 2026-12-24.
-    let shipped = load("configs/decision-rate-0.5hz.toml");
-    let e2e = load("configs/end-to-end.toml");
-    assert_eq!(e2e.env.observation, slither_task::ObservationLayout::Paper21Sectors8);
-    assert_eq!(e2e.env.maze, Some(slither_task::MazeEpisodes { sides: [4, 8], cell_m: 3.0, wall_height_m: 1.0 }));
-    // Nothing else differs: the recipe and its budget are the shipped ones.
-    let same = TrainConfig {
-        env: slither_task::LocalNavConfig { observation: shipped.env.observation, maze: None, ..e2e.env.clone() },
-        ..e2e.clone()
-    };
-    assert_eq!(same, shipped);
+fn the_end_to_end_configs_are_their_recipes_in_whole_mazes_with_range_features() {
+    // The arm on the shipped recipe, and on the 0.5 Hz one shipped until 2026-12-24.
+    for (recipe, arm) in
+        [("policies/local-nav.toml", "configs/end-to-end.toml"), ("configs/decision-rate-0.5hz.toml", "configs/end-to-end-0.5hz.toml")]
+    {
+        let shipped = load(recipe);
+        let e2e = load(arm);
+        assert_eq!(e2e.env.observation, slither_task::ObservationLayout::Paper21Sectors8, "{arm}");
+        assert_eq!(e2e.env.maze, Some(slither_task::MazeEpisodes { sides: [4, 8], cell_m: 3.0, wall_height_m: 1.0 }), "{arm}");
+        // Nothing else differs: the recipe and its budget are the shipped ones.
+        let same = TrainConfig {
+            env: slither_task::LocalNavConfig { observation: shipped.env.observation, maze: None, ..e2e.env.clone() },
+            ..e2e.clone()
+        };
+        assert_eq!(same, shipped, "{arm}");
+    }
 }
