@@ -12,9 +12,11 @@
 //! version 2.
 //!
 //! In version 2 (0.2.0 to 2026-12-24) a key left out meant the recipe of
-//! that time, which decided at 0.5 Hz ([`v2_recipe`]). The migration writes
-//! every key of it out, so such a file keeps its meaning in version 3, where
-//! a key left out means the 5 Hz recipe shipped since.
+//! that time, which decided at 0.5 Hz
+//! ([`TrainConfig::recipe_at_paper_rate`](crate::TrainConfig::recipe_at_paper_rate)).
+//! The migration writes every key of it out, so such a file keeps its
+//! meaning in version 3, where a key left out means the 5 Hz recipe shipped
+//! since.
 
 use serde::Serialize;
 use slither_learn::{AgentConfig, LoopConfig};
