@@ -253,8 +253,12 @@ def test_navigate_and_evaluate_carry_the_cli_provenance():
     p = summary["provenance"]
     assert p["seed"] == 5 and p["policy"]["path"] == "shipped" and len(p["policy"]["sha256"]) == 64
     assert p["world"]["kind"] == "maze" and "params" in p
-    by_callable = slither.navigate(slither.Maze(2, 2, seed=1), policy=slither.Policy())
+    shipped = slither.Policy()
+    by_callable = slither.navigate(slither.Maze(2, 2, seed=1), policy=lambda obs: shipped(obs))
     assert by_callable["provenance"]["policy"]["path"] == "python callable"
+    # A `Policy` runs as its file, and is recorded as it.
+    by_policy = slither.navigate(slither.Maze(2, 2, seed=1), seed=5, policy=shipped)["provenance"]["policy"]
+    assert by_policy == p["policy"], by_policy
     r = slither.evaluate(2, sizes=(2, 2), seed=4)
     assert r["provenance"]["world"] == {"kind": "mazes", "sides": [2, 2], "wall_height_m": 1.0, "cell_m": 3.0}
 
