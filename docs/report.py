@@ -1734,7 +1734,10 @@ def block_bench_suite() -> list[str]:
 
 # The paper's claims (quoted from its text) beside what slither measured.
 GOAL_ONLY = "docs/eval/goal-only-m4-8.json"  # the shipped actor without A* waypoints, NAV's m4-8 episodes
-END_TO_END = "docs/eval/end-to-end/e2e-seed{s}-m4-8.json"  # configs/end-to-end.toml's policies, the same episodes
+# The end-to-end arm's policies on the same episodes: configs/end-to-end.toml's (the shipped 5 Hz recipe; the verdict's
+# arm) and configs/end-to-end-0.5hz.toml's (the recipe shipped when the arm first ran), reported beside it.
+END_TO_END = "docs/eval/end-to-end/e2e5-seed{s}-m4-8.json"
+END_TO_END_05HZ = "docs/eval/end-to-end/e2e-seed{s}-m4-8.json"
 E2E_SEEDS = (1, 2, 3)
 COMPARE_TD3 = "docs/compare/compare.csv"
 DDPG_PAPER = "docs/learning/ddpg-paper-nets/metrics.csv"
@@ -1786,18 +1789,27 @@ def block_readme_claims() -> list[str]:
     # without a plan is below the hierarchy beyond the 95 % intervals.
     planned_lo = wilson(*successes(planned))[0]
     holds = wilson(*successes(direct))[1] < planned_lo
-    e2e = [(seed, END_TO_END.format(s=seed)) for seed in E2E_SEEDS if (DATA / END_TO_END.format(s=seed)).is_file()]
+
+    def pooled(pattern: str) -> tuple[list, str, float]:
+        """The arm's files, '0.42 [0.34, 0.50], 7.20 s/m' pooled over its seeds, and its upper bound."""
+        files = [(seed, pattern.format(s=seed)) for seed in E2E_SEEDS if (DATA / pattern.format(s=seed)).is_file()]
+        if not files:
+            return [], "", 1.0
+        wins, n = map(sum, zip(*(successes(load_json(f)) for _, f in files)))
+        lo, hi = wilson(wins, n)
+        speeds = [load_json(f)["median_time_per_m"] for _, f in files if load_json(f)["median_time_per_m"] is not None]
+        return files, (f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}]"
+                       + (f", {sig(statistics.median(speeds))} s/m" if speeds else "")), hi
+
+    e2e, e2e_result, e2e_hi = pooled(END_TO_END)
+    e2e_half, half_result, _ = pooled(END_TO_END_05HZ)
     e2e_text = ""
     if e2e:
-        wins, n = map(sum, zip(*(successes(load_json(f)) for _, f in e2e)))
-        lo, hi = wilson(wins, n)
-        speeds = [load_json(f)["median_time_per_m"] for _, f in e2e if load_json(f)["median_time_per_m"] is not None]
         e2e_text = (f"; an end-to-end policy trained on whole mazes with the scan's sector minima "
-                    f"(`configs/end-to-end-0.5hz.toml`, the 0.5 Hz recipe, seed{'s' if len(e2e) > 1 else ''} "
-                    f"{', '.join(str(seed) for seed, _ in e2e)}, the same goal alone) "
-                    f"{fixed(wins / n, 2)} [{fixed(lo, 2)}, {fixed(hi, 2)}]"
-                    + (f", {sig(statistics.median(speeds))} s/m" if speeds else ""))
-        holds = holds and hi < planned_lo
+                    f"(`configs/end-to-end.toml`, seed{'s' if len(e2e) > 1 else ''} "
+                    f"{', '.join(str(seed) for seed, _ in e2e)}, the same goal alone) {e2e_result}"
+                    + (f"; on the 0.5 Hz recipe {half_result}" if e2e_half else ""))
+        holds = holds and e2e_hi < planned_lo
     rows.append(["\"the global planning module decomposes complex navigation problems into reusable simple local "
                  "navigation problems\"",
                  f"mazes {maze_span(GOAL_ONLY)}, {direct['episodes']} episodes: with A* waypoints {nav_result(NAV[1][1])}; "
@@ -1875,7 +1887,7 @@ def block_readme_claims() -> list[str]:
     sources = [("training", f"{SHIPPED_RUNS[0]}/metrics.csv"), ("suite", "docs/suite/shipped.json"),
                ("goal only", GOAL_ONLY)]
     rate_evals = [f for a in arms.values() for f in a["files"] if f.endswith(".json")]
-    summaries = {"decision rate": measured_summary(rate_evals)} | ({"end to end": measured_summary([f for _, f in e2e])} if e2e else {})
+    summaries = {"decision rate": measured_summary(rate_evals)} | ({"end to end": measured_summary([f for _, f in e2e + e2e_half])} if e2e else {})
     sources += [("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER), ("DDPG, the DDPG paper's settings", DDPG_LILLICRAP)]
     extra = "; ".join(f"{what}: {src}" for what, src in summaries.items())
     return lines + ["", f"Measured {measured_many(sources)}; {extra}."]
