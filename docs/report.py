@@ -1708,7 +1708,8 @@ def confined_suite_test() -> str:
             f"its median time per metre is {fixed(ratio, 2)}× the shipped policy's; success below it beyond the intervals "
             f"in {', '.join(below) if below else 'no case'}, above in {', '.join(above) if above else 'no case'}; its "
             f"weakest case {weakest['tier']} {weakest['case']} {rate(weakest['success_rate'])}: by the rule in DECISIONS it "
-            f"{'replaces' if replaces else 'does not replace'} the shipped policy.")
+            f"{'replaces' if replaces else 'does not replace'} the shipped policy"
+            + ("." if replaces else "; it is kept as a named baseline, `--policy policies/confined.safetensors`."))
 
 
 def block_bench_suite() -> list[str]:

@@ -153,6 +153,10 @@ fn navigation_runs_the_task_the_policy_was_trained_on() {
     let previous =
         Policy::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../policies/local-nav-0.5hz.safetensors"))).unwrap();
     assert_eq!(slither_nav::nav_config_for(&previous).unwrap(), NavConfig::default(), "trained on the defaults");
+    // The confined-space baseline takes the scan's 8 sector minima as well.
+    let confined = load_policy(Some(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../policies/confined.safetensors")))).unwrap();
+    let layout = slither_nav::nav_config_for(&confined).unwrap().local.observation;
+    assert_eq!((layout.to_string().as_str(), layout.dim()), ("paper-21+sectors-8", 29));
     // A policy whose header records a 1 s decision period navigates with it.
     let mut changed: Policy = shipped.clone();
     changed.header.extra["config"]["env"]["decision_s"] = 1.0.into();
