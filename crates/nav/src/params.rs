@@ -19,7 +19,7 @@
 //! [sensor]                # the range sensor (RangeSensorConfig), used unless knowledge is full
 //! max_range_m = 4.0
 //! [map]                   # the map built from its scans (MapConfig)
-//! unknown_cost = 252
+//! unknown_cost = 42
 //! ```
 
 use std::path::Path;

@@ -37,10 +37,10 @@ pub struct MapConfig {
     /// takes ⌈(prior + |free_below|) / |miss|⌉ = 7 beams through it to clear.
     pub prior_log_odds: f64,
     /// Cost of planning through an unknown cell, in the inflation's units
-    /// (0 … 252, weighed by the planner's `cost_weight`): 252 with
-    /// `cost_weight` 3 makes a step into unknown space 4× its length, so a
+    /// (0 … 252, weighed by the planner's `cost_weight`): 42 with
+    /// `cost_weight` 3 makes a step into unknown space 1.5× its length, so a
     /// known way round is taken before one through unseen space that is up
-    /// to 4× shorter (chosen on tuning mazes: docs/DECISIONS.md).
+    /// to 1.5× shorter (chosen on tuning mazes: docs/DECISIONS.md).
     pub unknown_cost: u16,
 }
 
@@ -53,7 +53,7 @@ impl Default for MapConfig {
             occupied_above: 0.6,
             free_below: -0.6,
             prior_log_odds: 2.0,
-            unknown_cost: 252,
+            unknown_cost: 42,
         }
     }
 }
