@@ -52,6 +52,45 @@ fn navigate_records_one_joint_state_per_trajectory_row_and_every_topic() {
 }
 
 #[test]
+fn the_map_as_built_is_recorded_at_most_every_five_simulated_seconds_and_at_the_end() {
+    let d = temp("record-map-interval");
+    let rec = d.join("run.mcap");
+    let (ok, _, err) = slither(&[
+        "navigate",
+        "--maze",
+        "4x4",
+        "--seed",
+        "2",
+        "--knowledge",
+        "none",
+        "--out",
+        d.to_str().unwrap(),
+        "--record",
+        rec.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let bytes = std::fs::read(&rec).unwrap();
+    let stamps = |topic: &str| -> Vec<f64> {
+        mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.unwrap())
+            .filter(|m| m.channel.topic == topic)
+            .map(|m| m.log_time as f64 * 1e-9)
+            .collect()
+    };
+    let (maps, joints) = (stamps("/map"), stamps("/joint_states"));
+    let end_s = *joints.last().unwrap();
+    assert!(end_s > 4.0 * slither_nav::MAP_INTERVAL_S, "a run long enough to throttle: {end_s} s");
+    assert!(maps.len() >= 3, "the map as built is recorded as it grows: {maps:?}");
+    // Every gap is the interval or more, but the last: the map at the end.
+    let (last, earlier) = maps.split_last().unwrap();
+    assert!(earlier.windows(2).all(|w| w[1] - w[0] >= slither_nav::MAP_INTERVAL_S - 1e-9), "{maps:?}");
+    assert!((last - end_s).abs() < 0.1, "the final map at {last} s, the run ended at {end_s} s");
+    // The scans came at 10 Hz all along, far more often than the maps.
+    assert!(stamps("/scan").len() as f64 > 5.0 * maps.len() as f64);
+}
+
+#[test]
 fn eval_records_each_episode_in_its_own_file() {
     let d = temp("record-eval");
     let dir = d.join("episodes");

@@ -57,6 +57,7 @@ pub use outcome::{NavOutcome, NavRecord, NavSummary, Reason, Replan, ReplanCause
 pub use params::{RunSetup, WorldFlags, callable_settings, load_params};
 pub use provenance::{PolicySource, Provenance, round_floats};
 pub use run::NavRun;
+pub use sensing::MAP_INTERVAL_S;
 pub use shipped::{SHIPPED_POLICY, load_policy, load_policy_with_source, nav_config_for};
 pub use trajectory::{KEPT_SAMPLES, Sample, Thinned, TrajectoryCsv, TrajectoryRows};
 pub use world::{Endpoints, Route, World, WorldSettings, WorldSource, grid_walls, maze_walls};

@@ -13,7 +13,7 @@
 //! | `/joint_states` | `sensor_msgs/JointState` | every sample: `joint1` … `joint11`, angle, rate, motor torque |
 //! | `/imu` | `sensor_msgs/Imu` | every sample: head attitude, rate and specific force |
 //! | `/odom` | `nav_msgs/Odometry` | every sample: the CoM, with the head's attitude; twist in that frame |
-//! | `/map` | `nav_msgs/OccupancyGrid` | latched: the map the robot plans on, at the start and at each decision after a scan changed it |
+//! | `/map` | `nav_msgs/OccupancyGrid` | latched: the map the robot plans on, at the start, at a decision when a scan changed it and the last was 5 s ago or more (`MAP_INTERVAL_S`), and at the end |
 //! | `/plan` | `nav_msgs/Path` | every plan and replan |
 //! | `/waypoint` | `geometry_msgs/PoseStamped` | each new waypoint |
 //! | `/scan` | `sensor_msgs/LaserScan` | every scan, in frame `laser` |

@@ -22,7 +22,15 @@ pub(crate) struct Sensing {
     scans: Thinned<Scan>,
     /// A scan changed the map since an observer last saw it.
     map_unshown: bool,
+    /// When an observer last saw the map, s.
+    map_shown_s: Option<f64>,
 }
+
+/// The shortest time between two maps shown to an observer, s of simulated
+/// time: slam_toolbox's `map_update_interval` default. Each is the whole
+/// grid (2.25 MB on a 50×50 maze), and showing one at every 5 Hz decision
+/// made a 3,000 s run's recording 26 GB.
+pub const MAP_INTERVAL_S: f64 = 5.0;
 
 impl Sensing {
     /// The sensing for `cfg.knowledge` in `world` (None under `full`: the
@@ -42,7 +50,7 @@ impl Sensing {
             beam_angles_rad,
             max_range_m: cfg.sensor.max_range_m,
         };
-        Ok(Some(Sensing { map, sensor, record, scans: Thinned::new(KEPT_SAMPLES), map_unshown: true }))
+        Ok(Some(Sensing { map, sensor, record, scans: Thinned::new(KEPT_SAMPLES), map_unshown: true, map_shown_s: None }))
     }
 
     /// A plan on the map as known, by its incremental search; when that
@@ -75,9 +83,13 @@ impl Sensing {
     }
 
     /// Shows the map to `observer` at `t_s` if a scan changed it since it
-    /// was last shown.
-    pub(crate) fn show_map(&mut self, t_s: f64, observer: &mut dyn RunObserver) {
-        if std::mem::take(&mut self.map_unshown) {
+    /// was last shown, and that was [`MAP_INTERVAL_S`] ago or more (`last`:
+    /// however recently, the run is over).
+    pub(crate) fn show_map(&mut self, t_s: f64, observer: &mut dyn RunObserver, last: bool) {
+        let due = last || self.map_shown_s.is_none_or(|shown| t_s - shown >= MAP_INTERVAL_S);
+        if self.map_unshown && due {
+            self.map_unshown = false;
+            self.map_shown_s = Some(t_s);
             observer.map(t_s, self.map.grid());
         }
     }
