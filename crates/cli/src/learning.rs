@@ -146,3 +146,31 @@ pub fn compare(
     println!("wrote {}/{{compare.csv, compare.json, compare.png}}", out.display());
     Ok(())
 }
+
+/// `slither probe`: each run's actor and critic on the states all of them share.
+pub fn probe(runs: &[std::path::PathBuf], states_per_run: usize, json: bool) -> Result<()> {
+    use slither_train::probe::{OMEGA_SWEEP, ProbedRun, probe, shared_states};
+    let loaded = runs.iter().map(|dir| ProbedRun::load(dir)).collect::<Result<Vec<_>, _>>()?;
+    let states = shared_states(&loaded, states_per_run);
+    let probes: Vec<_> = loaded.iter().map(|run| probe(run, &states)).collect();
+    let list = |v: &[f32]| v.iter().map(|x| format!("{x:+.2}")).collect::<Vec<_>>().join(" ");
+    println!("{} states, {states_per_run} from each run's replay data; actions normalised to [-1, 1], ω is dimension 2", states.len());
+    for p in &probes {
+        println!("{} ({}, {} decisions):", p.run, p.dir, p.decisions);
+        println!("  action mean   {}", list(&p.action_mean));
+        println!("  action std    {}", list(&p.action_std));
+        println!("  pinned (>0.99) {}", list(&p.saturated));
+        println!(
+            "  mean |ω| {:.2}; the critic prefers full ω to none in {:.0} % of the states; its best ω is {:.2} from the actor's",
+            p.omega_abs_mean,
+            100.0 * p.prefers_motion,
+            p.omega_gap
+        );
+        let sweep: Vec<String> = OMEGA_SWEEP.iter().zip(&p.q_by_omega).map(|(w, q)| format!("{w:+.2}: {q:.2}")).collect();
+        println!("  Q by ω        {}", sweep.join(", "));
+    }
+    if json {
+        println!("{}", serde_json::json!({ "states": states.len(), "omega_sweep": OMEGA_SWEEP, "runs": probes }));
+    }
+    Ok(())
+}

@@ -225,6 +225,19 @@ enum Command {
         #[arg(long, default_value = "shipped")]
         cpg_agent: CpgAgent,
     },
+    /// What training runs' networks do on the same states: the actor's actions and the critic's value of
+    /// ω (from each run's resumable state.safetensors).
+    Probe {
+        /// Training output directories (each with config.toml and state.safetensors).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// States taken from each run's replay data (the same set for every run).
+        #[arg(long, default_value_t = 500)]
+        states_per_run: usize,
+        /// Print one JSON object as the last line.
+        #[arg(long)]
+        json: bool,
+    },
     /// Overlay the learning curves of several `slither train` runs (one run: redraw its learning curve).
     Curves {
         /// Training output directories (each with a metrics.csv), policy files with their
@@ -626,6 +639,7 @@ fn main() {
             commands::export(matches!(format, ExportFormat::Mjcf), out.as_deref(), policy.as_deref())
         }
         Command::Curves { runs, out, title } => learning::curves(&runs, &out, &title),
+        Command::Probe { runs, states_per_run, json } => learning::probe(&runs, states_per_run, json),
         Command::Bench { what: BenchWhat::Compare, json, baseline, of, rounds } => {
             commands::bench_compare(baseline.as_deref(), of, rounds as usize, json)
         }

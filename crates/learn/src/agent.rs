@@ -345,6 +345,15 @@ impl Agent {
         self.actor.predict(&x)
     }
 
+    /// Each critic's value of `action` in one raw observation (what a run
+    /// believes, for probing it: `slither probe`).
+    pub fn q_values(&self, obs: &[f32], action: &[f32]) -> Vec<f32> {
+        let mut row = obs.to_vec();
+        self.normalizer.normalize(&mut row);
+        row.extend_from_slice(action);
+        self.critics.iter().map(|c| c.predict(&row)[0]).collect()
+    }
+
     /// Samples a minibatch and normalises its observations. With `prior`,
     /// RLPD's symmetric sampling (Ball et al. 2023): `prior_fraction` of the
     /// rows come from the prior data, the rest from `replay` (all from the

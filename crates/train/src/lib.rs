@@ -29,6 +29,7 @@ pub mod method;
 pub mod metrics;
 pub mod migrate;
 pub mod phases;
+pub mod probe;
 pub mod run;
 pub mod sections;
 pub mod state;

@@ -67,6 +67,28 @@ impl Tally {
     }
 }
 
+/// The tensors of a training state.
+pub(crate) type StateTensors = std::collections::HashMap<String, (Vec<usize>, Vec<f32>)>;
+
+/// Reads the training state at `path` into `agent` (built with the run's
+/// config), returning its counters and every tensor it holds.
+pub(crate) fn read_state(path: &Path, agent: &mut Agent) -> Result<(Counters, StateTensors), TrainError> {
+    let name = path.display().to_string();
+    let bad = |reason: String| TrainError::BadState { path: name.clone(), reason };
+    let bytes = std::fs::read(path).map_err(|cause| TrainError::NoState { path: name.clone(), cause })?;
+    let (tensors, meta) = slither_learn::checkpoint::tensors_from_bytes(&bytes, &name)?;
+    let c: Counters = serde_json::from_str(meta.get("counters").map(|s| s.as_str()).unwrap_or(""))
+        .map_err(|e| bad(format!("not a slither training state ({e})")))?;
+    if c.format != STATE_FORMAT {
+        return Err(bad(format!(
+            "training state format '{}', this build reads '{STATE_FORMAT}' (resume with the build that wrote it, or start a new run)",
+            c.format
+        )));
+    }
+    agent.load_state_tensors(&tensors).map_err(|e| bad(format!("{e} (was it written with another config?)")))?;
+    Ok((c, tensors))
+}
+
 /// The files of a run in `out`.
 struct Files {
     dir: PathBuf,
@@ -101,19 +123,8 @@ impl Files {
         agent: &mut Agent,
         rows: &mut Vec<MetricsRow>,
     ) -> Result<(Counters, Saved), TrainError> {
-        let name = self.state.display().to_string();
-        let bad = |reason: String| TrainError::BadState { path: name.clone(), reason };
-        let bytes = std::fs::read(&self.state).map_err(|cause| TrainError::NoState { path: name.clone(), cause })?;
-        let (tensors, meta) = slither_learn::checkpoint::tensors_from_bytes(&bytes, &name)?;
-        let c: Counters = serde_json::from_str(meta.get("counters").map(|s| s.as_str()).unwrap_or(""))
-            .map_err(|e| bad(format!("not a slither training state ({e})")))?;
-        if c.format != STATE_FORMAT {
-            return Err(bad(format!(
-                "training state format '{}', this build reads '{STATE_FORMAT}' (resume with the build that wrote it, or start a new run)",
-                c.format
-            )));
-        }
-        agent.load_state_tensors(&tensors).map_err(|e| bad(format!("{e} (was it written with another config?)")))?;
+        let (c, tensors) = read_state(&self.state, agent)?;
+        let bad = |reason: String| TrainError::BadState { path: self.state.display().to_string(), reason };
         let load = |prefix: &str| -> Result<Replay, TrainError> {
             let mut r = Replay::new(cfg.env.observation.dim(), act_dim, cfg.rollout.buffer_size);
             r.load_tensors(prefix, &tensors).map_err(bad)?;
