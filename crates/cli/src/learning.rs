@@ -149,17 +149,25 @@ pub fn compare(
 
 /// `slither probe`: each run's actor and critic on the states all of them share.
 pub fn probe(runs: &[std::path::PathBuf], states_per_run: usize, json: bool) -> Result<()> {
-    use slither_train::probe::{OMEGA_SWEEP, ProbedRun, probe, shared_states};
-    let loaded = runs.iter().map(|dir| ProbedRun::load(dir)).collect::<Result<Vec<_>, _>>()?;
-    let states = shared_states(&loaded, states_per_run);
+    use slither_train::probe::{OMEGA_INDEX, OMEGA_SWEEP, ProbedRun, probe, shared_states};
+    let loaded = runs.iter().map(|dir| ProbedRun::load(dir, states_per_run)).collect::<Result<Vec<_>, _>>()?;
+    let states = shared_states(&loaded)?;
+    if states.is_empty() {
+        anyhow::bail!("no states to probe: the runs' replay data is empty (probe a run after its first evaluation)");
+    }
     let probes: Vec<_> = loaded.iter().map(|run| probe(run, &states)).collect();
     let list = |v: &[f32]| v.iter().map(|x| format!("{x:+.2}")).collect::<Vec<_>>().join(" ");
-    println!("{} states, {states_per_run} from each run's replay data; actions normalised to [-1, 1], ω is dimension 2", states.len());
+    let taken: Vec<String> = loaded.iter().map(|r| r.states.len().to_string()).collect();
+    println!(
+        "{} states ({} from the runs' replay data); actions normalised to [-1, 1], ω at index {OMEGA_INDEX} (from 0)",
+        states.len(),
+        taken.join(" + ")
+    );
     for p in &probes {
-        println!("{} ({}, {} decisions):", p.run, p.dir, p.decisions);
-        println!("  action mean   {}", list(&p.action_mean));
-        println!("  action std    {}", list(&p.action_std));
-        println!("  pinned (>0.99) {}", list(&p.saturated));
+        println!("{} ({}, {} decisions):", p.label, p.dir, p.decisions);
+        println!("  action mean    {}", list(&p.action_mean));
+        println!("  action std     {}", list(&p.action_std));
+        println!("  pinned (>0.99) {}", list(&p.pinned_share));
         println!(
             "  mean |ω| {:.2}; the critic prefers full ω to none in {:.0} % of the states; its best ω is {:.2} from the actor's",
             p.omega_abs_mean,
@@ -167,7 +175,7 @@ pub fn probe(runs: &[std::path::PathBuf], states_per_run: usize, json: bool) -> 
             p.omega_gap
         );
         let sweep: Vec<String> = OMEGA_SWEEP.iter().zip(&p.q_by_omega).map(|(w, q)| format!("{w:+.2}: {q:.2}")).collect();
-        println!("  Q by ω        {}", sweep.join(", "));
+        println!("  Q by ω         {}", sweep.join(", "));
     }
     if json {
         println!("{}", serde_json::json!({ "states": states.len(), "omega_sweep": OMEGA_SWEEP, "runs": probes }));

@@ -99,3 +99,32 @@ fn compare_trains_the_cpg_agent_with_the_shipped_recipe_by_default() {
     assert_eq!(csv.lines().filter(|l| l.starts_with("joint-space")).count(), 2);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn probe_reads_two_runs_and_refuses_one_without_a_critic() {
+    let dir = temp("probe");
+    let run = |method: &str, algo: &str| {
+        let cfg = dir.join(format!("{method}.toml"));
+        let text = format!(
+            "method = \"{method}\"\nseed = 5\n[rollout]\nn_envs = 2\nwarmup_steps = 4\n[agent]\nalgo = \"{algo}\"\nbatch_size = 8\n\
+             actor_hidden = [16]\ncritic_hidden = [16]\n[schedule]\nmax_decisions = 16\neval_every = 16\neval_episodes = 1\neval_seconds = 2.0\n"
+        );
+        std::fs::write(&cfg, text).unwrap();
+        let out = dir.join(method);
+        let (ok, _, stderr) = slither(&["train", "--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert!(ok, "{stderr}");
+        out.to_str().unwrap().to_string()
+    };
+    let (ddpg, td3) = (run("ddpg", "ddpg"), run("td3", "td3"));
+    let (ok, stdout, stderr) = slither(&["probe", &ddpg, &td3, "--states-per-run", "6", "--json"]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.starts_with("12 states (6 + 6 from the runs' replay data)"), "{stdout}");
+    let json: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    let labels: Vec<&str> = json["runs"].as_array().unwrap().iter().map(|r| r["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["ddpg seed 5", "td3 seed 5"]);
+    assert_eq!(json["runs"][1]["q_by_omega"].as_array().unwrap().len(), json["omega_sweep"].as_array().unwrap().len());
+    let dagger = run("dagger", "td3");
+    let (ok, _, stderr) = slither(&["probe", &td3, &dagger]);
+    assert!(!ok && stderr.contains("trains no critic") && stderr.trim().lines().count() == 1, "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}

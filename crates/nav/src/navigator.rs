@@ -252,7 +252,7 @@ pub fn navigate_observed(
     let settled_s = robot.sim.state.time_s;
     match &mut sensing {
         None => observer.map(settled_s, &world.grid),
-        Some(s) => s.show_map(settled_s, observer, false),
+        Some(s) => s.show_map(settled_s, observer),
     }
     observer.plan(settled_s, &first.path);
     if let Some(w) = first.waypoints.first() {
@@ -263,7 +263,7 @@ pub fn navigate_observed(
     while drive.step(&run) {}
     drive.sample();
     if let Some(s) = drive.sensing.as_mut() {
-        s.show_map(drive.robot.sim.state.time_s, &mut *drive.observer, true);
+        s.show_final_map(drive.robot.sim.state.time_s, &mut *drive.observer);
     }
     let mut outcome = drive.outcome;
     outcome.summary.sim_time_s = drive.robot.sim.state.time_s - run.t0;
@@ -531,7 +531,7 @@ impl<'o> Drive<'o> {
         let now = self.robot.sim.state.time_s;
         self.outcome.record.decisions.push((now - run.t0, params));
         if let Some(s) = self.sensing.as_mut() {
-            s.show_map(now, self.observer, false);
+            s.show_map(now, self.observer);
         }
         self.observer.decision(now, &params);
         params

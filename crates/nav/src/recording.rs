@@ -13,7 +13,7 @@
 //! | `/joint_states` | `sensor_msgs/JointState` | every sample: `joint1` … `joint11`, angle, rate, motor torque |
 //! | `/imu` | `sensor_msgs/Imu` | every sample: head attitude, rate and specific force |
 //! | `/odom` | `nav_msgs/Odometry` | every sample: the CoM, with the head's attitude; twist in that frame |
-//! | `/map` | `nav_msgs/OccupancyGrid` | latched: the map the robot plans on, at the start, at a decision when a scan changed it and the last was 5 s ago or more (`MAP_INTERVAL_S`), and at the end |
+//! | `/map` | `nav_msgs/OccupancyGrid` | latched: the map the robot plans on, at the start, then whenever a scan has changed it: at a decision at most every 5 s (`MAP_INTERVAL_S`), and at the end |
 //! | `/plan` | `nav_msgs/Path` | every plan and replan |
 //! | `/waypoint` | `geometry_msgs/PoseStamped` | each new waypoint |
 //! | `/scan` | `sensor_msgs/LaserScan` | every scan, in frame `laser` |
@@ -98,7 +98,8 @@ pub trait RunObserver {
     /// The range sensor took `scan` with settings `sensor`.
     fn scan(&mut self, _scan: &Scan, _sensor: &RangeSensorConfig) {}
     /// The map the robot plans on, at `t_s` (the true one under full
-    /// knowledge, once; the map as built, whenever it changed).
+    /// knowledge, once; the map as built when a scan changed it, at most
+    /// every [`crate::MAP_INTERVAL_S`], and at the end).
     fn map(&mut self, _t_s: f64, _map: &OccupancyGrid) {}
 }
 

@@ -26,8 +26,9 @@ pub(crate) struct Sensing {
     map_shown_s: Option<f64>,
 }
 
-/// The shortest time between two maps shown to an observer, s of simulated
-/// time: slam_toolbox's `map_update_interval` default. Each is the whole
+/// The shortest time between two maps shown to an observer during a run
+/// (the one at its end may come sooner), s of simulated time:
+/// slam_toolbox's `map_update_interval` default. Each is the whole
 /// grid (2.25 MB on a 50×50 maze), and showing one at every 5 Hz decision
 /// made a 3,000 s run's recording 26 GB.
 pub const MAP_INTERVAL_S: f64 = 5.0;
@@ -83,12 +84,17 @@ impl Sensing {
     }
 
     /// Shows the map to `observer` at `t_s` if a scan changed it since it
-    /// was last shown, and that was [`MAP_INTERVAL_S`] ago or more (`last`:
-    /// however recently, the run is over).
-    pub(crate) fn show_map(&mut self, t_s: f64, observer: &mut dyn RunObserver, last: bool) {
-        let due = last || self.map_shown_s.is_none_or(|shown| t_s - shown >= MAP_INTERVAL_S);
-        if self.map_unshown && due {
-            self.map_unshown = false;
+    /// was last shown, and that was [`MAP_INTERVAL_S`] ago or more.
+    pub(crate) fn show_map(&mut self, t_s: f64, observer: &mut dyn RunObserver) {
+        if self.map_shown_s.is_none_or(|shown| t_s - shown >= MAP_INTERVAL_S) {
+            self.show_final_map(t_s, observer);
+        }
+    }
+
+    /// Shows the map to `observer` at `t_s` if a scan changed it since it
+    /// was last shown, however recently: the run is over.
+    pub(crate) fn show_final_map(&mut self, t_s: f64, observer: &mut dyn RunObserver) {
+        if std::mem::take(&mut self.map_unshown) {
             self.map_shown_s = Some(t_s);
             observer.map(t_s, self.map.grid());
         }

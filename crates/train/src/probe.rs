@@ -24,10 +24,12 @@ pub const OMEGA_INDEX: usize = 2;
 /// The normalised values of ω the critic is asked about, −1 … 1.
 pub const OMEGA_SWEEP: [f32; 9] = [-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75, 1.0];
 
-/// An action value this close to ±1 counts as pinned at tanh's bound.
+/// An action value whose magnitude is above this counts as pinned at
+/// tanh's bound.
 pub const SATURATED_ABOVE: f32 = 0.99;
 
-/// A run's networks and replay data, as its last checkpoint left them.
+/// A run's networks, as its last checkpoint left them, and a sample of the
+/// states its replay data held.
 pub struct ProbedRun {
     /// The run's folder.
     pub dir: String,
@@ -35,15 +37,18 @@ pub struct ProbedRun {
     pub cfg: TrainConfig,
     /// Its learner.
     pub agent: Agent,
-    /// Its replay data.
-    pub replay: Replay,
+    /// Up to `states_per_run` observations of its replay data, evenly
+    /// spaced through its storage (the replay itself is not kept: a 10^6
+    /// buffer is 232 MB).
+    pub states: Vec<Vec<f32>>,
     /// Decisions it had collected.
     pub decisions: u64,
 }
 
 impl ProbedRun {
-    /// Loads `dir/config.toml` and `dir/state.safetensors`.
-    pub fn load(dir: &Path) -> Result<ProbedRun, TrainError> {
+    /// Loads `dir/config.toml` and `dir/state.safetensors`, keeping
+    /// `states_per_run` states of its replay data.
+    pub fn load(dir: &Path, states_per_run: usize) -> Result<ProbedRun, TrainError> {
         let cfg = TrainConfig::load(Some(&dir.join("config.toml")))?;
         if cfg.method.algo().is_none() {
             return Err(TrainError::BadState {
@@ -58,21 +63,32 @@ impl ProbedRun {
         let (counters, tensors) = crate::run::read_state(&state, &mut agent)?;
         let mut replay = Replay::new(obs_dim, act_dim, cfg.rollout.buffer_size);
         replay.load_tensors("replay", &tensors).map_err(|reason| TrainError::BadState { path: state.display().to_string(), reason })?;
-        Ok(ProbedRun { dir: dir.display().to_string(), cfg, agent, replay, decisions: counters.env_steps })
+        let (n, take) = (replay.len(), states_per_run.min(replay.len()));
+        let states = (0..take).map(|k| replay.get(k * n / take).obs.to_vec()).collect();
+        Ok(ProbedRun { dir: dir.display().to_string(), cfg, agent, states, decisions: counters.env_steps })
     }
 }
 
-/// `per_run` observations from each run's replay, evenly spaced through its
-/// storage: the same states for every run probed, from where each has been.
-pub fn shared_states(runs: &[ProbedRun], per_run: usize) -> Vec<Vec<f32>> {
-    let mut states = Vec::new();
-    for run in runs {
-        let n = run.replay.len();
-        for k in 0..per_run.min(n) {
-            states.push(run.replay.get(k * n / per_run.min(n)).obs.to_vec());
-        }
+/// Every run's states, one set for all: from where each run has been. Runs
+/// whose observations mean different things (layout or frame) cannot share
+/// states, and are refused naming the first that differs.
+pub fn shared_states(runs: &[ProbedRun]) -> Result<Vec<Vec<f32>>, TrainError> {
+    let Some(first) = runs.first() else { return Ok(Vec::new()) };
+    let meaning = |r: &ProbedRun| (r.cfg.env.observation, r.cfg.env.frame);
+    if let Some(other) = runs.iter().find(|r| meaning(r) != meaning(first)) {
+        return Err(TrainError::BadState {
+            path: other.dir.clone(),
+            reason: format!(
+                "its observations ({} in the {} frame) are not {}'s ({} in the {} frame); probe runs of one observation layout together",
+                other.cfg.env.observation,
+                format!("{:?}", other.cfg.env.frame).to_lowercase(),
+                first.dir,
+                first.cfg.env.observation,
+                format!("{:?}", first.cfg.env.frame).to_lowercase()
+            ),
+        });
     }
-    states
+    Ok(runs.iter().flat_map(|r| r.states.iter().cloned()).collect())
 }
 
 /// What one run's networks do on the shared states.
@@ -81,7 +97,7 @@ pub struct NetworkProbe {
     /// The run's folder.
     pub dir: String,
     /// Its method and seed, e.g. "ddpg seed 1".
-    pub run: String,
+    pub label: String,
     /// Decisions it had collected.
     pub decisions: u64,
     /// States probed.
@@ -91,7 +107,7 @@ pub struct NetworkProbe {
     /// Standard deviation of each, across the states.
     pub action_std: Vec<f32>,
     /// Fraction of the states where each is pinned (|a| > 0.99).
-    pub saturated: Vec<f32>,
+    pub pinned_share: Vec<f32>,
     /// Mean |ω| of the actor's actions, normalised (0: lying still).
     pub omega_abs_mean: f32,
     /// Mean over the states of the first critic's value of the actor's
@@ -100,12 +116,14 @@ pub struct NetworkProbe {
     /// Fraction of the states where the critic values full speed (ω = ±1,
     /// the better of the two) above lying still (ω = 0).
     pub prefers_motion: f32,
-    /// Mean over the states of the critic's best ω of the sweep less the
-    /// actor's own ω: how far the actor would have to move.
+    /// Mean over the states of the distance between the actor's ω and the
+    /// critic's best ω on the sweep: how far the actor would have to move
+    /// (the sweep's steps of 0.25 leave up to 0.125 of it even for an
+    /// actor at its critic's optimum).
     pub omega_gap: f32,
 }
 
-/// Probes `agent` on `states`.
+/// Probes `run`'s actor and first critic on `states`.
 pub fn probe(run: &ProbedRun, states: &[Vec<f32>]) -> NetworkProbe {
     let agent = &run.agent;
     let act_dim = agent.act_dim();
@@ -139,12 +157,12 @@ pub fn probe(run: &ProbedRun, states: &[Vec<f32>]) -> NetworkProbe {
     let mean: Vec<f32> = sum.iter().map(|s| s / n).collect();
     NetworkProbe {
         dir: run.dir.clone(),
-        run: format!("{} seed {}", run.cfg.method.name(), run.cfg.seed),
+        label: format!("{} seed {}", run.cfg.method.name(), run.cfg.seed),
         decisions: run.decisions,
         states: states.len(),
         action_std: sq.iter().zip(&mean).map(|(s, m)| (s / n - m * m).max(0.0).sqrt()).collect(),
         action_mean: mean,
-        saturated: pinned.iter().map(|p| p / n).collect(),
+        pinned_share: pinned.iter().map(|p| p / n).collect(),
         omega_abs_mean: omega_abs / n,
         q_by_omega: q_by_omega.iter().map(|q| q / n).collect(),
         prefers_motion: moves / n,
