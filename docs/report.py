@@ -65,6 +65,7 @@ MACHINES = [
     ("docs/suite/*", "AMD EPYC"),
     ("docs/learning/ddpg-paper-nets/*", "2 cores shared with evaluations and builds, CPU not recorded"),
     ("docs/learning/ddpg-paper-lillicrap/*", "AMD EPYC, 2 cores shared with other runs at low priority"),
+    ("docs/learning/ddpg-paper-lillicrap-seed*", "AMD EPYC, at low priority beside evaluations and builds"),
     ("*", "CPU not recorded"),
 ]
 
@@ -894,6 +895,7 @@ METHODS = [  # (run folder, the committed config that pins it today)
     ("ddpg", "configs/ddpg.toml"),
     ("ddpg-paper-nets", "configs/ddpg-paper-nets.toml"),
     ("ddpg-paper-lillicrap", "configs/ddpg-paper-lillicrap.toml"),
+    ("ddpg-paper-lillicrap-seed2", "configs/ddpg-paper-lillicrap.toml"),
 ]
 
 
@@ -1742,7 +1744,8 @@ END_TO_END_05HZ = "docs/eval/end-to-end/e2e-seed{s}-m4-8.json"
 E2E_SEEDS = (1, 2, 3)
 COMPARE_TD3 = "docs/compare/compare.csv"
 DDPG_PAPER = "docs/learning/ddpg-paper-nets/metrics.csv"
-DDPG_LILLICRAP = "docs/learning/ddpg-paper-lillicrap/metrics.csv"
+# configs/ddpg-paper-lillicrap.toml, by seed (`train --config … --seed S`).
+DDPG_LILLICRAP = [(1, "docs/learning/ddpg-paper-lillicrap/metrics.csv"), (2, "docs/learning/ddpg-paper-lillicrap-seed2/metrics.csv")]
 PAPER_STEPS = 3_000_000  # Fig. 22's "3M running steps"
 
 
@@ -1862,20 +1865,24 @@ def block_readme_claims() -> list[str]:
     # DDPG: the paper's networks with slither's settings, and with the DDPG paper's.
     ddpg = metrics(DDPG_PAPER)
     best = max(r["success_rate"] for r in ddpg)
-    lillicrap = metrics(DDPG_LILLICRAP)
-    l50, l90 = first_at(lillicrap, "0.5"), first_at(lillicrap, "0.9")
-    reached = (f"0.5 local success after {decisions(l50['env_steps'])} decisions ({minutes(l50['wall_s'])} min)"
-               if l50 else "never 0.5")
-    reached += (f", 0.9 after {decisions(l90['env_steps'])} ({minutes(l90['wall_s'])} min, "
-                f"{fixed(dec(l90['env_steps']) / dec(40_000 * 80) * 100, 1)} % of 40k episodes of 80 decisions)"
-                if l90 else f", at best {fixed(max(r['success_rate'] for r in lillicrap), 2)}")
+    runs = [(seed, metrics(rel)) for seed, rel in DDPG_LILLICRAP]
+    firsts = [(seed, first_at(m, "0.5"), first_at(m, "0.9"), m) for seed, m in runs]
+
+    def seed_reached(seed: int, l50: dict | None, l90: dict | None, m: list[dict]) -> str:
+        text = f"seed {seed}: 0.5 after {decisions(l50['env_steps'])} decisions" if l50 else f"seed {seed}: never 0.5"
+        return text + (f", 0.9 after {decisions(l90['env_steps'])} ({minutes(l90['wall_s'])} min, "
+                       f"{fixed(dec(l90['env_steps']) / dec(40_000 * 80) * 100, 1)} % of 40k episodes of 80 decisions)"
+                       if l90 else f", at best {fixed(max(r['success_rate'] for r in m), 2)}")
+    reached = "; ".join(seed_reached(*f) for f in firsts)
+    l90s = [l90 for _, _, l90, _ in firsts]
+    all90 = all(l90s)
     rows.append(["\"The total number of episodes is 40k that can be trained in a few hours. DDPG algorithm is "
                  "adopted\"",
-                 f"DDPG on the paper's networks with the DDPG paper's settings: {reached}; with slither's settings "
+                 f"DDPG on the paper's networks with the DDPG paper's settings, {reached}; with slither's settings "
                  f"(`configs/ddpg-paper-nets.toml`) at best {fixed(best, 2)} in {decisions(ddpg[-1]['env_steps'])} "
                  f"decisions ({minutes(ddpg[-1]['wall_s'])} min)",
                  code("train --config configs/ddpg-paper-lillicrap.toml"),
-                 "holds, in minutes" if l90 and dec(l90["wall_s"]) < 3600 else "holds" if l90 else
+                 "holds, in minutes" if all90 and all(dec(l["wall_s"]) < 3600 for l in l90s) else "holds" if all90 else
                  "not shown here: the runs stopped early"])
     # Ego-centric sensing.
     t3 = suite_row("clutter 4 + realistic")
@@ -1889,7 +1896,7 @@ def block_readme_claims() -> list[str]:
                ("goal only", GOAL_ONLY)]
     rate_evals = [f for a in arms.values() for f in a["files"] if f.endswith(".json")]
     summaries = {"decision rate": measured_summary(rate_evals)} | ({"end to end": measured_summary([f for _, f in e2e + e2e_half])} if e2e else {})
-    sources += [("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER), ("DDPG, the DDPG paper's settings", DDPG_LILLICRAP)]
+    sources += [("Fig. 22", COMPARE_TD3), ("DDPG", DDPG_PAPER), ] + [(f"DDPG, the DDPG paper's settings, seed {seed}", rel) for seed, rel in DDPG_LILLICRAP]
     extra = "; ".join(f"{what}: {src}" for what, src in summaries.items())
     return lines + ["", f"Measured {measured_many(sources)}; {extra}."]
 
