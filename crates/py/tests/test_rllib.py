@@ -1,17 +1,20 @@
 """`slither.rllib` (the `[rllib]` extra: ray[rllib] and torch): a few SAC
 iterations on LocalNav-v0, the actor exported as a slither policy file that
 computes what RLlib's deterministic action computes, and `slither navigate`
-running it. Skipped where torch or RLlib is not installed (CI's machine
-installs neither: the PyPI torch wheel brings 6 GB of CUDA libraries)."""
+running it. Skipped where torch or RLlib is not installed; ci.sh runs it
+with Debian's CPU torch (the PyPI torch wheel brings 6 GB of CUDA
+libraries) and sets SLITHER_REQUIRE_RLLIB, so CI cannot skip it."""
 
 import json
+import os
 import subprocess
 
 import numpy as np
 import pytest
 
-pytest.importorskip("torch")
-pytest.importorskip("ray.rllib")
+if not os.environ.get("SLITHER_REQUIRE_RLLIB"):
+    pytest.importorskip("torch")
+    pytest.importorskip("ray.rllib")
 import ray  # noqa: E402
 import torch  # noqa: E402
 
