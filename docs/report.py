@@ -896,6 +896,7 @@ METHODS = [  # (run folder, the committed config that pins it today)
     ("ddpg-paper-nets", "configs/ddpg-paper-nets.toml"),
     ("ddpg-paper-lillicrap", "configs/ddpg-paper-lillicrap.toml"),
     ("ddpg-paper-lillicrap-seed2", "configs/ddpg-paper-lillicrap.toml"),
+    ("ddpg-paper-lillicrap-seed3", "configs/ddpg-paper-lillicrap.toml"),
 ]
 
 
@@ -1745,7 +1746,8 @@ E2E_SEEDS = (1, 2, 3)
 COMPARE_TD3 = "docs/compare/compare.csv"
 DDPG_PAPER = "docs/learning/ddpg-paper-nets/metrics.csv"
 # configs/ddpg-paper-lillicrap.toml, by seed (`train --config … --seed S`).
-DDPG_LILLICRAP = [(1, "docs/learning/ddpg-paper-lillicrap/metrics.csv"), (2, "docs/learning/ddpg-paper-lillicrap-seed2/metrics.csv")]
+DDPG_LILLICRAP = [(1, "docs/learning/ddpg-paper-lillicrap/metrics.csv"), (2, "docs/learning/ddpg-paper-lillicrap-seed2/metrics.csv"),
+                  (3, "docs/learning/ddpg-paper-lillicrap-seed3/metrics.csv")]
 PAPER_STEPS = 3_000_000  # Fig. 22's "3M running steps"
 
 
