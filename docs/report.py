@@ -64,6 +64,7 @@ MACHINES = [
     ("docs/compare/*", "AMD EPYC"),
     ("docs/suite/*", "AMD EPYC"),
     ("docs/learning/ddpg-paper-nets/*", "2 cores shared with evaluations and builds, CPU not recorded"),
+    ("docs/learning/ddpg-paper-nets-4h/*", "AMD EPYC, at low priority beside evaluations, builds and other runs"),
     ("docs/learning/ddpg-paper-lillicrap/*", "AMD EPYC, 2 cores shared with other runs at low priority"),
     ("docs/learning/ddpg-paper-lillicrap-seed*", "AMD EPYC, at low priority beside evaluations and builds"),
     ("*", "CPU not recorded"),
@@ -599,7 +600,7 @@ def block_readme_results() -> list[str]:
     ])
 
     # plain RL
-    td3, ddpg, paper = (f"docs/learning/{r}" for r in ("td3-1-update", "ddpg", "ddpg-paper-nets"))
+    td3, ddpg, paper = (f"docs/learning/{r}" for r in ("td3-1-update", "ddpg", "ddpg-paper-nets-4h"))
     t = metrics(f"{td3}/metrics.csv")
     t90 = first_at(t, "0.9")
     dd, pp = metrics(f"{ddpg}/metrics.csv"), metrics(f"{paper}/metrics.csv")
@@ -611,7 +612,7 @@ def block_readme_results() -> list[str]:
         f"{decisions(dd[-1]['env_steps'])} decisions; the paper's DDPG networks (`configs/ddpg-paper-nets.toml`) at best "
         f"{rate(max(r['success_rate'] for r in pp))} in {decisions(pp[-1]['env_steps'])} decisions "
         f"({minutes(pp[-1]['wall_s'])} min) — [methods figure](docs/learning/methods.png)",
-        "`train --config docs/learning/{td3-1-update,ddpg,ddpg-paper-nets}/config.toml`",
+        "`train --config docs/learning/{td3-1-update,ddpg,ddpg-paper-nets-4h}/config.toml`",
         measured_many([("TD3", f"{td3}/metrics.csv"), ("DDPG", f"{ddpg}/metrics.csv"),
                        ("paper DDPG", f"{paper}/metrics.csv")]),
     ])
@@ -893,7 +894,7 @@ METHODS = [  # (run folder, the committed config that pins it today)
     ("td3", None),
     ("td3-3-step", None),
     ("ddpg", "configs/ddpg.toml"),
-    ("ddpg-paper-nets", "configs/ddpg-paper-nets.toml"),
+    ("ddpg-paper-nets-4h", "configs/ddpg-paper-nets.toml"),
     ("ddpg-paper-lillicrap", "configs/ddpg-paper-lillicrap.toml"),
     ("ddpg-paper-lillicrap-seed2", "configs/ddpg-paper-lillicrap.toml"),
     ("ddpg-paper-lillicrap-seed3", "configs/ddpg-paper-lillicrap.toml"),
@@ -1744,7 +1745,9 @@ END_TO_END = "docs/eval/end-to-end/e2e5-seed{s}-m4-8.json"
 END_TO_END_05HZ = "docs/eval/end-to-end/e2e-seed{s}-m4-8.json"
 E2E_SEEDS = (1, 2, 3)
 COMPARE_TD3 = "docs/compare/compare.csv"
-DDPG_PAPER = "docs/learning/ddpg-paper-nets/metrics.csv"
+# The 4-hour rerun of configs/ddpg-paper-nets.toml (`--minutes 240`); its rows equal the first run's
+# (docs/learning/ddpg-paper-nets, 60 min) as far as that went.
+DDPG_PAPER = "docs/learning/ddpg-paper-nets-4h/metrics.csv"
 # configs/ddpg-paper-lillicrap.toml, by seed (`train --config … --seed S`).
 DDPG_LILLICRAP = [(1, "docs/learning/ddpg-paper-lillicrap/metrics.csv"), (2, "docs/learning/ddpg-paper-lillicrap-seed2/metrics.csv"),
                   (3, "docs/learning/ddpg-paper-lillicrap-seed3/metrics.csv")]
